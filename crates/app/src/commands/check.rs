@@ -1,0 +1,89 @@
+//! `g3motion check PROJECT`: a readable report per segment.
+
+use anyhow::Result;
+use g3motion_solver::Solution;
+use g3motion_solver::solution::Status;
+use std::fmt::Write as _;
+use std::io::Write;
+use std::path::Path;
+use std::process::ExitCode;
+
+/// The report of a solution, one block per segment.
+pub fn report(solution: &Solution) -> String {
+    let mut out = String::new();
+    let n = solution.segments.len();
+    let _ = writeln!(out, "{} keyframes, {n} segments, gamma = {}", solution.keyframes.len(), solution.gamma);
+    for k in solution.keyframes.iter().enumerate().filter(|(_, k)| k.flipped) {
+        let _ = writeln!(out, "  keyframe {}: quaternion negated so that <Q_i-1, Q_i> >= 0", k.0);
+    }
+    if let Some(a) = &solution.algorithm1 {
+        match &a.error {
+            Some(e) => {
+                let _ = writeln!(out, "  Algorithm 1 could not run: {e}");
+            }
+            None => {
+                for m in &a.modifications {
+                    let _ = writeln!(
+                        out,
+                        "  Algorithm 1: (37) failed at knot {}; U^[2]_{} modified by {:.3} (relative)",
+                        m.keyframe, m.keyframe, m.relative_change
+                    );
+                }
+            }
+        }
+    }
+    for s in &solution.segments {
+        let roots: Vec<String> = s.roots.iter().map(|r| format!("{r:.6e}")).collect();
+        match s.status {
+            Status::Admissible => {
+                let _ = writeln!(
+                    out,
+                    "segment {}: admissible; u = {:.9e}, v = {:.9e} ({} of {} admissible candidates; real roots of (21): [{}]; {})",
+                    s.segment,
+                    s.u.unwrap_or(f64::NAN),
+                    s.v.unwrap_or(f64::NAN),
+                    s.chosen.map_or(0, |c| c + 1),
+                    s.candidates.len(),
+                    roots.join(", "),
+                    match s.precision {
+                        Some(g3motion_solver::Precision::DoubleDouble) => "double-double",
+                        _ => "f64",
+                    }
+                );
+            }
+            Status::Error => {
+                let _ = writeln!(out, "segment {}: FAILS: {}", s.segment, s.error.as_deref().unwrap_or("unknown"));
+            }
+        }
+        if let Some(t) = &s.theorems
+            && !t.theorem_2
+        {
+            let mut why = Vec::new();
+            if !t.condition_28 {
+                why.push("(28)");
+            }
+            if !t.inequality_26 {
+                why.push("(26)");
+            }
+            if !t.inequality_27 {
+                why.push("(27)");
+            }
+            let _ = writeln!(out, "  Theorem 2's sufficient conditions do not hold: {} violated", why.join(", "));
+        }
+    }
+    let bad = solution.segments.iter().filter(|s| s.status == Status::Error).count();
+    let _ = writeln!(
+        out,
+        "{}",
+        if bad == 0 { "all segments admissible".to_string() } else { format!("{bad} of {n} segments fail") }
+    );
+    out
+}
+
+/// Runs the subcommand.
+pub fn run(path: &Path) -> Result<ExitCode> {
+    let (project, motion) = super::motion(path)?;
+    let solution = Solution::new(&motion, project.gamma);
+    std::io::stdout().lock().write_all(report(&solution).as_bytes())?;
+    Ok(if solution.all_admissible { ExitCode::SUCCESS } else { ExitCode::from(2) })
+}

@@ -1,0 +1,267 @@
+//! Algorithm 1 of the paper: second order curvature quaternions `U_i^[3]` that make every segment
+//! satisfy Theorem 2, after modifying first order curvature quaternions `U_i^[2]` where (37) fails.
+//!
+//! # Choices where the text is ambiguous (each tested)
+//! - **Order.** The paper lists Line 2 (the point of (27) at knot 0) before the loop of Lines 4–7
+//!   that modifies `U_l^[2]`. But (27) at knot 0 depends on `alpha^1_{1,0}`, which Line 6 changes
+//!   when (37) fails at knot 1; a point chosen first may then violate (27). We run Lines 4–7 first
+//!   (sequentially, left to right: each modification flips `alpha^{l+1}_{0,3}`, which enters (37)
+//!   at the next knot), then Lines 1–3, 8–11 and 12–14 on the final `U^[2]`. The test
+//!   `paper_order_can_break_the_first_segment` shows a case the paper's order gets wrong.
+//! - **Parameters** (Section 5, after Algorithm 1): `beta^{l+1}_{0,0} = beta^{l+1}_{0,2} = 0`,
+//!   `beta^N_{1,1} = beta^N_{1,3} = 0`; at knots `0..N-1` the point on the bisector of the
+//!   region at distance `gamma` from its vertex.
+//! - **Line 13, "the ordinate line".** In the plane `(beta^N_{1,0}, beta^N_{1,2})`, ordered like
+//!   Fig. 1 with the `Q` coefficient as abscissa, the ordinate line is `beta^N_{1,0} = 0`. The
+//!   point is on the perpendicular to the line of (26) through its intersection with the ordinate
+//!   line, at distance [`Algorithm1Options::last_knot_distance`] (1 in the paper) on the
+//!   admissible side ("two possible candidates": the other one violates (26)). When the line of
+//!   (26) is itself parallel to the ordinate (`alpha^N_{1,0} = 0`), the abscissa is used.
+//! - **Line 6.** `(alpha^{l+1}_{0,3})_new = -alpha^{l+1}_{0,3}`, `alpha^l_{1,i}` kept for
+//!   `i = 1, 2, 3`, and `alpha^l_{1,0}`, `alpha^{l+1}_{0,0..2}` from (30): with `x = alpha^{l+1}_0`,
+//!   rows 3, 2, 4 of `alpha^l_1 = C x` give `x_1 = (alpha^l_{1,2} - c_{3,4} x_3) / c_{3,2}`,
+//!   `x_0 = alpha^l_{1,1} - c_{2,2} x_1 - c_{2,4} x_3`, `x_2 = alpha^l_{1,3} - c_{4,2} x_1 - c_{4,4} x_3`.
+
+use crate::frame::Frame;
+use crate::regions::{self, KnotRegion, KnotTransfer};
+use glam::DVec4;
+use serde::Serialize;
+
+/// Options of Algorithm 1.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
+pub struct Algorithm1Options {
+    /// `gamma`: the distance from the vertex of each region along its bisector (knots `0..N-1`).
+    pub gamma: f64,
+    /// The distance from the line of (26) at the last knot (1 in the paper).
+    pub last_knot_distance: f64,
+}
+
+impl Algorithm1Options {
+    /// The paper's procedure with the given `gamma`.
+    pub fn with_gamma(gamma: f64) -> Self {
+        Self { gamma, last_knot_distance: 1.0 }
+    }
+}
+
+/// A first order curvature quaternion that Line 7 changed.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct U2Modification {
+    /// The keyframe.
+    pub keyframe: usize,
+    /// `U^[2]` before.
+    pub before: DVec4,
+    /// `U^[2]` after.
+    pub after: DVec4,
+    /// `|after - before| / |before|`.
+    pub relative_change: f64,
+}
+
+/// What Algorithm 1 produced.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Algorithm1Result {
+    /// `U_i^[2]`, modified where (37) failed.
+    pub u2: Vec<DVec4>,
+    /// `U_i^[3]`.
+    pub u3: Vec<DVec4>,
+    /// Every modification of Lines 5–7.
+    pub modifications: Vec<U2Modification>,
+    /// The region at every knot on the final `U^[2]`, with the chosen point as `current`.
+    pub regions: Vec<KnotRegion>,
+}
+
+/// Why Algorithm 1 cannot run.
+#[derive(Clone, Debug, PartialEq, thiserror::Error, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Algorithm1Error {
+    /// Fewer than two keyframes, or slices of different lengths.
+    #[error("Algorithm 1 needs at least two keyframes with Q, U and U^[2] each (got {0})")]
+    TooFewKeyframes(usize),
+    /// (6) fails on a segment.
+    #[error(
+        "segment {segment}: assumption (6) fails (condition number {condition:.3e}); Algorithm 1 needs every frame"
+    )]
+    DependentFrame {
+        /// The segment.
+        segment: usize,
+        /// Its condition number.
+        condition: f64,
+    },
+    /// (28) fails on a segment.
+    #[error("segment {segment}: condition (28) fails (alpha_0,3 = {alpha03:.3e}, alpha_1,2 = {alpha12:.3e})")]
+    Condition28 {
+        /// The segment.
+        segment: usize,
+        /// `alpha_{0,3}`.
+        alpha03: f64,
+        /// `alpha_{1,2}`.
+        alpha12: f64,
+    },
+    /// Line 6 needs `c_{3,2} != 0`.
+    #[error("knot {knot}: (37) fails and Line 6 cannot repair it because c_3,2 = 0 in (30)")]
+    CannotModify {
+        /// The knot.
+        knot: usize,
+    },
+    /// A region has no vertex or direction (degenerate data) or the chosen point is outside.
+    #[error("knot {knot}: the region of Theorem 2 is degenerate ({why})")]
+    DegenerateRegion {
+        /// The knot.
+        knot: usize,
+        /// Which part.
+        why: &'static str,
+    },
+    /// `gamma` must be positive and finite.
+    #[error("gamma = {0} must be positive and finite")]
+    BadGamma(f64),
+}
+
+/// The order of the steps: ours (modifications first) or the paper's listing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StepOrder {
+    /// Lines 4–7 before Lines 1–3 (the default; see the module documentation).
+    ModifyFirst,
+    /// Lines 1–3, then 4–7, then 8–14, literally as listed.
+    AsListed,
+}
+
+struct Frames {
+    frames: Vec<Frame<f64>>,
+}
+
+impl Frames {
+    fn new(q: &[DVec4], u: &[DVec4]) -> Result<Self, Algorithm1Error> {
+        let mut frames = Vec::with_capacity(q.len().saturating_sub(1));
+        for l in 1..q.len() {
+            let f = Frame::<f64>::new([q[l - 1], q[l], u[l - 1], u[l]].map(|v| v.to_array()))
+                .map_err(|s| Algorithm1Error::DependentFrame { segment: l, condition: s.condition })?;
+            frames.push(f);
+        }
+        Ok(Frames { frames })
+    }
+    /// Coordinates of `x` in the frame of segment `l` (1-based).
+    fn coords(&self, l: usize, x: DVec4) -> [f64; 4] {
+        self.frames[l - 1].coords(&x.to_array()).0
+    }
+    fn alpha(&self, l: usize, u2: &[DVec4]) -> [[f64; 4]; 2] {
+        [self.coords(l, u2[l - 1]), self.coords(l, u2[l])]
+    }
+}
+
+fn check28(l: usize, a: &[[f64; 4]; 2]) -> Result<(), Algorithm1Error> {
+    if a[0][3] == 0.0 || a[1][2] == 0.0 || !a[0][3].is_finite() || !a[1][2].is_finite() {
+        return Err(Algorithm1Error::Condition28 { segment: l, alpha03: a[0][3], alpha12: a[1][2] });
+    }
+    Ok(())
+}
+
+fn point(region: &KnotRegion, dist: f64) -> Result<[f64; 2], Algorithm1Error> {
+    let p = region.point_at(dist).ok_or(Algorithm1Error::DegenerateRegion { knot: region.knot, why: "no vertex" })?;
+    if !region.contains(p) {
+        return Err(Algorithm1Error::DegenerateRegion { knot: region.knot, why: "the point misses the region" });
+    }
+    Ok(p)
+}
+
+/// Runs Algorithm 1 on orientations `q`, velocities `u` and curvature quaternions `u2`
+/// (normalised and sign-aligned data, `N + 1` of each).
+///
+/// # Errors
+/// [`Algorithm1Error`] naming the segment or knot where (6) or (28) fails, where Line 6 cannot
+/// repair (37), or where a region is degenerate.
+pub fn algorithm1(
+    q: &[DVec4],
+    u: &[DVec4],
+    u2: &[DVec4],
+    opts: &Algorithm1Options,
+) -> Result<Algorithm1Result, Algorithm1Error> {
+    algorithm1_ordered(q, u, u2, opts, StepOrder::ModifyFirst)
+}
+
+/// [`algorithm1`] with an explicit order of the steps (for the test of the paper's listing).
+///
+/// # Errors
+/// As [`algorithm1`].
+pub fn algorithm1_ordered(
+    q: &[DVec4],
+    u: &[DVec4],
+    u2_in: &[DVec4],
+    opts: &Algorithm1Options,
+    order: StepOrder,
+) -> Result<Algorithm1Result, Algorithm1Error> {
+    let n1 = q.len();
+    if n1 < 2 || u.len() != n1 || u2_in.len() != n1 {
+        return Err(Algorithm1Error::TooFewKeyframes(n1.min(u.len()).min(u2_in.len())));
+    }
+    if !(opts.gamma > 0.0 && opts.gamma.is_finite()) {
+        return Err(Algorithm1Error::BadGamma(opts.gamma));
+    }
+    let n = n1 - 1;
+    let frames = Frames::new(q, u)?;
+    for l in 1..=n {
+        check28(l, &frames.alpha(l, u2_in))?;
+    }
+    let mut u2 = u2_in.to_vec();
+    let mut u3 = vec![DVec4::ZERO; n1];
+    let mut modifications = Vec::new();
+
+    let first = |u2: &[DVec4], u3: &mut [DVec4]| -> Result<KnotRegion, Algorithm1Error> {
+        // Lines 1–3: beta^1_{0,0} = beta^1_{0,2} = 0.
+        let a1 = frames.alpha(1, u2);
+        let region = regions::first_knot(&a1, [0.0, 0.0]);
+        let p = point(&region, opts.gamma)?;
+        u3[0] = q[1] * p[0] + u[1] * p[1];
+        Ok(KnotRegion { current: p, current_admissible: true, ..region })
+    };
+    let mut first_region = None;
+    if order == StepOrder::AsListed {
+        first_region = Some(first(&u2, &mut u3)?);
+    }
+    // Lines 4–7.
+    for l in 1..n {
+        let al = frames.alpha(l, &u2);
+        let an = frames.alpha(l + 1, &u2);
+        let c = KnotTransfer::new(&frames.frames[l - 1], q[l + 1], u[l + 1]);
+        let (s1, s2) = regions::sigmas(&al, &an, &c);
+        if s1 != s2 {
+            let x3 = -an[0][3];
+            if c.c2[2] == 0.0 || !c.c2[2].is_finite() {
+                return Err(Algorithm1Error::CannotModify { knot: l });
+            }
+            let x1 = (al[1][2] - c.c4[2] * x3) / c.c2[2];
+            let x0 = al[1][1] - c.c2[1] * x1 - c.c4[1] * x3;
+            let x2 = al[1][3] - c.c2[3] * x1 - c.c4[3] * x3;
+            let before = u2[l];
+            let after = q[l] * x0 + q[l + 1] * x1 + u[l] * x2 + u[l + 1] * x3;
+            u2[l] = after;
+            modifications.push(U2Modification {
+                keyframe: l,
+                before,
+                after,
+                relative_change: (after - before).length() / before.length(),
+            });
+        }
+    }
+    if order == StepOrder::ModifyFirst {
+        first_region = Some(first(&u2, &mut u3)?);
+    }
+    let mut result_regions = Vec::with_capacity(n1);
+    result_regions.extend(first_region);
+    // Lines 8–11.
+    for l in 1..n {
+        let al = frames.alpha(l, &u2);
+        let an = frames.alpha(l + 1, &u2);
+        check28(l + 1, &an)?;
+        let c = KnotTransfer::new(&frames.frames[l - 1], q[l + 1], u[l + 1]);
+        let region = regions::interior_knot(l, &al, &an, &c, [0.0, 0.0]);
+        let p = point(&region, opts.gamma)?;
+        u3[l] = q[l + 1] * p[0] + u[l + 1] * p[1];
+        result_regions.push(KnotRegion { current: p, current_admissible: true, ..region });
+    }
+    // Lines 12–14: beta^N_{1,1} = beta^N_{1,3} = 0.
+    let an = frames.alpha(n, &u2);
+    let region = regions::last_knot(n, &an, [0.0, 0.0]);
+    let p = point(&region, opts.last_knot_distance)?;
+    u3[n] = q[n - 1] * p[0] + u[n - 1] * p[1];
+    result_regions.push(KnotRegion { current: p, current_admissible: true, ..region });
+    Ok(Algorithm1Result { u2, u3, modifications, regions: result_regions })
+}

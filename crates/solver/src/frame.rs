@@ -1,0 +1,281 @@
+//! The local frame `(Q_{l-1}, Q_l, U_{l-1}, U_l)` of assumption (6) and coordinates in it.
+//!
+//! Equations (7), (8) and (29) of the paper express quaternions in the basis formed by the two
+//! orientations and the two velocity quaternions of a segment. This module inverts that 4x4
+//! matrix by Gaussian elimination with partial pivoting and returns coordinates together with a
+//! componentwise bound on their error.
+//!
+//! # Error bound
+//! Each column of the computed inverse `X` of `M` is the exact inverse of `M + dM` with
+//! `|dM| <= gamma_3n P^T |L| |U|` for the computed factors `P M = L U` (Higham, *Accuracy and
+//! Stability of Numerical Algorithms*, 2nd ed., Theorems 9.3 and 14.5), so to first order
+//! `|X - M^-1| <= c u |X| G |X|` with `G = P^T |L| |U|`, and a coordinate vector `x = X b`
+//! carries an error of at most `c u (|X| G |X| |b|)_i + gamma_4 (|X| |b|)_i` in component `i`.
+//! `G` and not `|M|`: where `M` has zeros, `|L| |U|` in general has not, and the zeros of `M` do
+//! not protect the corresponding entries of `X` from rounding. We take `c = 32` (`3n` for the factorisation and `n` for the substitutions,
+//! doubled). The bound is first order: its purpose is to decide whether `f64` is precise enough,
+//! and the decision is made with a safety margin of two orders of magnitude on top
+//! (see [`crate::segment`]). The bound is invariant under a scaling of the columns, so the different
+//! magnitudes of orientations and velocities do not distort it.
+
+use crate::real::{Real, gamma};
+
+/// The inverse of the frame matrix and what is needed to bound errors of coordinates in it.
+#[derive(Clone, Copy, Debug)]
+pub struct Frame<T> {
+    m: [[f64; 4]; 4],
+    inv: [[T; 4]; 4],
+    abs_inv: [[f64; 4]; 4],
+    abs_lu: [[f64; 4]; 4],
+    /// Skeel's condition number `|| |M^-1| |M| ||_inf`: 1 for an orthonormal frame, growing as the
+    /// four quaternions approach linear dependence.
+    pub condition: f64,
+}
+
+/// Why a frame cannot be inverted.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Singular {
+    /// The Skeel condition number (infinite when a pivot vanished exactly).
+    pub condition: f64,
+}
+
+impl<T: Real> Frame<T> {
+    /// Inverts the matrix whose columns are `cols` (each a quaternion, scalar first).
+    ///
+    /// # Errors
+    /// [`Singular`] when a pivot vanishes exactly, the inverse is not finite, or the condition
+    /// number exceeds `1 / (16 u)` for the working precision (the coordinates would carry no
+    /// correct digit).
+    pub fn new(cols: [[T; 4]; 4]) -> Result<Self, Singular> {
+        let zero = T::from_f64(0.0);
+        let one = T::from_f64(1.0);
+        // a[r][c]: row r, column c of M; e is the identity, turned into M^-1.
+        let mut a = [[zero; 4]; 4];
+        let mut abs_m = [[0.0; 4]; 4];
+        let mut m = [[0.0; 4]; 4];
+        for c in 0..4 {
+            for r in 0..4 {
+                a[r][c] = cols[c][r];
+                m[r][c] = cols[c][r].to_f64();
+                abs_m[r][c] = m[r][c].abs();
+            }
+        }
+        let mut e = [[zero; 4]; 4];
+        for (i, row) in e.iter_mut().enumerate() {
+            row[i] = one;
+        }
+        // perm[i]: the row of M that is row i of P M; lmul[r][k]: the multipliers of L.
+        let mut perm = [0, 1, 2, 3];
+        let mut lmul = [[0.0f64; 4]; 4];
+        for k in 0..4 {
+            let mut p = k;
+            for r in k + 1..4 {
+                if a[r][k].abs() > a[p][k].abs() {
+                    p = r;
+                }
+            }
+            if a[p][k].to_f64() == 0.0 {
+                return Err(Singular { condition: f64::INFINITY });
+            }
+            a.swap(k, p);
+            e.swap(k, p);
+            perm.swap(k, p);
+            lmul.swap(k, p);
+            let piv = a[k][k];
+            for r in k + 1..4 {
+                let f = a[r][k] / piv;
+                lmul[r][k] = f.to_f64().abs();
+                for c in k..4 {
+                    let t = a[k][c];
+                    a[r][c] -= f * t;
+                }
+                for c in 0..4 {
+                    let t = e[k][c];
+                    e[r][c] -= f * t;
+                }
+            }
+        }
+        // Back substitution for all four right-hand sides at once.
+        let mut inv = [[zero; 4]; 4];
+        for c in 0..4 {
+            for r in (0..4).rev() {
+                let mut s = e[r][c];
+                for j in r + 1..4 {
+                    s -= a[r][j] * inv[j][c];
+                }
+                inv[r][c] = s / a[r][r];
+            }
+        }
+        let mut abs_inv = [[0.0; 4]; 4];
+        let mut finite = true;
+        for r in 0..4 {
+            for c in 0..4 {
+                abs_inv[r][c] = inv[r][c].to_f64().abs();
+                finite &= abs_inv[r][c].is_finite();
+            }
+        }
+        // G = P^T |L| |U|, with the unit diagonal of L.
+        let mut abs_lu = [[0.0; 4]; 4];
+        for i in 0..4 {
+            for c in 0..4 {
+                let mut s = 0.0;
+                for k in 0..=i.min(c) {
+                    let l = if k == i { 1.0 } else { lmul[i][k] };
+                    s += l * a[k][c].to_f64().abs();
+                }
+                abs_lu[perm[i]][c] = s;
+            }
+        }
+        let mut condition: f64 = 0.0;
+        for row in &abs_inv {
+            let mut s = 0.0;
+            for c in 0..4 {
+                for (k, x) in row.iter().enumerate() {
+                    s += x * abs_m[k][c];
+                }
+            }
+            condition = condition.max(s);
+        }
+        if !finite || !condition.is_finite() {
+            return Err(Singular { condition: f64::INFINITY });
+        }
+        if condition * 16.0 * T::UNIT_ROUNDOFF >= 1.0 {
+            return Err(Singular { condition });
+        }
+        Ok(Self { m, inv, abs_inv, abs_lu, condition })
+    }
+
+    /// Coordinates `x` with `M x = b`, and a bound on the absolute error of each coordinate.
+    ///
+    /// In `f64` the coordinates are improved by one step of iterative refinement whose residual
+    /// `b - M x` is computed in twice the working precision (Dot2 of Ogita, Rump and Oishi,
+    /// *Accurate sum and dot product*, SIAM J. Sci. Comput. 26 (2005)); the error bound is then
+    /// that of the refined coordinates: the rounding of the result, plus `gamma_12 |X| G |X| |r|`
+    /// for the correction, plus the residual's own error. It replaces the a-priori bound when
+    /// smaller. (For double-double the a-priori bound is already far below what is needed.)
+    pub fn coords(&self, b: &[T; 4]) -> ([T; 4], [f64; 4]) {
+        let (x, err) = self.apply(b);
+        if T::UNIT_ROUNDOFF < 1e-20 {
+            return (x, err);
+        }
+        let u = T::UNIT_ROUNDOFF;
+        let xf = x.map(|v| v.to_f64());
+        let mut r = [T::from_f64(0.0); 4];
+        let mut rho = [0.0; 4];
+        for i in 0..4 {
+            let (res, bound) = residual(b[i].to_f64(), &self.m[i], &xf);
+            r[i] = T::from_f64(res);
+            rho[i] = bound;
+        }
+        let (dx, dx_err) = self.apply(&r);
+        let mut out = x;
+        let mut out_err = err;
+        for i in 0..4 {
+            let refined = x[i] + dx[i];
+            let xr: f64 = (0..4).map(|c| self.abs_inv[i][c] * rho[c]).sum();
+            let e = dx_err[i] + xr + 2.0 * u * refined.to_f64().abs();
+            if e < err[i] {
+                out[i] = refined;
+                out_err[i] = e;
+            }
+        }
+        (out, out_err)
+    }
+
+    /// `X b` with the a-priori bound of the module documentation.
+    fn apply(&self, b: &[T; 4]) -> ([T; 4], [f64; 4]) {
+        let zero = T::from_f64(0.0);
+        let mut x = [zero; 4];
+        let babs = b.map(|v| v.to_f64().abs());
+        let mut w = [0.0; 4];
+        for r in 0..4 {
+            let mut s = zero;
+            let mut sw = 0.0;
+            for c in 0..4 {
+                s += self.inv[r][c] * b[c];
+                sw += self.abs_inv[r][c] * babs[c];
+            }
+            x[r] = s;
+            w[r] = sw;
+        }
+        let mut z = [0.0; 4];
+        for (r, zr) in z.iter_mut().enumerate() {
+            *zr = (0..4).map(|c| self.abs_lu[r][c] * w[c]).sum();
+        }
+        let mut err = [0.0; 4];
+        let g = gamma::<T>(4);
+        let g12 = gamma::<T>(12);
+        for r in 0..4 {
+            let xz: f64 = (0..4).map(|c| self.abs_inv[r][c] * z[c]).sum();
+            err[r] = g12 * xz + g * w[r];
+        }
+        (x, err)
+    }
+}
+
+/// `b - m . x` by Dot2 (compensated: as if computed in twice the precision, then rounded), and a
+/// bound on its error: `u |res| + gamma_5^2 (|b| + |m| |x|)` (Ogita, Rump, Oishi, Prop. 5.5).
+fn residual(b: f64, m: &[f64; 4], x: &[f64; 4]) -> (f64, f64) {
+    let mut p = b;
+    let mut s = 0.0;
+    let mut mag = b.abs();
+    for k in 0..4 {
+        let (h, e) = two_prod(-m[k], x[k]);
+        let (np, q) = two_sum(p, h);
+        p = np;
+        s += q + e;
+        mag += (m[k] * x[k]).abs();
+    }
+    let res = p + s;
+    let g5 = gamma::<f64>(5);
+    (res, f64::EPSILON * 0.5 * res.abs() + g5 * g5 * mag * 2.0)
+}
+
+#[inline(always)]
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
+}
+
+#[inline(always)]
+fn two_prod(a: f64, b: f64) -> (f64, f64) {
+    crate::ddouble::two_prod(a, b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn identity_frame_is_perfectly_conditioned() {
+        let mut cols = [[0.0; 4]; 4];
+        for (i, c) in cols.iter_mut().enumerate() {
+            c[i] = 1.0;
+        }
+        let f = Frame::<f64>::new(cols).unwrap();
+        assert_eq!(f.condition, 1.0);
+        let (x, e) = f.coords(&[1.0, 2.0, 3.0, 4.0]);
+        assert_eq!(x, [1.0, 2.0, 3.0, 4.0]);
+        assert!(e.iter().all(|&v| v < 1e-13));
+    }
+
+    #[test]
+    fn coordinates_reproduce_the_vector() {
+        let cols = [[1.0, 2.0, 0.5, -1.0], [0.3, -0.2, 1.0, 0.0], [2.0, 0.1, 0.1, 0.7], [0.0, 1.0, -1.0, 3.0]];
+        let f = Frame::<f64>::new(cols).unwrap();
+        let b = [0.25, -1.5, 2.0, 0.125];
+        let (x, err) = f.coords(&b);
+        for r in 0..4 {
+            let s: f64 = (0..4).map(|c| cols[c][r] * x[c]).sum();
+            assert!((s - b[r]).abs() < 1e-14);
+            assert!(err[r] > 0.0 && err[r] < 1e-12);
+        }
+    }
+
+    #[test]
+    fn dependent_columns_are_singular() {
+        let cols = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [1.0, 1.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
+        assert!(Frame::<f64>::new(cols).is_err());
+    }
+}

@@ -1,0 +1,308 @@
+//! The whole rigid-body motion: spherical part, translational part, time.
+//!
+//! [`Motion::new`] runs the pipeline of [`crate::prepare`], solves every segment
+//! ([`crate::spline`]), builds `w` from (4) ([`crate::translation`]) and the time maps
+//! ([`crate::timing`]). A segment without an admissible solution is replaced, for display and
+//! playback only, by a *fallback*: cubic Hermite curves through its end orientations and centres
+//! with the data's first derivatives (the quaternion renormalised); it is flagged, so that every
+//! consumer can draw it distinctly, and its error stays available.
+//!
+//! Poses are evaluated at the spline parameter `s` in `[0, N]` ([`Motion::pose`],
+//! [`Motion::poses`] for many at once) or at a time in seconds ([`Motion::pose_at_time`]).
+
+use crate::bezier;
+use crate::prepare::Prepared;
+use crate::project::{InputError, Project};
+use crate::quat::{angular_velocity, to_dquat};
+use crate::segment::SegmentFailure;
+use crate::spline::{QuarticPower, SphericalSpline, locate};
+use crate::timing::TimeMap;
+use crate::trajectory::RationalBezier8;
+use crate::translation::translation_control_points;
+use glam::{DQuat, DVec3, DVec4};
+
+/// A rigid pose: the unit rotation and the position of the body's origin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose {
+    /// The rotation (glam's `DQuat`, unit).
+    pub rotation: DQuat,
+    /// The translation, `c`.
+    pub translation: DVec3,
+}
+
+impl Default for Pose {
+    fn default() -> Self {
+        Pose { rotation: DQuat::IDENTITY, translation: DVec3::ZERO }
+    }
+}
+
+/// A pose with its velocities with respect to the spline parameter or to time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PoseVelocity {
+    /// The pose.
+    pub pose: Pose,
+    /// `dc/dx`.
+    pub linear: DVec3,
+    /// The world-frame angular velocity.
+    pub angular: DVec3,
+}
+
+/// The curves of one segment, in power form for evaluation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SegmentCurve {
+    /// The G^3 interpolant: `q` quartic, `w` of degree 7 (power coefficients).
+    Exact {
+        /// `q`.
+        q: QuarticPower,
+        /// Power coefficients of `w`.
+        w: [DVec3; 8],
+    },
+    /// The display fallback of a failing segment: cubic `q` (renormalised) and cubic `c`.
+    Fallback {
+        /// Power coefficients of the cubic quaternion.
+        q: [DVec4; 4],
+        /// Power coefficients of the cubic centre.
+        c: [DVec3; 4],
+    },
+}
+
+/// One segment of the motion.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MotionSegment {
+    /// `l`, 1-based.
+    pub segment: usize,
+    /// The curves evaluated.
+    pub curve: SegmentCurve,
+    /// The quaternion control points `B_0..B_4` (of the fallback, elevated, when failing).
+    pub q_bezier: [DVec4; 5],
+    /// The translation control points `W_0..W_7` of (4), for solved segments.
+    pub w_bezier: Option<[DVec3; 8]>,
+    /// Why the segment has no admissible solution, if it has none.
+    pub failure: Option<SegmentFailure>,
+    /// The data-parameter map of the segment.
+    pub time_map: TimeMap,
+}
+
+impl MotionSegment {
+    /// Whether this segment is the display fallback of a failing segment.
+    pub fn is_fallback(&self) -> bool {
+        matches!(self.curve, SegmentCurve::Fallback { .. })
+    }
+
+    /// Pose at local parameter `t` in `[0, 1]`.
+    #[inline]
+    pub fn pose(&self, t: f64) -> Pose {
+        match &self.curve {
+            SegmentCurve::Exact { q, w } => {
+                let qv = q.eval(t);
+                let r = qv.length_squared();
+                let wv = horner3(w, t);
+                Pose { rotation: to_dquat(qv), translation: wv / r }
+            }
+            SegmentCurve::Fallback { q, c } => Pose { rotation: to_dquat(horner4_3(q, t)), translation: horner3(c, t) },
+        }
+    }
+
+    /// Pose and velocities with respect to `t`.
+    pub fn pose_velocity(&self, t: f64) -> PoseVelocity {
+        match &self.curve {
+            SegmentCurve::Exact { q, w } => {
+                let (qv, dq) = q.eval_d1(t);
+                let r = qv.length_squared();
+                let dr = 2.0 * qv.dot(dq);
+                let wv = horner3(w, t);
+                let dw = bezier::power_derivative(w, 1, t);
+                let c = wv / r;
+                PoseVelocity {
+                    pose: Pose { rotation: to_dquat(qv), translation: c },
+                    linear: (dw - c * dr) / r,
+                    angular: angular_velocity(qv, dq),
+                }
+            }
+            SegmentCurve::Fallback { q, c } => {
+                let qv = horner4_3(q, t);
+                let dq = bezier::power_derivative(q, 1, t);
+                PoseVelocity {
+                    pose: Pose { rotation: to_dquat(qv), translation: horner3(c, t) },
+                    linear: bezier::power_derivative(c, 1, t),
+                    angular: angular_velocity(qv, dq),
+                }
+            }
+        }
+    }
+
+    /// The exact trajectory of body point `p_hat` over this segment (solved segments only).
+    pub fn trajectory(&self, p_hat: DVec3) -> Option<RationalBezier8> {
+        self.w_bezier.map(|w| RationalBezier8::body_point(&self.q_bezier, &w, p_hat))
+    }
+}
+
+#[inline(always)]
+fn horner3<const N: usize>(a: &[DVec3; N], t: f64) -> DVec3 {
+    let mut acc = a[N - 1];
+    for k in (0..N - 1).rev() {
+        acc = acc * t + a[k];
+    }
+    acc
+}
+
+#[inline(always)]
+fn horner4_3(a: &[DVec4; 4], t: f64) -> DVec4 {
+    ((a[3] * t + a[2]) * t + a[1]) * t + a[0]
+}
+
+/// The rigid-body motion of a project.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Motion {
+    /// The data interpolated.
+    pub data: Prepared,
+    /// The spherical solve, segment by segment.
+    pub spherical: SphericalSpline,
+    /// The segments' curves.
+    pub segments: Vec<MotionSegment>,
+    /// Playback time `= time_scale * s_data + time_offset`.
+    pub time_scale: f64,
+    /// See `time_scale`.
+    pub time_offset: f64,
+}
+
+impl Motion {
+    /// Builds the motion of a project.
+    ///
+    /// # Errors
+    /// [`InputError`] when the project cannot be interpolated at all (see
+    /// [`Project::validate`]). Segments without an admissible solution are not errors: they are
+    /// reported per segment (`MotionSegment::failure`) and shown with a fallback.
+    pub fn new(project: &Project) -> Result<Self, InputError> {
+        let data = Prepared::new(project)?;
+        let spherical = SphericalSpline::solve(&data, |l| project.root_choice(l));
+        Ok(Self::from_parts(data, spherical))
+    }
+
+    /// Assembles a motion from prepared data and a spherical solve of those data.
+    pub fn from_parts(data: Prepared, spherical: SphericalSpline) -> Self {
+        let n = data.len() - 1;
+        let (p0, p1) = (data.param[0], data.param[n]);
+        let (t0, t1) = (data.times[0], data.times[n]);
+        let time_scale = if p1 > p0 { (t1 - t0) / (p1 - p0) } else { 1.0 };
+        let time_offset = t0 - time_scale * p0;
+        let mut segments = Vec::with_capacity(n);
+        for seg in &spherical.segments {
+            let l = seg.segment;
+            let (s0, s1) = (data.param[l - 1], data.param[l]);
+            let ms = match seg.candidate() {
+                Some(cand) => {
+                    let ends = [l - 1, l].map(|i| [data.c[i], data.f[i], data.f2[i], data.f3[i]]);
+                    let w = translation_control_points(cand, &ends);
+                    MotionSegment {
+                        segment: l,
+                        curve: SegmentCurve::Exact {
+                            q: QuarticPower::from_bezier(&cand.control_points),
+                            w: bezier::to_power(&w),
+                        },
+                        q_bezier: cand.control_points,
+                        w_bezier: Some(w),
+                        failure: None,
+                        time_map: TimeMap::new(s0, s1, &cand.phi),
+                    }
+                }
+                None => fallback(&data, l, seg.status().err()),
+            };
+            segments.push(ms);
+        }
+        Motion { data, spherical, segments, time_scale, time_offset }
+    }
+
+    /// The number of segments `N`.
+    pub fn segment_count(&self) -> usize {
+        self.segments.len()
+    }
+
+    /// Whether every segment has an admissible G^3 solution.
+    pub fn all_admissible(&self) -> bool {
+        self.segments.iter().all(|s| s.failure.is_none())
+    }
+
+    /// The pose at spline parameter `s` in `[0, N]` (clamped).
+    #[inline]
+    pub fn pose(&self, s: f64) -> Pose {
+        let (l, t) = locate(s, self.segments.len());
+        self.segments[l - 1].pose(t)
+    }
+
+    /// Poses at many parameters into `out` (`out.len()` must equal `params.len()`; extra
+    /// entries of the longer one are ignored).
+    pub fn poses(&self, params: &[f64], out: &mut [Pose]) {
+        let n = self.segments.len();
+        for (s, o) in params.iter().zip(out.iter_mut()) {
+            let (l, t) = locate(*s, n);
+            *o = self.segments[l - 1].pose(t);
+        }
+    }
+
+    /// The pose and velocities with respect to the spline parameter.
+    pub fn pose_velocity(&self, s: f64) -> PoseVelocity {
+        let (l, t) = locate(s, self.segments.len());
+        self.segments[l - 1].pose_velocity(t)
+    }
+
+    /// The time range `[t_0, t_N]` in seconds.
+    pub fn time_range(&self) -> (f64, f64) {
+        (self.data.times[0], self.data.times[self.data.len() - 1])
+    }
+
+    /// The spline parameter at time `time` (clamped to the time range).
+    pub fn param_at_time(&self, time: f64) -> f64 {
+        let s = (time - self.time_offset) / self.time_scale;
+        let p = &self.data.param;
+        let n = self.segments.len();
+        if !(s > p[0]) {
+            return 0.0;
+        }
+        if !(s < p[n]) {
+            return n as f64;
+        }
+        // The segment: p[l-1] <= s < p[l].
+        let l = p.partition_point(|&x| x <= s).clamp(1, n);
+        (l - 1) as f64 + self.segments[l - 1].time_map.invert(s)
+    }
+
+    /// The time of spline parameter `s`.
+    pub fn time_at_param(&self, s: f64) -> f64 {
+        let (l, t) = locate(s, self.segments.len());
+        self.time_scale * self.segments[l - 1].time_map.eval(t).0 + self.time_offset
+    }
+
+    /// The pose at a time in seconds.
+    pub fn pose_at_time(&self, time: f64) -> Pose {
+        self.pose(self.param_at_time(time))
+    }
+
+    /// The pose and velocities with respect to time (seconds).
+    pub fn pose_velocity_at_time(&self, time: f64) -> PoseVelocity {
+        let s = self.param_at_time(time);
+        let (l, t) = locate(s, self.segments.len());
+        let seg = &self.segments[l - 1];
+        let v = seg.pose_velocity(t);
+        // d/dtime = d/dt / (dtime/dt), dtime/dt = time_scale * sigma'(t).
+        let rate = self.time_scale * seg.time_map.eval(t).1;
+        PoseVelocity { pose: v.pose, linear: v.linear / rate, angular: v.angular / rate }
+    }
+}
+
+/// The display fallback of segment `l`: cubic Hermite curves with the data's first derivatives,
+/// scaled to the segment's data-parameter length.
+fn fallback(data: &Prepared, l: usize, failure: Option<SegmentFailure>) -> MotionSegment {
+    let h = data.param[l] - data.param[l - 1];
+    let qb = [data.q[l - 1], data.q[l - 1] + data.u[l - 1] * (h / 3.0), data.q[l] - data.u[l] * (h / 3.0), data.q[l]];
+    let cb = [data.c[l - 1], data.c[l - 1] + data.f[l - 1] * (h / 3.0), data.c[l] - data.f[l] * (h / 3.0), data.c[l]];
+    let q4: [DVec4; 5] = bezier::elevate(&qb).try_into().unwrap_or([data.q[l - 1]; 5]);
+    MotionSegment {
+        segment: l,
+        curve: SegmentCurve::Fallback { q: bezier::to_power(&qb), c: bezier::to_power(&cb) },
+        q_bezier: q4,
+        w_bezier: None,
+        failure,
+        time_map: TimeMap::linear(data.param[l - 1], data.param[l]),
+    }
+}

@@ -1,0 +1,212 @@
+//! From a project to the data actually interpolated: normalisation, sign alignment, estimation
+//! of missing derivative data and Algorithm 1.
+//!
+//! The pipeline, in order:
+//! 1. **Normalise** each `Q_i` to unit length; its given derivative data `U_i, U_i^[2], U_i^[3]`
+//!    are divided by the same norm (the data of `s Q(t)` for a constant `s`, so the rotation and
+//!    its geometric derivatives are unchanged).
+//! 2. **Align signs**: if `<Q_{i-1}, Q_i> < 0`, keyframe `i`'s quaternion data are negated
+//!    (Section 3 requires non-negative scalar products). Every flip is recorded.
+//! 3. **Data parameter**: the keyframe times when given, otherwise the centripetal
+//!    parameterisation ([`crate::estimate::centripetal`]). Playback times are the given times, or
+//!    the data parameter scaled to one second per segment on average.
+//! 4. **Estimate** what is missing ([`crate::estimate`]): `U_i`, then `U_i^[2]` (and `U_i^[3]`
+//!    when Algorithm 1 is off); `f_i`, then `f_i^[2]`, `f_i^[3]`.
+//! 5. **Algorithm 1** (when on): `U_i^[3]` for every keyframe whose `u3` is not given, and the
+//!    modification of `U_i^[2]` where (37) fails.
+
+use crate::algorithm1::{Algorithm1Error, Algorithm1Options, Algorithm1Result, algorithm1};
+use crate::estimate;
+use crate::project::{InputError, Project};
+use glam::{DVec3, DVec4};
+use serde::Serialize;
+
+/// Where a field's value comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Source {
+    /// Given in the project (pinned).
+    Given,
+    /// Estimated from neighbouring keyframes.
+    Estimated,
+    /// Computed by Algorithm 1.
+    Algorithm1,
+    /// Given, then modified by Algorithm 1 (Line 7).
+    Modified,
+}
+
+/// The sources of a keyframe's derivative fields.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct Sources {
+    /// Of `U_i`.
+    pub u: Source,
+    /// Of `U_i^[2]`.
+    pub u2: Source,
+    /// Of `U_i^[3]`.
+    pub u3: Source,
+    /// Of `f_i`.
+    pub f: Source,
+    /// Of `f_i^[2]`.
+    pub f2: Source,
+    /// Of `f_i^[3]`.
+    pub f3: Source,
+}
+
+/// The complete data of every keyframe, as interpolated.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Prepared {
+    /// Playback times in seconds.
+    pub times: Vec<f64>,
+    /// The data parameter that derivative data refer to.
+    pub param: Vec<f64>,
+    /// Unit orientations, sign-aligned.
+    pub q: Vec<DVec4>,
+    /// `U_i`.
+    pub u: Vec<DVec4>,
+    /// `U_i^[2]`.
+    pub u2: Vec<DVec4>,
+    /// `U_i^[3]`.
+    pub u3: Vec<DVec4>,
+    /// Centres `C_i`.
+    pub c: Vec<DVec3>,
+    /// `f_i`.
+    pub f: Vec<DVec3>,
+    /// `f_i^[2]`.
+    pub f2: Vec<DVec3>,
+    /// `f_i^[3]`.
+    pub f3: Vec<DVec3>,
+    /// Whether keyframe `i`'s quaternion data were negated (step 2).
+    pub flipped: Vec<bool>,
+    /// The norm of the given `q` (step 1).
+    pub input_norm: Vec<f64>,
+    /// Where each field comes from.
+    pub sources: Vec<Sources>,
+    /// What Algorithm 1 did, or why it could not run (then `U^[3]` is estimated where not
+    /// given), `None` when off.
+    pub algorithm1: Option<Result<Algorithm1Result, Algorithm1Error>>,
+}
+
+fn v4(a: [f64; 4]) -> DVec4 {
+    DVec4::from_array(a)
+}
+fn v3(a: [f64; 3]) -> DVec3 {
+    DVec3::from_array(a)
+}
+
+impl Prepared {
+    /// Runs the pipeline of the module documentation.
+    ///
+    /// # Errors
+    /// [`InputError`] from [`Project::validate`]: the data cannot be interpolated at all.
+    /// (Failures of Algorithm 1 are not errors here: they are recorded in `algorithm1`.)
+    pub fn new(project: &Project) -> Result<Self, InputError> {
+        project.validate()?;
+        let kf = &project.keyframes;
+        let n1 = kf.len();
+        let mut q = Vec::with_capacity(n1);
+        let mut flipped = Vec::with_capacity(n1);
+        let mut input_norm = Vec::with_capacity(n1);
+        let mut given_u = Vec::with_capacity(n1);
+        let mut given_u2 = Vec::with_capacity(n1);
+        let mut given_u3 = Vec::with_capacity(n1);
+        for (i, k) in kf.iter().enumerate() {
+            let raw = v4(k.q);
+            let norm = raw.length();
+            let mut s = 1.0 / norm;
+            let qi = raw * s;
+            let flip = i > 0 && qi.dot(q[i - 1]) < 0.0;
+            if flip {
+                s = -s;
+            }
+            q.push(raw * s);
+            flipped.push(flip);
+            input_norm.push(norm);
+            given_u.push(k.u.map(|x| v4(x) * s));
+            given_u2.push(k.u2.map(|x| v4(x) * s));
+            given_u3.push(k.u3.map(|x| v4(x) * s));
+        }
+        let c: Vec<DVec3> = kf.iter().map(|k| v3(k.c)).collect();
+        let has_times = kf.iter().all(|k| k.time.is_some());
+        let param: Vec<f64> =
+            if has_times { kf.iter().map(|k| k.time.unwrap_or(0.0)).collect() } else { estimate::centripetal(&q, &c) };
+        let times = if has_times {
+            param.clone()
+        } else {
+            let total = param[n1 - 1];
+            let scale = if total > 0.0 { (n1 - 1) as f64 / total } else { 1.0 };
+            param.iter().map(|t| t * scale).collect()
+        };
+        let src = |given: bool| if given { Source::Given } else { Source::Estimated };
+        // Step 4: velocities, then curvature data.
+        let u: Vec<DVec4> =
+            (0..n1).map(|i| given_u[i].unwrap_or_else(|| estimate::velocity_quaternion(&param, &q, i))).collect();
+        let f: Vec<DVec3> =
+            (0..n1).map(|i| kf[i].f.map(v3).unwrap_or_else(|| estimate::centre_velocity(&param, &c, i))).collect();
+        let mut u2 = Vec::with_capacity(n1);
+        let mut u3 = Vec::with_capacity(n1);
+        let mut f2 = Vec::with_capacity(n1);
+        let mut f3 = Vec::with_capacity(n1);
+        let mut sources = Vec::with_capacity(n1);
+        for i in 0..n1 {
+            let need_q = given_u2[i].is_none() || given_u3[i].is_none();
+            let (e2, e3) =
+                if need_q { estimate::curvature_quaternions(&param, &q, &u, i) } else { (DVec4::ZERO, DVec4::ZERO) };
+            u2.push(given_u2[i].unwrap_or(e2));
+            u3.push(given_u3[i].unwrap_or(e3));
+            let need_c = kf[i].f2.is_none() || kf[i].f3.is_none();
+            let (g2, g3) =
+                if need_c { estimate::centre_curvature(&param, &c, &f, i) } else { (DVec3::ZERO, DVec3::ZERO) };
+            f2.push(kf[i].f2.map(v3).unwrap_or(g2));
+            f3.push(kf[i].f3.map(v3).unwrap_or(g3));
+            sources.push(Sources {
+                u: src(given_u[i].is_some()),
+                u2: src(given_u2[i].is_some()),
+                u3: src(given_u3[i].is_some()),
+                f: src(kf[i].f.is_some()),
+                f2: src(kf[i].f2.is_some()),
+                f3: src(kf[i].f3.is_some()),
+            });
+        }
+        // Step 5.
+        let algorithm1 = if project.algorithm1 {
+            let opts = Algorithm1Options { gamma: project.gamma, last_knot_distance: project.last_knot_distance };
+            let r = algorithm1(&q, &u, &u2, &opts);
+            if let Ok(res) = &r {
+                for m in &res.modifications {
+                    u2[m.keyframe] = m.after;
+                    sources[m.keyframe].u2 = Source::Modified;
+                }
+                for i in 0..n1 {
+                    if given_u3[i].is_none() {
+                        u3[i] = res.u3[i];
+                        sources[i].u3 = Source::Algorithm1;
+                    }
+                }
+            }
+            Some(r)
+        } else {
+            None
+        };
+        Ok(Prepared { times, param, q, u, u2, u3, c, f, f2, f3, flipped, input_norm, sources, algorithm1 })
+    }
+
+    /// The number of keyframes, `N + 1`.
+    pub fn len(&self) -> usize {
+        self.q.len()
+    }
+
+    /// Always false: a prepared project has at least two keyframes.
+    pub fn is_empty(&self) -> bool {
+        self.q.is_empty()
+    }
+
+    /// The data of segment `l` (1-based) for the spherical solve.
+    pub fn segment_data(&self, l: usize) -> crate::segment::SegmentData {
+        crate::segment::SegmentData {
+            q: [self.q[l - 1], self.q[l]],
+            u: [self.u[l - 1], self.u[l]],
+            u2: [self.u2[l - 1], self.u2[l]],
+            u3: [self.u3[l - 1], self.u3[l]],
+        }
+    }
+}

@@ -1,0 +1,173 @@
+//! Time: the map from playback time (seconds) to the spline parameter.
+//!
+//! Derivative data refer to the *data parameter* `s` (the keyframe times, or the centripetal
+//! parameter, see [`crate::prepare`]). The interpolant of segment `l` traverses the data with the
+//! reparameterisation `s = sigma(t)` of (3): `sigma(j) = s_{l-1+j}` and
+//! `sigma^(k)(j) = phi_{j,k}` for `k = 1, 2, 3`. We take for `sigma` the polynomial of degree 7
+//! with exactly these eight values (Bernstein form, as for `w` in [`crate::translation`]). When it
+//! is increasing, the motion as a function of `s` has the derivatives of the data at every
+//! keyframe: it is C^3 in time across the knots, as far as the data are consistent, not merely
+//! G^3 — jerk is continuous. When that polynomial is not monotone (inconsistent data: the `phi`
+//! disagree with the spacing of the keyframes) we fall back to the cubic with the end
+//! derivatives `phi_{j,1}` limited by the rule of Fritsch and Carlson (C^1), and if even that is
+//! not monotone, to the linear map. Playback time is an affine function of `s` (the identity when
+//! the project gives times). Every segment records which map it uses.
+
+use serde::Serialize;
+
+/// Which map a segment uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TimeMapKind {
+    /// Degree 7, matching `phi_{j,1..3}`: C^3 across knots.
+    C3,
+    /// Cubic with limited end slopes: C^1 where the slopes were not limited.
+    C1,
+    /// Linear.
+    Linear,
+}
+
+/// `sigma : [0, 1] -> [s0, s1]` of one segment, increasing.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TimeMap {
+    /// Bernstein coefficients (degree 7; lower degrees elevated).
+    pub bezier: [f64; 8],
+    /// Which rule produced it.
+    pub kind: TimeMapKind,
+}
+
+fn increasing(b: &[f64; 8]) -> bool {
+    b.windows(2).all(|w| w[1] > w[0])
+}
+
+fn elevate_cubic(c: [f64; 4]) -> [f64; 8] {
+    // Degree 3 to 7 by repeated elevation.
+    let mut v = c.to_vec();
+    while v.len() < 8 {
+        let n = v.len() - 1;
+        let m = (n + 1) as f64;
+        let mut w = Vec::with_capacity(n + 2);
+        w.push(v[0]);
+        for i in 1..=n {
+            let a = i as f64 / m;
+            w.push(v[i - 1] * a + v[i] * (1.0 - a));
+        }
+        w.push(v[n]);
+        v = w;
+    }
+    let mut out = [0.0; 8];
+    out.copy_from_slice(&v);
+    out
+}
+
+impl TimeMap {
+    /// The map of a segment from `s0 = sigma(0)`, `s1 = sigma(1)` and `phi[j] = [phi_{j,1},
+    /// phi_{j,2}, phi_{j,3}]` (the module documentation gives the rule).
+    pub fn new(s0: f64, s1: f64, phi: &[[f64; 3]; 2]) -> Self {
+        let [a1, a2, a3] = phi[0];
+        let [b1, b2, b3] = phi[1];
+        let mut w = [0.0; 8];
+        w[0] = s0;
+        w[1] = w[0] + a1 / 7.0;
+        w[2] = 2.0 * w[1] - w[0] + a2 / 42.0;
+        w[3] = 3.0 * (w[2] - w[1]) + w[0] + a3 / 210.0;
+        w[7] = s1;
+        w[6] = w[7] - b1 / 7.0;
+        w[5] = 2.0 * w[6] - w[7] + b2 / 42.0;
+        w[4] = 3.0 * (w[5] - w[6]) + w[7] - b3 / 210.0;
+        if w.iter().all(|x| x.is_finite()) && increasing(&w) {
+            return TimeMap { bezier: w, kind: TimeMapKind::C3 };
+        }
+        let d = s1 - s0;
+        let (mut m0, mut m1) = (a1 / d, b1 / d);
+        if !(m0 > 0.0 && m1 > 0.0 && m0.is_finite() && m1.is_finite()) {
+            return Self::linear(s0, s1);
+        }
+        let r = m0.hypot(m1);
+        if r > 3.0 {
+            m0 *= 3.0 / r;
+            m1 *= 3.0 / r;
+        }
+        let c = [s0, s0 + m0 * d / 3.0, s1 - m1 * d / 3.0, s1];
+        let e = elevate_cubic(c);
+        if increasing(&e) { TimeMap { bezier: e, kind: TimeMapKind::C1 } } else { Self::linear(s0, s1) }
+    }
+
+    /// The linear map.
+    pub fn linear(s0: f64, s1: f64) -> Self {
+        TimeMap {
+            bezier: elevate_cubic([s0, s0 + (s1 - s0) / 3.0, s0 + 2.0 * (s1 - s0) / 3.0, s1]),
+            kind: TimeMapKind::Linear,
+        }
+    }
+
+    /// `(sigma(t), sigma'(t))` by de Casteljau.
+    pub fn eval(&self, t: f64) -> (f64, f64) {
+        let mut b = self.bezier;
+        let s = 1.0 - t;
+        for level in 1..7 {
+            for i in 0..8 - level {
+                b[i] = b[i] * s + b[i + 1] * t;
+            }
+        }
+        (b[0] * s + b[1] * t, 7.0 * (b[1] - b[0]))
+    }
+
+    /// The `t` in `[0, 1]` with `sigma(t) = s` (clamped): Newton's method safeguarded by
+    /// bisection on the increasing map.
+    pub fn invert(&self, s: f64) -> f64 {
+        let (lo_s, hi_s) = (self.bezier[0], self.bezier[7]);
+        if !(s > lo_s) {
+            return 0.0;
+        }
+        if !(s < hi_s) {
+            return 1.0;
+        }
+        let (mut lo, mut hi) = (0.0, 1.0);
+        let mut t = (s - lo_s) / (hi_s - lo_s);
+        for _ in 0..60 {
+            let (v, d) = self.eval(t);
+            if v < s {
+                lo = t;
+            } else {
+                hi = t;
+            }
+            let mut next = t - (v - s) / d;
+            if !(next > lo && next < hi) {
+                next = 0.5 * (lo + hi);
+            }
+            if (next - t).abs() <= 1e-15 {
+                return next;
+            }
+            t = next;
+        }
+        t
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn consistent_data_give_the_c3_map_with_those_derivatives() {
+        // sigma(t) = 2 + 3 t + 0.1 t^2: phi_1 = 3 (+0.2 at 1), phi_2 = 0.2, phi_3 = 0.
+        let m = TimeMap::new(2.0, 5.1, &[[3.0, 0.2, 0.0], [3.2, 0.2, 0.0]]);
+        assert_eq!(m.kind, TimeMapKind::C3);
+        for &t in &[0.0, 0.3, 0.8, 1.0] {
+            let (v, d) = m.eval(t);
+            assert!((v - (2.0 + 3.0 * t + 0.1 * t * t)).abs() < 1e-13);
+            assert!((d - (3.0 + 0.2 * t)).abs() < 1e-12);
+            assert!((m.invert(v) - t).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn inconsistent_slopes_fall_back() {
+        let m = TimeMap::new(0.0, 1.0, &[[40.0, 0.0, 0.0], [0.01, 0.0, 0.0]]);
+        assert_ne!(m.kind, TimeMapKind::C3);
+        assert!(increasing(&m.bezier));
+        let m = TimeMap::new(0.0, 1.0, &[[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]]);
+        assert_eq!(m.kind, TimeMapKind::Linear);
+    }
+}

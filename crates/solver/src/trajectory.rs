@@ -1,0 +1,101 @@
+//! Point trajectories as exact rational Bézier curves of degree 8, and the differential geometry
+//! used to check G^3 continuity.
+//!
+//! A body point `p^` moves along `p(t) = c(t) + R(t) p^ = (w(t) + vec(q p^ conj(q))) / r(t)`
+//! (`R = chi(q)` of Section 2, `r = ||q||^2`, `p^` taken as the pure quaternion `(0, p^)`):
+//! numerator and denominator are polynomials of degree 8. Their Bernstein coefficients follow from
+//! the product rule `(f g)_k = sum_{i+j=k} binom(4,i) binom(4,j) / binom(8,k) f_i g_j` on the
+//! quartic `q` and from degree elevation of `w` (7 to 8).
+
+use crate::bezier::{binomial, elevate};
+use crate::quat::{conj, mul, vector_part};
+use glam::{DVec3, DVec4};
+use serde::Serialize;
+
+/// A rational Bézier curve of degree 8 on `[0, 1]`: `p(t) = sum_k w_k P_k b_k^8(t) / sum_k w_k b_k^8(t)`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct RationalBezier8 {
+    /// The weights `w_k`: Bernstein coefficients of `r = ||q||^2`.
+    pub weights: [f64; 9],
+    /// The control points `P_k` (the homogeneous coefficients divided by the weights).
+    pub points: [DVec3; 9],
+}
+
+impl RationalBezier8 {
+    /// The trajectory of body point `p_hat` for quaternion control points `b` (degree 4) and
+    /// translation control points `w` (degree 7).
+    pub fn body_point(b: &[DVec4; 5], w: &[DVec3; 8], p_hat: DVec3) -> Self {
+        let p = DVec4::new(0.0, p_hat.x, p_hat.y, p_hat.z);
+        let we: [DVec3; 9] = elevate(w).try_into().unwrap_or([DVec3::ZERO; 9]);
+        let mut weights = [0.0; 9];
+        let mut num = we;
+        for i in 0..5 {
+            for j in 0..5 {
+                let k = i + j;
+                let c = binomial(4, i) * binomial(4, j) / binomial(8, k);
+                weights[k] += c * b[i].dot(b[j]);
+                num[k] += vector_part(mul(mul(b[i], p), conj(b[j]))) * c;
+            }
+        }
+        let points = core::array::from_fn(|k| num[k] / weights[k]);
+        RationalBezier8 { weights, points }
+    }
+
+    /// The homogeneous coefficients `(w_k P_k, w_k)`.
+    pub fn homogeneous(&self) -> [DVec4; 9] {
+        core::array::from_fn(|k| (self.points[k] * self.weights[k]).extend(self.weights[k]))
+    }
+
+    /// Derivatives 0..=3 at `t`: numerator and denominator in power form, then
+    /// `p = N / r`, `p' = (N' - p r') / r`, `p'' = (N'' - 2 p' r' - p r'') / r`,
+    /// `p''' = (N''' - 3 p'' r' - 3 p' r'' - p r''') / r`.
+    pub fn derivatives(&self, t: f64) -> [DVec3; 4] {
+        let h = self.homogeneous();
+        let a = crate::bezier::to_power(&h);
+        let d: [DVec4; 4] = [0, 1, 2, 3].map(|k| crate::bezier::power_derivative(&a, k, t));
+        let n = d.map(|v| v.truncate());
+        let r = d.map(|v| v.w);
+        let p0 = n[0] / r[0];
+        let p1 = (n[1] - p0 * r[1]) / r[0];
+        let p2 = (n[2] - p1 * (2.0 * r[1]) - p0 * r[2]) / r[0];
+        let p3 = (n[3] - p2 * (3.0 * r[1]) - p1 * (3.0 * r[2]) - p0 * r[3]) / r[0];
+        [p0, p1, p2, p3]
+    }
+
+    /// The point at `t`.
+    pub fn eval(&self, t: f64) -> DVec3 {
+        self.derivatives(t)[0]
+    }
+}
+
+/// Frenet quantities of a space curve at a point, from its first three derivatives.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct CurveGeometry {
+    /// `|p'|`.
+    pub speed: f64,
+    /// The unit tangent `p' / |p'|`.
+    pub tangent: DVec3,
+    /// `kappa = |p' x p''| / |p'|^3`.
+    pub curvature: f64,
+    /// `tau = (p' x p'') . p''' / |p' x p''|^2`.
+    pub torsion: f64,
+    /// `d kappa / d s = (1 / |p'|) d kappa / dt`, with
+    /// `d kappa / dt = (b . b') / (|b| |p'|^3) - 3 |b| (p' . p'') / |p'|^5`, `b = p' x p''`,
+    /// `b' = p' x p'''`.
+    pub dkappa_ds: f64,
+}
+
+impl CurveGeometry {
+    /// From `[p, p', p'', p''']` (the point itself is not used).
+    pub fn new(d: &[DVec3; 4]) -> Self {
+        let (p1, p2, p3) = (d[1], d[2], d[3]);
+        let v = p1.length();
+        let b = p1.cross(p2);
+        let bl = b.length();
+        let curvature = bl / (v * v * v);
+        let torsion = if bl > 0.0 { b.dot(p3) / (bl * bl) } else { 0.0 };
+        let db = p1.cross(p3);
+        let dk_dt = if bl > 0.0 { b.dot(db) / (bl * v * v * v) } else { 0.0 } - 3.0 * bl * p1.dot(p2) / v.powi(5);
+        CurveGeometry { speed: v, tangent: p1 / v, curvature, torsion, dkappa_ds: dk_dt / v }
+    }
+}

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# Checks glTF exports with real consumers:
+#   1. the Khronos glTF-Validator on every file (errors or warnings fail; infos are printed), and
+#   2. three.js (GLTFLoader + AnimationMixer) in headless Chromium playing FILE.glb, compared
+#      with the exact poses in EXPECTED.json.
+#
+#   tests/gltf-consumers/run.sh FILE.glb EXPECTED.json [MORE.gltf...]
+#
+# Make the inputs with:
+#   cargo run -p g3motion-gltf --example export_demo -- OUT.glb OUT.gltf EXPECTED.json
+#
+# Needs Node.js >= 20 and Debian's chromium at /usr/bin/chromium (or $CHROMIUM). When
+# node_modules is missing it runs `npm ci` (versions pinned by package-lock.json); when chromium
+# is missing and this runs as root it runs `apt-get install -y chromium` (set
+# G3_CONSUMERS_NO_INSTALL=1 to forbid installing anything). Exits non-zero if any check fails.
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+
+if [ "$#" -lt 2 ]; then
+  echo "usage: $0 FILE.glb EXPECTED.json [MORE.gltf...]" >&2
+  exit 2
+fi
+glb="$1"
+expected="$2"
+shift 2
+
+install_ok=1
+[ "${G3_CONSUMERS_NO_INSTALL:-}" = 1 ] && install_ok=0
+
+if [ ! -d "$here/node_modules/gltf-validator" ] || [ ! -d "$here/node_modules/three" ] ||
+  [ ! -d "$here/node_modules/playwright-core" ]; then
+  if [ "$install_ok" = 1 ]; then
+    echo "run.sh: installing node dependencies (npm ci)"
+    (cd "$here" && npm ci --no-audit --no-fund)
+  else
+    echo "run.sh: node_modules missing; run: (cd $here && npm ci)" >&2
+    exit 2
+  fi
+fi
+
+chromium="${CHROMIUM:-/usr/bin/chromium}"
+if [ ! -x "$chromium" ]; then
+  if [ "$install_ok" = 1 ] && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+    echo "run.sh: installing Debian's chromium (apt-get)"
+    apt-get update -q
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -q chromium
+  else
+    echo "run.sh: $chromium not found; install it: apt-get update && apt-get install -y chromium" >&2
+    exit 2
+  fi
+fi
+export CHROMIUM="$chromium"
+
+status=0
+echo "== glTF-Validator"
+node "$here/validate.mjs" "$glb" "$@" || status=1
+echo "== three.js playback in headless Chromium"
+node "$here/three-check.mjs" "$glb" "$expected" || status=1
+if [ "$status" = 0 ]; then
+  echo "run.sh: all consumer checks passed"
+else
+  echo "run.sh: consumer checks FAILED" >&2
+fi
+exit "$status"
