@@ -15,7 +15,8 @@ use crate::scene::{Cuboid, CuboidStyle, Grid, Polyline, Scene, palette};
 pub struct RenderStats {
     /// Items not drawn because of non-finite input: cuboids, polyline points (a polyline is split
     /// at each such point), whole polylines or markers with a non-finite colour/width/size or
-    /// position, a non-finite grid, and — if the camera itself is invalid — every item.
+    /// position, a non-finite grid, and — if the camera itself is invalid — every item. Also
+    /// counts instances beyond the device's maximum buffer size (hundreds of MB; not expected).
     pub skipped: usize,
     /// `true` if the camera was invalid (non-finite or degenerate) and only the background was drawn.
     pub camera_invalid: bool,
@@ -244,6 +245,40 @@ impl FrameBatch {
         stats
     }
 
+    /// Drops instances beyond the given per-buffer counts (the GPU buffer size limit), counting
+    /// them as skipped. Ghosts and the last-drawn lines are dropped first.
+    pub(crate) fn truncate(
+        &mut self,
+        max_cuboids: usize,
+        max_lines: usize,
+        max_markers: usize,
+        stats: &mut RenderStats,
+    ) {
+        let mut dropped = 0;
+        if self.cuboids.len() > max_cuboids {
+            dropped += self.cuboids.len() - max_cuboids;
+            let solid = self.solid_cuboid_count().min(max_cuboids);
+            self.cuboids.truncate(max_cuboids);
+            self.ghost_count = (max_cuboids - solid) as u32;
+        }
+        if self.lines.len() > max_lines {
+            dropped += self.lines.len() - max_lines;
+            self.lines.truncate(max_lines);
+            self.grid_count = self.grid_count.min(max_lines as u32);
+        }
+        if self.markers.len() > max_markers {
+            dropped += self.markers.len() - max_markers;
+            self.markers.truncate(max_markers);
+        }
+        if dropped > 0 {
+            stats.skipped += dropped;
+            stats.cuboids = self.cuboids.len();
+            stats.line_segments = self.lines.len();
+            stats.markers = self.markers.len();
+            stats.triangles = 12 * stats.cuboids + 2 * (stats.line_segments + stats.markers);
+        }
+    }
+
     /// Pushes the grid lines; `false` (nothing pushed) if the grid is not finite.
     fn push_grid(&mut self, grid: &Grid) -> bool {
         let (Some(_), Some(_)) = (color_bytes(grid.minor_color), color_bytes(grid.major_color)) else {
@@ -448,6 +483,21 @@ mod tests {
                 .iter()
                 .all(|c| { c.rotation.iter().chain(&c.translation).chain(&c.half_extents).all(|v| v.is_finite()) })
         );
+    }
+
+    #[test]
+    fn truncation_keeps_ranges_consistent() {
+        let mut scene = Scene::default();
+        for style in [CuboidStyle::Moving, CuboidStyle::Ghost, CuboidStyle::Keyframe, CuboidStyle::Ghost] {
+            scene.cuboids.push(Cuboid::new(Pose::IDENTITY, Vec3::ONE, style));
+        }
+        let mut batch = FrameBatch::new();
+        let mut stats = batch.build(&scene, &OrbitCamera::default(), 64, 64);
+        let lines = stats.line_segments;
+        batch.truncate(3, 10, 0, &mut stats);
+        assert_eq!((batch.cuboids.len(), batch.ghost_count, batch.solid_cuboid_count()), (3, 1, 2));
+        assert_eq!((stats.line_segments, batch.grid_count), (10, 10));
+        assert_eq!(stats.skipped, 1 + lines - 10);
     }
 
     #[test]

@@ -448,7 +448,14 @@ impl Renderer {
         scene: &Scene,
         camera: &OrbitCamera,
     ) -> RenderStats {
-        let stats = self.batch.build(scene, camera, self.size.0, self.size.1);
+        let mut stats = self.batch.build(scene, camera, self.size.0, self.size.1);
+        let max_bytes = device.limits().max_buffer_size.min(1 << 30) as usize;
+        self.batch.truncate(
+            max_bytes / size_of::<CuboidInstance>(),
+            max_bytes / size_of::<LineInstance>(),
+            max_bytes / size_of::<MarkerInstance>(),
+            &mut stats,
+        );
         if let Some(globals) = &self.batch.globals {
             queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(globals));
         }

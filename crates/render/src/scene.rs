@@ -162,7 +162,7 @@ impl Cuboid {
 /// A polyline (trajectory), drawn as anti-aliased screen-space quads with round joins and caps.
 ///
 /// A non-finite point splits the polyline there (it is skipped and counted in
-/// [`crate::RenderStats::skipped`]).
+/// [`crate::RenderStats::skipped`]); a piece of a single point draws nothing.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Polyline {
     /// Vertices in world coordinates.

@@ -5,6 +5,7 @@
 //! is Table 1 and Example 4 is Table 2 of the paper.
 
 use g3motion_solver::examples::curve38;
+use g3motion_solver::prepare::U3Mode;
 use g3motion_solver::project::Reference;
 use g3motion_solver::{Keyframe, Project};
 use std::path::Path;
@@ -30,6 +31,7 @@ fn curve_project(name: &str, gamma: f64, with_u3: bool) -> Project {
         name: name.into(),
         gamma,
         algorithm1: !with_u3,
+        u3_rule: U3Mode::Bisector,
         reference: Some(Reference::PaperCurve38),
         keyframes,
         ..Project::default()
@@ -52,7 +54,7 @@ fn table_project(name: &str, gamma: f64, algorithm1: bool, rows: &[([f64; 4], [f
             f3: Some([0.0; 3]),
         })
         .collect();
-    Project { name: name.into(), gamma, algorithm1, keyframes, ..Project::default() }
+    Project { name: name.into(), gamma, algorithm1, u3_rule: U3Mode::Bisector, keyframes, ..Project::default() }
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

@@ -27,19 +27,41 @@ use crate::regions::{self, KnotRegion, KnotTransfer};
 use glam::DVec4;
 use serde::Serialize;
 
+/// How Lines 2, 10 and 13 choose a point in a region.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum U3Rule {
+    /// The paper's choice: `beta_{0,0} = beta_{0,2} = 0` and the point on the bisector at
+    /// distance `gamma` from the vertex (at the last knot, on the normal at distance
+    /// `last_knot_distance`).
+    #[default]
+    Bisector,
+    /// The other suggestion of the paper ("minimize the perturbation of the computed and the
+    /// user-given second order curvature quaternions"): the estimated or given `U^[3]` itself
+    /// when it lies in the region at least the margin from its boundary, otherwise the nearest
+    /// point of the region shrunk by the margin; its other two coordinates are kept.
+    Nearest,
+}
+
 /// Options of Algorithm 1.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct Algorithm1Options {
-    /// `gamma`: the distance from the vertex of each region along its bisector (knots `0..N-1`).
+    /// `gamma`: the distance from the vertex of each region along its bisector (knots `0..N-1`),
+    /// or the margin of [`U3Rule::Nearest`].
     pub gamma: f64,
     /// The distance from the line of (26) at the last knot (1 in the paper).
     pub last_knot_distance: f64,
+    /// How points are chosen.
+    pub rule: U3Rule,
+    /// The margin of [`U3Rule::Nearest`], relative to the magnitude of the point moved (or of
+    /// the region's vertex, if larger).
+    pub margin: f64,
 }
 
 impl Algorithm1Options {
     /// The paper's procedure with the given `gamma`.
     pub fn with_gamma(gamma: f64) -> Self {
-        Self { gamma, last_knot_distance: 1.0 }
+        Self { gamma, last_knot_distance: 1.0, rule: U3Rule::Bisector, margin: 0.1 }
     }
 }
 
@@ -110,6 +132,9 @@ pub enum Algorithm1Error {
         /// Which part.
         why: &'static str,
     },
+    /// The nearest rule or a mask needs the `U^[3]` to start from.
+    #[error("the nearest rule and partial application need a U^[3] for every keyframe")]
+    MissingHint,
     /// `gamma` must be positive and finite.
     #[error("gamma = {0} must be positive and finite")]
     BadGamma(f64),
@@ -174,17 +199,24 @@ pub fn algorithm1(
     u2: &[DVec4],
     opts: &Algorithm1Options,
 ) -> Result<Algorithm1Result, Algorithm1Error> {
-    algorithm1_ordered(q, u, u2, opts, StepOrder::ModifyFirst)
+    algorithm1_ordered(q, u, u2, None, None, opts, StepOrder::ModifyFirst)
 }
 
-/// [`algorithm1`] with an explicit order of the steps (for the test of the paper's listing).
+/// [`algorithm1`] with every option: `u3_hint` is the `U^[3]` of every keyframe (estimated or
+/// given) that [`U3Rule::Nearest`] perturbs as little as possible and that inactive knots keep;
+/// `mask[i]` says whether Algorithm 1 acts at knot `i` (modification of `U_i^[2]` by Lines 5–7,
+/// choice of `U_i^[3]`) — `None` for every knot; `order` is the order of the steps (for the test
+/// of the paper's listing).
 ///
 /// # Errors
-/// As [`algorithm1`].
+/// As [`algorithm1`]; also [`Algorithm1Error::MissingHint`] when the nearest rule or a mask is
+/// used without hints.
 pub fn algorithm1_ordered(
     q: &[DVec4],
     u: &[DVec4],
     u2_in: &[DVec4],
+    u3_hint: Option<&[DVec4]>,
+    mask: Option<&[bool]>,
     opts: &Algorithm1Options,
     order: StepOrder,
 ) -> Result<Algorithm1Result, Algorithm1Error> {
@@ -195,22 +227,54 @@ pub fn algorithm1_ordered(
     if !(opts.gamma > 0.0 && opts.gamma.is_finite()) {
         return Err(Algorithm1Error::BadGamma(opts.gamma));
     }
+    let hints = match u3_hint {
+        Some(h) if h.len() == n1 => Some(h),
+        _ if opts.rule == U3Rule::Nearest || mask.is_some() => return Err(Algorithm1Error::MissingHint),
+        _ => None,
+    };
+    let active = |i: usize| mask.is_none_or(|m| m.get(i).copied().unwrap_or(true));
     let n = n1 - 1;
     let frames = Frames::new(q, u)?;
     for l in 1..=n {
         check28(l, &frames.alpha(l, u2_in))?;
     }
     let mut u2 = u2_in.to_vec();
-    let mut u3 = vec![DVec4::ZERO; n1];
+    let mut u3 = hints.map_or_else(|| vec![DVec4::ZERO; n1], <[DVec4]>::to_vec);
     let mut modifications = Vec::new();
 
-    let first = |u2: &[DVec4], u3: &mut [DVec4]| -> Result<KnotRegion, Algorithm1Error> {
-        // Lines 1–3: beta^1_{0,0} = beta^1_{0,2} = 0.
-        let a1 = frames.alpha(1, u2);
-        let region = regions::first_knot(&a1, [0.0, 0.0]);
-        let p = point(&region, opts.gamma)?;
-        u3[0] = q[1] * p[0] + u[1] * p[1];
-        Ok(KnotRegion { current: p, current_admissible: true, ..region })
+    // Places U^[3] of knot i, expressed in the frame of segment l, whose coordinates `plane` are
+    // those of the region's plane; `dist` is the bisector rule's distance.
+    let place = |region: KnotRegion, i: usize, l: usize, plane: [usize; 2], dist: f64, u3: &mut [DVec4]| {
+        let basis = [q[l - 1], q[l], u[l - 1], u[l]];
+        let mut coords = [0.0; 4];
+        let p = if !active(i) {
+            coords = frames.coords(l, u3[i]);
+            [coords[plane[0]], coords[plane[1]]]
+        } else {
+            let p = match (opts.rule, hints) {
+                (U3Rule::Nearest, Some(h)) => {
+                    coords = frames.coords(l, h[i]);
+                    let x = [coords[plane[0]], coords[plane[1]]];
+                    let v = region.vertex.unwrap_or([0.0, 0.0]);
+                    let scale = x[0].hypot(x[1]).max(v[0].hypot(v[1])).max(f64::MIN_POSITIVE);
+                    region.nearest_inside(x, opts.margin * scale).ok_or(Algorithm1Error::DegenerateRegion {
+                        knot: i,
+                        why: "the region is narrower than the margin",
+                    })?
+                }
+                _ => point(&region, dist)?,
+            };
+            coords[plane[0]] = p[0];
+            coords[plane[1]] = p[1];
+            u3[i] = basis[0] * coords[0] + basis[1] * coords[1] + basis[2] * coords[2] + basis[3] * coords[3];
+            p
+        };
+        let current_admissible = region.contains(p);
+        Ok::<KnotRegion, Algorithm1Error>(KnotRegion { current: p, current_admissible, ..region })
+    };
+    let first = |u2: &[DVec4], u3: &mut [DVec4]| {
+        // Lines 1–3 (the bisector rule: beta^1_{0,0} = beta^1_{0,2} = 0).
+        place(regions::first_knot(&frames.alpha(1, u2), [0.0, 0.0]), 0, 1, [1, 3], opts.gamma, u3)
     };
     let mut first_region = None;
     if order == StepOrder::AsListed {
@@ -218,6 +282,9 @@ pub fn algorithm1_ordered(
     }
     // Lines 4–7.
     for l in 1..n {
+        if !active(l) {
+            continue;
+        }
         let al = frames.alpha(l, &u2);
         let an = frames.alpha(l + 1, &u2);
         let c = KnotTransfer::new(&frames.frames[l - 1], q[l + 1], u[l + 1]);
@@ -246,22 +313,17 @@ pub fn algorithm1_ordered(
     }
     let mut result_regions = Vec::with_capacity(n1);
     result_regions.extend(first_region);
-    // Lines 8–11.
+    // Lines 8–11 (the bisector rule: beta^{l+1}_{0,0} = beta^{l+1}_{0,2} = 0).
     for l in 1..n {
         let al = frames.alpha(l, &u2);
         let an = frames.alpha(l + 1, &u2);
         check28(l + 1, &an)?;
         let c = KnotTransfer::new(&frames.frames[l - 1], q[l + 1], u[l + 1]);
         let region = regions::interior_knot(l, &al, &an, &c, [0.0, 0.0]);
-        let p = point(&region, opts.gamma)?;
-        u3[l] = q[l + 1] * p[0] + u[l + 1] * p[1];
-        result_regions.push(KnotRegion { current: p, current_admissible: true, ..region });
+        result_regions.push(place(region, l, l + 1, [1, 3], opts.gamma, &mut u3)?);
     }
-    // Lines 12–14: beta^N_{1,1} = beta^N_{1,3} = 0.
-    let an = frames.alpha(n, &u2);
-    let region = regions::last_knot(n, &an, [0.0, 0.0]);
-    let p = point(&region, opts.last_knot_distance)?;
-    u3[n] = q[n - 1] * p[0] + u[n - 1] * p[1];
-    result_regions.push(KnotRegion { current: p, current_admissible: true, ..region });
+    // Lines 12–14 (the bisector rule: beta^N_{1,1} = beta^N_{1,3} = 0).
+    let region = regions::last_knot(n, &frames.alpha(n, &u2), [0.0, 0.0]);
+    result_regions.push(place(region, n, n, [0, 2], opts.last_knot_distance, &mut u3)?);
     Ok(Algorithm1Result { u2, u3, modifications, regions: result_regions })
 }

@@ -126,3 +126,60 @@ mod tests {
         }
     }
 }
+
+/// A polynomial given by two power forms, about `t = 0` and about `t = 1`, each used on its half
+/// of `[0, 1]`.
+///
+/// The power form about 0 is accurate near 0 (its low coefficients are the end derivatives) but
+/// loses digits near 1 when the control points are large against the end values, as they are for
+/// extreme reparameterisations; about 1 the reverse. Evaluating each half from its own end keeps
+/// the error of order `u sum_k |a_k| |t - t_end|^k`, and the values at the knots exact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TwoSidedPower<P, const N: usize> {
+    /// Coefficients in powers of `t`.
+    pub at0: [P; N],
+    /// Coefficients in powers of `s = 1 - t`.
+    pub at1: [P; N],
+}
+
+impl<P: Point, const N: usize> TwoSidedPower<P, N> {
+    /// From Bézier control points.
+    pub fn from_bezier(b: &[P; N]) -> Self {
+        let mut rev = *b;
+        rev.reverse();
+        TwoSidedPower { at0: to_power(b), at1: to_power(&rev) }
+    }
+
+    /// The value at `t`.
+    #[inline(always)]
+    pub fn eval(&self, t: f64) -> P {
+        let (a, x) = if t < 0.5 { (&self.at0, t) } else { (&self.at1, 1.0 - t) };
+        let mut acc = a[N - 1];
+        for k in (0..N - 1).rev() {
+            acc = acc * x + a[k];
+        }
+        acc
+    }
+
+    /// The value and first derivative at `t`.
+    #[inline(always)]
+    pub fn eval_d1(&self, t: f64) -> (P, P) {
+        let (a, x, sign) = if t < 0.5 { (&self.at0, t, 1.0) } else { (&self.at1, 1.0 - t, -1.0) };
+        let mut p = a[N - 1];
+        let mut d = a[N - 1] * 0.0;
+        for k in (0..N - 1).rev() {
+            d = d * x + p;
+            p = p * x + a[k];
+        }
+        (p, d * sign)
+    }
+
+    /// The `k`-th derivative at `t`.
+    pub fn derivative(&self, k: usize, t: f64) -> P {
+        if t < 0.5 {
+            power_derivative(&self.at0, k, t)
+        } else {
+            power_derivative(&self.at1, k, 1.0 - t) * if k % 2 == 0 { 1.0 } else { -1.0 }
+        }
+    }
+}

@@ -10,12 +10,12 @@
 //! Poses are evaluated at the spline parameter `s` in `[0, N]` ([`Motion::pose`],
 //! [`Motion::poses`] for many at once) or at a time in seconds ([`Motion::pose_at_time`]).
 
-use crate::bezier;
-use crate::prepare::Prepared;
+use crate::bezier::{self, TwoSidedPower};
+use crate::prepare::{Prepared, U3Mode};
 use crate::project::{InputError, Project};
 use crate::quat::{angular_velocity, to_dquat};
 use crate::segment::SegmentFailure;
-use crate::spline::{QuarticPower, SphericalSpline, locate};
+use crate::spline::{SphericalSpline, locate};
 use crate::timing::TimeMap;
 use crate::trajectory::RationalBezier8;
 use crate::translation::translation_control_points;
@@ -53,16 +53,16 @@ pub enum SegmentCurve {
     /// The G^3 interpolant: `q` quartic, `w` of degree 7 (power coefficients).
     Exact {
         /// `q`.
-        q: QuarticPower,
-        /// Power coefficients of `w`.
-        w: [DVec3; 8],
+        q: TwoSidedPower<DVec4, 5>,
+        /// `w`.
+        w: TwoSidedPower<DVec3, 8>,
     },
     /// The display fallback of a failing segment: cubic `q` (renormalised) and cubic `c`.
     Fallback {
-        /// Power coefficients of the cubic quaternion.
-        q: [DVec4; 4],
-        /// Power coefficients of the cubic centre.
-        c: [DVec3; 4],
+        /// The cubic quaternion.
+        q: TwoSidedPower<DVec4, 4>,
+        /// The cubic centre.
+        c: TwoSidedPower<DVec3, 4>,
     },
 }
 
@@ -96,10 +96,9 @@ impl MotionSegment {
             SegmentCurve::Exact { q, w } => {
                 let qv = q.eval(t);
                 let r = qv.length_squared();
-                let wv = horner3(w, t);
-                Pose { rotation: to_dquat(qv), translation: wv / r }
+                Pose { rotation: to_dquat(qv), translation: w.eval(t) / r }
             }
-            SegmentCurve::Fallback { q, c } => Pose { rotation: to_dquat(horner4_3(q, t)), translation: horner3(c, t) },
+            SegmentCurve::Fallback { q, c } => Pose { rotation: to_dquat(q.eval(t)), translation: c.eval(t) },
         }
     }
 
@@ -110,8 +109,7 @@ impl MotionSegment {
                 let (qv, dq) = q.eval_d1(t);
                 let r = qv.length_squared();
                 let dr = 2.0 * qv.dot(dq);
-                let wv = horner3(w, t);
-                let dw = bezier::power_derivative(w, 1, t);
+                let (wv, dw) = w.eval_d1(t);
                 let c = wv / r;
                 PoseVelocity {
                     pose: Pose { rotation: to_dquat(qv), translation: c },
@@ -120,11 +118,11 @@ impl MotionSegment {
                 }
             }
             SegmentCurve::Fallback { q, c } => {
-                let qv = horner4_3(q, t);
-                let dq = bezier::power_derivative(q, 1, t);
+                let (qv, dq) = q.eval_d1(t);
+                let (cv, dc) = c.eval_d1(t);
                 PoseVelocity {
-                    pose: Pose { rotation: to_dquat(qv), translation: horner3(c, t) },
-                    linear: bezier::power_derivative(c, 1, t),
+                    pose: Pose { rotation: to_dquat(qv), translation: cv },
+                    linear: dc,
                     angular: angular_velocity(qv, dq),
                 }
             }
@@ -135,20 +133,6 @@ impl MotionSegment {
     pub fn trajectory(&self, p_hat: DVec3) -> Option<RationalBezier8> {
         self.w_bezier.map(|w| RationalBezier8::body_point(&self.q_bezier, &w, p_hat))
     }
-}
-
-#[inline(always)]
-fn horner3<const N: usize>(a: &[DVec3; N], t: f64) -> DVec3 {
-    let mut acc = a[N - 1];
-    for k in (0..N - 1).rev() {
-        acc = acc * t + a[k];
-    }
-    acc
-}
-
-#[inline(always)]
-fn horner4_3(a: &[DVec4; 4], t: f64) -> DVec4 {
-    ((a[3] * t + a[2]) * t + a[1]) * t + a[0]
 }
 
 /// The rigid-body motion of a project.
@@ -174,8 +158,12 @@ impl Motion {
     /// [`Project::validate`]). Segments without an admissible solution are not errors: they are
     /// reported per segment (`MotionSegment::failure`) and shown with a fallback.
     pub fn new(project: &Project) -> Result<Self, InputError> {
-        let data = Prepared::new(project)?;
-        let spherical = SphericalSpline::solve(&data, |l| project.root_choice(l));
+        let mut data = Prepared::new(project)?;
+        let choice = |l| project.root_choice(l);
+        let mut spherical = SphericalSpline::solve(&data, choice);
+        if project.algorithm1 && project.u3_rule == U3Mode::Repair {
+            repair(&mut data, &mut spherical, choice);
+        }
         Ok(Self::from_parts(data, spherical))
     }
 
@@ -197,8 +185,8 @@ impl Motion {
                     MotionSegment {
                         segment: l,
                         curve: SegmentCurve::Exact {
-                            q: QuarticPower::from_bezier(&cand.control_points),
-                            w: bezier::to_power(&w),
+                            q: TwoSidedPower::from_bezier(&cand.control_points),
+                            w: TwoSidedPower::from_bezier(&w),
                         },
                         q_bezier: cand.control_points,
                         w_bezier: Some(w),
@@ -290,6 +278,40 @@ impl Motion {
     }
 }
 
+/// The repair mode of [`U3Mode::Repair`]: Algorithm 1 at the knots of failing segments, the
+/// set of knots growing until every segment is admissible or no knot is left to add. Only the
+/// segments next to a knot whose data changed are solved again.
+fn repair(data: &mut Prepared, spherical: &mut SphericalSpline, choice: impl Fn(usize) -> crate::segment::RootChoice) {
+    let n1 = data.len();
+    let mut mask = vec![false; n1];
+    loop {
+        let mut grew = false;
+        for s in &spherical.segments {
+            if s.candidate().is_none() {
+                for i in [s.segment - 1, s.segment] {
+                    grew |= !mask[i];
+                    mask[i] = true;
+                }
+            }
+        }
+        if !grew {
+            return;
+        }
+        let (u2, u3) = (data.u2.clone(), data.u3.clone());
+        data.apply_algorithm1(Some(&mask));
+        if matches!(data.algorithm1, Some(Err(_))) {
+            return;
+        }
+        let changed: Vec<bool> = (0..n1).map(|i| data.u2[i] != u2[i] || data.u3[i] != u3[i]).collect();
+        for seg in &mut spherical.segments {
+            let l = seg.segment;
+            if changed[l - 1] || changed[l] {
+                *seg = crate::spline::SphericalSegment::solve(data, l, choice(l));
+            }
+        }
+    }
+}
+
 /// The display fallback of segment `l`: cubic Hermite curves with the data's first derivatives,
 /// scaled to the segment's data-parameter length.
 fn fallback(data: &Prepared, l: usize, failure: Option<SegmentFailure>) -> MotionSegment {
@@ -299,7 +321,7 @@ fn fallback(data: &Prepared, l: usize, failure: Option<SegmentFailure>) -> Motio
     let q4: [DVec4; 5] = bezier::elevate(&qb).try_into().unwrap_or([data.q[l - 1]; 5]);
     MotionSegment {
         segment: l,
-        curve: SegmentCurve::Fallback { q: bezier::to_power(&qb), c: bezier::to_power(&cb) },
+        curve: SegmentCurve::Fallback { q: TwoSidedPower::from_bezier(&qb), c: TwoSidedPower::from_bezier(&cb) },
         q_bezier: q4,
         w_bezier: None,
         failure,

@@ -15,7 +15,7 @@
 //! 5. **Algorithm 1** (when on): `U_i^[3]` for every keyframe whose `u3` is not given, and the
 //!    modification of `U_i^[2]` where (37) fails.
 
-use crate::algorithm1::{Algorithm1Error, Algorithm1Options, Algorithm1Result, algorithm1};
+use crate::algorithm1::{Algorithm1Error, Algorithm1Options, Algorithm1Result, StepOrder, U3Rule, algorithm1_ordered};
 use crate::estimate;
 use crate::project::{InputError, Project};
 use glam::{DVec3, DVec4};
@@ -84,6 +84,33 @@ pub struct Prepared {
     /// What Algorithm 1 did, or why it could not run (then `U^[3]` is estimated where not
     /// given), `None` when off.
     pub algorithm1: Option<Result<Algorithm1Result, Algorithm1Error>>,
+    /// `U_i^[2]` before Algorithm 1 (given or estimated).
+    pub u2_input: Vec<DVec4>,
+    /// `U_i^[3]` before Algorithm 1 (given or estimated).
+    pub u3_input: Vec<DVec4>,
+    /// The sources before Algorithm 1.
+    pub sources_input: Vec<Sources>,
+    /// Whether `U_i^[3]` was given (Algorithm 1 keeps it).
+    pub u3_given: Vec<bool>,
+    /// Algorithm 1's options, `None` when it is off.
+    pub options: Option<Algorithm1Options>,
+}
+
+/// How `U^[3]` is chosen when Algorithm 1 is on.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum U3Mode {
+    /// Algorithm 1 at every knot with the paper's bisector rule and `gamma`.
+    Bisector,
+    /// Algorithm 1 at every knot, moving the estimated `U^[3]` as little as possible into the
+    /// regions ([`crate::algorithm1::U3Rule::Nearest`]).
+    Nearest,
+    /// The estimated `U^[3]` where the segments are admissible with it; Algorithm 1 (nearest
+    /// rule) only at the knots of segments that are not, repeated until every segment is
+    /// admissible or every knot is treated (then Theorem 2 holds everywhere). The default:
+    /// it keeps the estimated data, and with them the motion's shape, wherever it can.
+    #[default]
+    Repair,
 }
 
 fn v4(a: [f64; 4]) -> DVec4 {
@@ -167,27 +194,72 @@ impl Prepared {
                 f3: src(kf[i].f3.is_some()),
             });
         }
-        // Step 5.
-        let algorithm1 = if project.algorithm1 {
-            let opts = Algorithm1Options { gamma: project.gamma, last_knot_distance: project.last_knot_distance };
-            let r = algorithm1(&q, &u, &u2, &opts);
-            if let Ok(res) = &r {
-                for m in &res.modifications {
-                    u2[m.keyframe] = m.after;
-                    sources[m.keyframe].u2 = Source::Modified;
-                }
-                for i in 0..n1 {
-                    if given_u3[i].is_none() {
-                        u3[i] = res.u3[i];
-                        sources[i].u3 = Source::Algorithm1;
-                    }
+        let mut prepared = Prepared {
+            times,
+            param,
+            q,
+            u,
+            u2_input: u2.clone(),
+            u3_input: u3.clone(),
+            u2,
+            u3,
+            c,
+            f,
+            f2,
+            f3,
+            flipped,
+            input_norm,
+            sources_input: sources.clone(),
+            sources,
+            u3_given: given_u3.iter().map(Option::is_some).collect(),
+            algorithm1: None,
+            options: project.algorithm1.then(|| Algorithm1Options {
+                gamma: project.gamma,
+                last_knot_distance: project.last_knot_distance,
+                rule: match project.u3_rule {
+                    U3Mode::Bisector => U3Rule::Bisector,
+                    U3Mode::Nearest | U3Mode::Repair => U3Rule::Nearest,
+                },
+                margin: project.margin,
+            }),
+        };
+        // Step 5 (for the repair mode, [`crate::motion::Motion::new`] calls it per round).
+        if project.algorithm1 && project.u3_rule != U3Mode::Repair {
+            prepared.apply_algorithm1(None);
+        }
+        Ok(prepared)
+    }
+
+    /// Runs Algorithm 1 from the estimated or given data at the knots `mask` selects (all when
+    /// `None`), replacing `u2`, `u3` and their sources. Given `U^[3]` are kept. Does nothing when
+    /// the project has Algorithm 1 off.
+    pub fn apply_algorithm1(&mut self, mask: Option<&[bool]>) {
+        let Some(opts) = self.options else { return };
+        self.u2.clone_from(&self.u2_input);
+        self.u3.clone_from(&self.u3_input);
+        self.sources.clone_from(&self.sources_input);
+        let r = algorithm1_ordered(
+            &self.q,
+            &self.u,
+            &self.u2_input,
+            Some(&self.u3_input),
+            mask,
+            &opts,
+            StepOrder::ModifyFirst,
+        );
+        if let Ok(res) = &r {
+            for m in &res.modifications {
+                self.u2[m.keyframe] = m.after;
+                self.sources[m.keyframe].u2 = Source::Modified;
+            }
+            for i in 0..self.len() {
+                if !self.u3_given[i] && mask.is_none_or(|m| m[i]) {
+                    self.u3[i] = res.u3[i];
+                    self.sources[i].u3 = Source::Algorithm1;
                 }
             }
-            Some(r)
-        } else {
-            None
-        };
-        Ok(Prepared { times, param, q, u, u2, u3, c, f, f2, f3, flipped, input_norm, sources, algorithm1 })
+        }
+        self.algorithm1 = Some(r);
     }
 
     /// The number of keyframes, `N + 1`.

@@ -34,6 +34,9 @@ fn default_true() -> bool {
 fn default_gamma() -> f64 {
     1.0
 }
+fn default_margin() -> f64 {
+    0.1
+}
 fn default_distance() -> f64 {
     1.0
 }
@@ -114,6 +117,12 @@ pub struct Project {
     /// The distance used at the last knot by Algorithm 1 (1 in the paper).
     #[serde(default = "default_distance")]
     pub last_knot_distance: f64,
+    /// How Algorithm 1 places `U^[3]` in the regions of Theorem 2.
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub u3_rule: crate::prepare::U3Mode,
+    /// The margin of the nearest and repair rules, relative to the point moved.
+    #[serde(default = "default_margin")]
+    pub margin: f64,
     /// Per-segment root choices (`segments[l - 1]` for segment `l`); absent = minimal length.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub root_choices: Vec<Option<RootChoice>>,
@@ -139,6 +148,8 @@ impl Default for Project {
             gamma: default_gamma(),
             algorithm1: true,
             last_knot_distance: 1.0,
+            u3_rule: Default::default(),
+            margin: default_margin(),
             root_choices: Vec::new(),
             cuboid_half_extents: default_half_extents(),
             reference: None,
@@ -279,7 +290,9 @@ impl Project {
     /// # Errors
     /// The first problem found, naming the keyframe and the field.
     pub fn validate(&self) -> Result<(), InputError> {
-        for (field, value) in [("gamma", self.gamma), ("last_knot_distance", self.last_knot_distance)] {
+        for (field, value) in
+            [("gamma", self.gamma), ("last_knot_distance", self.last_knot_distance), ("margin", self.margin)]
+        {
             if !(value > 0.0 && value.is_finite()) {
                 return Err(InputError::BadSetting { field, value });
             }

@@ -119,6 +119,51 @@ impl KnotRegion {
     pub fn violated(&self, x: [f64; 2]) -> Vec<&'static str> {
         self.half_planes.iter().filter(|h| !h.contains(x)).map(|h| h.equation).collect()
     }
+    /// The point of the region, shrunk by `margin` (every boundary moved inwards by that
+    /// distance), nearest to `x`: `x` itself when it is inside, otherwise its projection on one
+    /// boundary line or the corner of two. `None` when the shrunk region is empty.
+    pub fn nearest_inside(&self, x: [f64; 2], margin: f64) -> Option<[f64; 2]> {
+        let shrunk: Vec<HalfPlane> = self
+            .half_planes
+            .iter()
+            .map(|h| HalfPlane { offset: h.offset - margin * h.normal[0].hypot(h.normal[1]), ..*h })
+            .collect();
+        let inside = |p: [f64; 2]| {
+            shrunk
+                .iter()
+                .all(|h| h.value(p) <= 1e-12 * (1.0 + p[0].abs() + p[1].abs()) * h.normal[0].hypot(h.normal[1]))
+        };
+        if inside(x) {
+            return Some(x);
+        }
+        let mut best: Option<([f64; 2], f64)> = None;
+        let mut consider = |p: [f64; 2]| {
+            if p[0].is_finite() && p[1].is_finite() && inside(p) {
+                let d = (p[0] - x[0]).hypot(p[1] - x[1]);
+                if best.is_none_or(|(_, bd)| d < bd) {
+                    best = Some((p, d));
+                }
+            }
+        };
+        for h in &shrunk {
+            let nn = h.normal[0] * h.normal[0] + h.normal[1] * h.normal[1];
+            let t = h.value(x) / nn;
+            consider([x[0] - t * h.normal[0], x[1] - t * h.normal[1]]);
+        }
+        for (i, a) in shrunk.iter().enumerate() {
+            for b in &shrunk[i + 1..] {
+                let det = a.normal[0] * b.normal[1] - a.normal[1] * b.normal[0];
+                if det != 0.0 {
+                    consider([
+                        (a.offset * b.normal[1] - a.normal[1] * b.offset) / det,
+                        (a.normal[0] * b.offset - a.offset * b.normal[0]) / det,
+                    ]);
+                }
+            }
+        }
+        best.map(|(p, _)| p)
+    }
+
     /// The point of Algorithm 1 at distance `gamma` from the vertex along the direction.
     pub fn point_at(&self, gamma: f64) -> Option<[f64; 2]> {
         let (v, d) = (self.vertex?, self.direction?);

@@ -49,6 +49,16 @@ use serde::Serialize;
 /// The relative accuracy a result must be certified to before the `f64` path is accepted.
 pub const CERTIFY_REL_TOL: f64 = 1e-10;
 
+/// The largest disagreement between the control points computed from the two ends (relative to
+/// the control points) for which a candidate is offered: the tests verify (3) to `1e-9`.
+pub const MAX_RESIDUAL: f64 = 1e-9;
+
+/// The largest condition number of the frame (6) accepted. The data themselves are `f64`
+/// values, each known only to a relative `1.1e-16`: beyond `1e14` a perturbation of that size
+/// could make the frame singular, and the segment is reported as failing (6) whatever the
+/// precision of the arithmetic.
+pub const MAX_FRAME_CONDITION: f64 = 1e14;
+
 /// Depth (number of rounded operations on the longest path) of the coefficient expressions,
 /// for the rounding part of their error bounds.
 const COEFF_DEPTH: u32 = 16;
@@ -127,6 +137,10 @@ pub struct SegmentAnalysis {
     pub root_v: ArrayVec<f64, 4>,
     /// The admissible candidates, increasing in `u`.
     pub candidates: ArrayVec<Candidate, 4>,
+    /// Admissible roots whose control points could not be computed reliably: the two ends
+    /// disagree by more than [`MAX_RESIDUAL`] even in double-double (extreme reparameterisations,
+    /// `phi` ratios beyond `1e4`). They are not offered as candidates.
+    pub unreliable: ArrayVec<Candidate, 4>,
     /// The arithmetic of the accepted result.
     pub precision: Precision,
     /// Whether the accepted result passed every check listed in the module documentation.
@@ -197,6 +211,17 @@ pub enum SegmentFailure {
         /// `V(u)` at each.
         v: Vec<f64>,
     },
+    /// The only admissible roots give control points that cannot be computed reliably.
+    #[error(
+        "the admissible root u = {u:.6e} of (21) gives control points whose two ends disagree by \
+         {residual:.1e} (relative) even in double-double: (16) is too ill-conditioned here"
+    )]
+    Unreliable {
+        /// The root.
+        u: f64,
+        /// The relative disagreement.
+        residual: f64,
+    },
     /// A [`RootChoice::Index`] beyond the candidates.
     #[error("root choice {index} is out of range: the segment has {count} admissible candidates")]
     ChoiceOutOfRange {
@@ -215,6 +240,9 @@ impl SegmentAnalysis {
     /// candidate, [`SegmentFailure::ChoiceOutOfRange`] for an index beyond the candidates.
     pub fn choose(&self, choice: RootChoice) -> Result<usize, SegmentFailure> {
         if self.candidates.is_empty() {
+            if let Some(c) = self.unreliable.first() {
+                return Err(SegmentFailure::Unreliable { u: c.u, residual: c.residual });
+            }
             return Err(if self.roots.is_empty() {
                 SegmentFailure::NoRealRoot { coefficients: self.quartic }
             } else {
@@ -407,6 +435,9 @@ fn evaluate<T: Real>(data: &SegmentData) -> Result<Evaluation<T>, SegmentFailure
     let d: [[Q<T>; 4]; 2] = [0, 1].map(|j| [arr(data.q[j]), arr(data.u[j]), arr(data.u2[j]), arr(data.u3[j])]);
     let frame = Frame::<T>::new([d[0][0], d[1][0], d[0][1], d[1][1]])
         .map_err(|s| SegmentFailure::DependentFrame { condition: s.condition })?;
+    if frame.condition > MAX_FRAME_CONDITION {
+        return Err(SegmentFailure::DependentFrame { condition: frame.condition });
+    }
     let zero = T::from_f64(0.0);
     let mut alpha = [[zero; 4]; 2];
     let mut beta = alpha;
@@ -530,13 +561,16 @@ fn evaluate<T: Real>(data: &SegmentData) -> Result<Evaluation<T>, SegmentFailure
 
 fn convert<T: Real>(e: Evaluation<T>, precision: Precision) -> SegmentAnalysis {
     let f = |m: &[[T; 4]; 2]| m.map(|r| r.map(|x| x.to_f64()));
+    let (candidates, unreliable): (Vec<Candidate>, Vec<Candidate>) =
+        e.candidates.into_iter().partition(|c| c.residual <= MAX_RESIDUAL);
     SegmentAnalysis {
         alpha: f(&e.alpha),
         beta: f(&e.beta),
         quartic: e.quartic.map(|x| x.to_f64()),
         roots: e.roots,
         root_v: e.root_v,
-        candidates: e.candidates,
+        candidates: candidates.into_iter().collect(),
+        unreliable: unreliable.into_iter().collect(),
         precision,
         certified: e.uncertain.is_none(),
         uncertain: e.uncertain,

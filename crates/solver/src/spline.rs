@@ -1,10 +1,8 @@
 //! The spherical spline: every segment solved, a candidate chosen, and the quaternion curve
 //! `q : [0, N] -> H` evaluated with its derivatives.
 
-use crate::bezier;
 use crate::prepare::Prepared;
 use crate::segment::{Candidate, RootChoice, SegmentAnalysis, SegmentFailure, solve_segment};
-use glam::DVec4;
 
 /// One solved (or failed) segment `l`.
 #[derive(Clone, Debug, PartialEq)]
@@ -90,33 +88,4 @@ pub fn locate(s: f64, n: usize) -> (usize, f64) {
     let s = if s.is_nan() { 0.0 } else { s.clamp(0.0, n as f64) };
     let l = (s.floor() as usize + 1).min(n).max(1);
     (l, s - (l - 1) as f64)
-}
-
-/// A quartic quaternion polynomial in power form, for fast evaluation.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct QuarticPower(pub [DVec4; 5]);
-
-impl QuarticPower {
-    /// From Bézier control points.
-    pub fn from_bezier(b: &[DVec4; 5]) -> Self {
-        QuarticPower(bezier::to_power(b))
-    }
-    /// `q(t)`.
-    #[inline]
-    pub fn eval(&self, t: f64) -> DVec4 {
-        let a = &self.0;
-        (((a[4] * t + a[3]) * t + a[2]) * t + a[1]) * t + a[0]
-    }
-    /// `(q(t), q'(t))`.
-    #[inline]
-    pub fn eval_d1(&self, t: f64) -> (DVec4, DVec4) {
-        let a = &self.0;
-        let q = (((a[4] * t + a[3]) * t + a[2]) * t + a[1]) * t + a[0];
-        let d = ((a[4] * (4.0 * t) + a[3] * 3.0) * t + a[2] * 2.0) * t + a[1];
-        (q, d)
-    }
-    /// `[q, q', q'', q''']` at `t`.
-    pub fn derivatives(&self, t: f64) -> [DVec4; 4] {
-        [0, 1, 2, 3].map(|k| bezier::power_derivative(&self.0, k, t))
-    }
 }

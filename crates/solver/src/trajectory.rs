@@ -46,13 +46,12 @@ impl RationalBezier8 {
         core::array::from_fn(|k| (self.points[k] * self.weights[k]).extend(self.weights[k]))
     }
 
-    /// Derivatives 0..=3 at `t`: numerator and denominator in power form, then
+    /// Derivatives 0..=3 at `t`: numerator and denominator in power form about the nearer end, then
     /// `p = N / r`, `p' = (N' - p r') / r`, `p'' = (N'' - 2 p' r' - p r'') / r`,
     /// `p''' = (N''' - 3 p'' r' - 3 p' r'' - p r''') / r`.
     pub fn derivatives(&self, t: f64) -> [DVec3; 4] {
-        let h = self.homogeneous();
-        let a = crate::bezier::to_power(&h);
-        let d: [DVec4; 4] = [0, 1, 2, 3].map(|k| crate::bezier::power_derivative(&a, k, t));
+        let h = crate::bezier::TwoSidedPower::from_bezier(&self.homogeneous());
+        let d: [DVec4; 4] = [0, 1, 2, 3].map(|k| h.derivative(k, t));
         let n = d.map(|v| v.truncate());
         let r = d.map(|v| v.w);
         let p0 = n[0] / r[0];

@@ -1,0 +1,331 @@
+//! The whole motion: (4) on every solved segment, point trajectories as exact rational Bézier
+//! curves, G^3 at the knots, motions from poses alone, time, and typed errors for bad poses.
+
+use g3motion_solver::bezier;
+use g3motion_solver::quat::rotation_matrix;
+use g3motion_solver::trajectory::CurveGeometry;
+use g3motion_solver::{InputError, Keyframe, Motion, Project};
+use glam::{DQuat, DVec3, DVec4};
+
+/// A small deterministic generator (xorshift64*).
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.next()
+    }
+}
+
+fn example(name: &str) -> Project {
+    let path = format!("{}/../../assets/examples/{name}", env!("CARGO_MANIFEST_DIR"));
+    Project::from_json(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// A random smooth motion sampled at `n` increasing times: poses only.
+fn random_pose_project(rng: &mut Rng, n: usize) -> Project {
+    random_motion(rng, n).0
+}
+
+/// The same, with the exact motion (orientation, centre) as a function of time.
+#[allow(clippy::type_complexity)]
+fn random_motion(rng: &mut Rng, n: usize) -> (Project, Box<dyn Fn(f64) -> (DVec4, DVec3)>) {
+    let a: Vec<DVec4> = (0..3)
+        .map(|_| DVec4::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)))
+        .collect();
+    let w = [rng.range(0.2, 0.6), rng.range(0.2, 0.6), rng.range(0.3, 1.2)];
+    let b: Vec<DVec3> =
+        (0..3).map(|_| DVec3::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0), rng.range(-2.0, 2.0))).collect();
+    let (a2, w2, b2) = (a.clone(), w, b.clone());
+    let q_at = move |t: f64| {
+        (DVec4::new(1.5, 0.0, 0.0, 0.0) + a2[0] * (w2[0] * t).sin() + a2[1] * (w2[1] * t).cos() * 0.5 + a2[2] * t * 0.2)
+            .normalize()
+    };
+    let c_at = move |t: f64| b2[0] * t + b2[1] * (w2[2] * t).sin() + b2[2] * (0.1 * t * t);
+    let mut t = 0.0;
+    let keyframes = (0..n)
+        .map(|_| {
+            let k = Keyframe { time: Some(t), ..Keyframe::pose(q_at(t).to_array(), c_at(t).to_array()) };
+            t += rng.range(0.5, 1.5);
+            k
+        })
+        .collect();
+    let project = Project { gamma: rng.range(1.0, 50.0), keyframes, ..Project::default() };
+    (project, Box::new(move |t| (q_at(t), c_at(t))))
+}
+
+/// The derivatives 0..=3 of a polynomial.
+fn derivs<P: bezier::Point, const N: usize>(a: &bezier::TwoSidedPower<P, N>, t: f64) -> [P; 4] {
+    [0, 1, 2, 3].map(|k| a.derivative(k, t))
+}
+
+/// (4) as conditions on the centre itself: with c = w / r and the reparameterisation phi of the
+/// rotational solve, c(j) = C, c' = phi_1 f, c'' = phi_2 f + phi_1^2 f2,
+/// c''' = phi_3 f + 3 phi_1 phi_2 f2 + phi_1^3 f3 (the chain rule for c = C~ o sigma).
+fn check_centre_conditions(m: &Motion) -> (usize, f64) {
+    let d = &m.data;
+    let mut worst: f64 = 0.0;
+    let mut count = 0;
+    for (seg, ms) in m.spherical.segments.iter().zip(&m.segments) {
+        let (Some(cand), Some(w)) = (seg.candidate(), ms.w_bezier) else { continue };
+        let qa = bezier::TwoSidedPower::from_bezier(&cand.control_points);
+        let wa = bezier::TwoSidedPower::from_bezier(&w);
+        for j in 0..2 {
+            let t = j as f64;
+            let i = seg.segment - 1 + j;
+            let q = derivs(&qa, t);
+            let wd = derivs(&wa, t);
+            let r = [
+                q[0].dot(q[0]),
+                2.0 * q[0].dot(q[1]),
+                2.0 * (q[1].dot(q[1]) + q[0].dot(q[2])),
+                2.0 * (3.0 * q[1].dot(q[2]) + q[0].dot(q[3])),
+            ];
+            // Quotient rule for c = w / r.
+            let c0 = wd[0] / r[0];
+            let c1 = (wd[1] - c0 * r[1]) / r[0];
+            let c2 = (wd[2] - c1 * (2.0 * r[1]) - c0 * r[2]) / r[0];
+            let c3 = (wd[3] - c2 * (3.0 * r[1]) - c1 * (3.0 * r[2]) - c0 * r[3]) / r[0];
+            let [p1, p2, p3] = cand.phi[j];
+            let want = [
+                d.c[i],
+                d.f[i] * p1,
+                d.f[i] * p2 + d.f2[i] * (p1 * p1),
+                d.f[i] * p3 + d.f2[i] * (3.0 * p1 * p2) + d.f3[i] * (p1 * p1 * p1),
+            ];
+            for (k, (got, want)) in [c0, c1, c2, c3].iter().zip(want).enumerate() {
+                let scale = want.length().max(d.c[i].length()).max(1.0);
+                let e = (*got - want).length() / scale;
+                if e > 1e-9 && std::env::var("G3DEBUG").is_ok() {
+                    println!("  seg {} end {j} order {k}: got {got} want {want} rel {e:e}", seg.segment);
+                }
+                worst = worst.max(e);
+            }
+            count += 1;
+        }
+    }
+    (count, worst)
+}
+
+#[test]
+fn condition_4_holds_on_every_solved_segment() {
+    let mut rng = Rng(7);
+    let mut total = 0;
+    let mut worst: f64 = 0.0;
+    for k in 0..40 {
+        let p = random_pose_project(&mut rng, 4 + k % 5);
+        let m = Motion::new(&p).unwrap();
+        let (n, w) = check_centre_conditions(&m);
+        total += n;
+        worst = worst.max(w);
+    }
+    for name in ["example1.json", "example2.json", "example3.json", "example4.json"] {
+        let (n, w) = check_centre_conditions(&Motion::new(&example(name)).unwrap());
+        total += n;
+        worst = worst.max(w);
+    }
+    println!("(4) checked at {total} segment ends; worst relative residual {worst:.3e}");
+    assert!(total > 200);
+    assert!(worst < 1e-8, "worst {worst:e}");
+}
+
+#[test]
+fn trajectories_are_the_rational_bezier_curves_and_g3_at_knots() {
+    let mut rng = Rng(11);
+    let mut worst_fit: f64 = 0.0;
+    let mut worst = [0.0f64; 4];
+    for k in 0..12 {
+        let mut p = random_pose_project(&mut rng, 6);
+        // A cuboid corner and an off-centre point.
+        p.body_points = vec![[0.5, 0.25, 0.125], [-0.3, 0.7, 0.2]];
+        let m = Motion::new(&p).unwrap();
+        assert!(m.all_admissible(), "random smooth motion {k} not admissible");
+        for &ph in &p.body_points {
+            let ph = DVec3::from_array(ph);
+            let curves: Vec<_> = m.segments.iter().map(|s| s.trajectory(ph).unwrap()).collect();
+            // Equal to c + R p_hat to rounding.
+            for (l, curve) in curves.iter().enumerate() {
+                for i in 0..=10 {
+                    let t = i as f64 / 10.0;
+                    let pose = m.pose(l as f64 + t);
+                    let direct = pose.translation + pose.rotation * ph;
+                    let q = m.segments[l].q_bezier;
+                    let chi = rotation_matrix(bezier::eval(&q, t));
+                    let c = pose.translation;
+                    let via_chi = c + chi * ph;
+                    let got = curve.eval(t);
+                    worst_fit = worst_fit.max((got - direct).length()).max((got - via_chi).length());
+                }
+            }
+            // G^3 at interior knots.
+            for l in 1..curves.len() {
+                let left = CurveGeometry::new(&curves[l - 1].derivatives(1.0));
+                let right = CurveGeometry::new(&curves[l].derivatives(0.0));
+                let rel = |a: f64, b: f64| (a - b).abs() / a.abs().max(b.abs()).max(1e-3);
+                let e = [
+                    (left.tangent - right.tangent).length(),
+                    rel(left.curvature, right.curvature),
+                    rel(left.torsion, right.torsion),
+                    rel(left.dkappa_ds, right.dkappa_ds),
+                ];
+                if k == 0 {
+                    println!(
+                        "knot {l} p^ {ph}: T {:.6?}|{:.6?}  kappa {:.9}|{:.9}  tau {:.9}|{:.9}  dkappa/ds {:.9}|{:.9}",
+                        left.tangent,
+                        right.tangent,
+                        left.curvature,
+                        right.curvature,
+                        left.torsion,
+                        right.torsion,
+                        left.dkappa_ds,
+                        right.dkappa_ds
+                    );
+                }
+                for i in 0..4 {
+                    worst[i] = worst[i].max(e[i]);
+                }
+            }
+        }
+    }
+    println!(
+        "trajectory vs c + R p^: {worst_fit:.3e}; G^3 worst: tangent {:.2e}, curvature {:.2e}, torsion {:.2e}, dkappa/ds {:.2e}",
+        worst[0], worst[1], worst[2], worst[3]
+    );
+    assert!(worst_fit < 1e-10);
+    assert!(worst[0] < 1e-8 && worst[1] < 1e-7 && worst[2] < 1e-6 && worst[3] < 1e-6, "{worst:?}");
+}
+
+#[test]
+fn c0_jump_would_be_detected() {
+    // The G^3 check above must be able to fail: a torsion computed on a perturbed curve differs.
+    let mut rng = Rng(3);
+    let m = Motion::new(&random_pose_project(&mut rng, 5)).unwrap();
+    let ph = DVec3::new(0.5, 0.25, 0.125);
+    let a = m.segments[0].trajectory(ph).unwrap();
+    let mut b = m.segments[1].trajectory(ph).unwrap();
+    b.points[3] += DVec3::splat(1e-3);
+    let left = CurveGeometry::new(&a.derivatives(1.0));
+    let right = CurveGeometry::new(&b.derivatives(0.0));
+    assert!((left.torsion - right.torsion).abs() > 1e-6);
+}
+
+#[test]
+fn motions_from_poses_alone_are_admissible() {
+    let mut rng = Rng(2024);
+    let mut segs = 0;
+    for k in 0..60 {
+        let p = random_pose_project(&mut rng, 4 + k % 10);
+        let m = Motion::new(&p).unwrap();
+        for s in &m.spherical.segments {
+            assert!(s.candidate().is_some(), "project {k}, segment {}: {:?}", s.segment, s.status().err());
+        }
+        segs += m.segment_count();
+    }
+    println!("{segs} segments from poses alone, all admissible");
+}
+
+#[test]
+fn bad_poses_give_typed_errors() {
+    let ok = |q: [f64; 4]| Keyframe::pose(q, [0.0; 3]);
+    let mut p = Project { keyframes: vec![ok([1.0, 0.0, 0.0, 0.0])], ..Project::default() };
+    assert_eq!(Motion::new(&p).unwrap_err(), InputError::TooFewKeyframes { count: 1 });
+    p.keyframes.push(ok([f64::NAN, 0.0, 0.0, 1.0]));
+    assert_eq!(Motion::new(&p).unwrap_err(), InputError::NonFinite { keyframe: 1, field: "q" });
+    p.keyframes[1] = ok([-2.0, 0.0, 0.0, 0.0]);
+    assert_eq!(Motion::new(&p).unwrap_err(), InputError::EqualOrientations { keyframe: 0, next: 1 });
+    p.keyframes[1] = ok([0.0, 1.0, 0.0, 0.0]);
+    p.keyframes[1].c = [0.0, f64::INFINITY, 0.0];
+    assert_eq!(Motion::new(&p).unwrap_err(), InputError::NonFinite { keyframe: 1, field: "c" });
+    p.keyframes[1].c = [0.0; 3];
+    p.keyframes[0].time = Some(1.0);
+    assert_eq!(Motion::new(&p).unwrap_err(), InputError::MissingTime { keyframe: 1 });
+    p.keyframes[1].time = Some(0.5);
+    assert_eq!(Motion::new(&p).unwrap_err(), InputError::TimeNotIncreasing { keyframe: 1, time: 0.5 });
+    p.keyframes[1].time = Some(2.0);
+    assert!(Motion::new(&p).is_ok());
+}
+
+#[test]
+fn time_maps_keyframe_times_to_knots_and_is_monotone() {
+    let mut rng = Rng(5);
+    for _ in 0..10 {
+        let p = random_pose_project(&mut rng, 7);
+        let m = Motion::new(&p).unwrap();
+        for (i, k) in p.keyframes.iter().enumerate() {
+            let s = m.param_at_time(k.time.unwrap());
+            assert!((s - i as f64).abs() < 1e-9, "keyframe {i}: {s}");
+            let pose = m.pose_at_time(k.time.unwrap());
+            let q = DQuat::from_xyzw(k.q[1], k.q[2], k.q[3], k.q[0]).normalize();
+            assert!(pose.rotation.dot(q).abs() > 1.0 - 1e-12);
+        }
+        let (t0, t1) = m.time_range();
+        let mut last = -1.0;
+        for i in 0..=500 {
+            let t = t0 + (t1 - t0) * i as f64 / 500.0;
+            let s = m.param_at_time(t);
+            assert!(s >= last - 1e-12);
+            assert!((m.time_at_param(s) - t).abs() < 1e-9);
+            last = s;
+        }
+    }
+}
+
+#[test]
+fn three_keyframes_from_poses_alone_fail_assumption_6_with_a_typed_error() {
+    // Velocities estimated from three orientations lie in span(Q_0, Q_1, Q_2): the frame (6) is
+    // singular, whatever the orientations.
+    let mut rng = Rng(99);
+    let p = random_pose_project(&mut rng, 3);
+    let m = Motion::new(&p).unwrap();
+    for s in &m.spherical.segments {
+        match s.status() {
+            Err(g3motion_solver::SegmentFailure::DependentFrame { condition }) => assert!(condition > 1e14),
+            other => panic!("segment {}: {other:?}", s.segment),
+        }
+    }
+    assert!(m.segments.iter().all(|s| s.is_fallback()));
+}
+
+/// The largest rotation angle between the motion and the truth over `samples` times.
+fn max_angle_error(m: &Motion, truth: &dyn Fn(f64) -> (DVec4, DVec3), samples: usize) -> f64 {
+    let (t0, t1) = m.time_range();
+    (0..=samples)
+        .map(|i| {
+            let t = t0 + (t1 - t0) * i as f64 / samples as f64;
+            let (q, _) = truth(t);
+            2.0 * m.pose_at_time(t).rotation.dot(DQuat::from_xyzw(q.y, q.z, q.w, q.x)).abs().min(1.0).acos()
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn repair_mode_keeps_the_motion_closer_to_the_truth_than_the_bisector_rule() {
+    use g3motion_solver::prepare::U3Mode;
+    let mut medians = Vec::new();
+    for mode in [U3Mode::Bisector, U3Mode::Nearest, U3Mode::Repair] {
+        let mut rng = Rng(2024);
+        let mut errors = Vec::new();
+        let mut admissible = 0;
+        let mut segments = 0;
+        for k in 0..60 {
+            let (mut p, truth) = random_motion(&mut rng, 4 + k % 10);
+            p.u3_rule = mode;
+            let m = Motion::new(&p).unwrap();
+            admissible += m.spherical.segments.iter().filter(|s| s.candidate().is_some()).count();
+            segments += m.segment_count();
+            errors.push(max_angle_error(&m, &truth, 200));
+        }
+        errors.sort_by(f64::total_cmp);
+        let med = errors[errors.len() / 2];
+        println!(
+            "{mode:?}: {admissible}/{segments} segments admissible; max rotation error per motion: median {med:.3e} rad, 90th percentile {:.3e}",
+            errors[errors.len() * 9 / 10]
+        );
+        medians.push(med);
+    }
+    assert!(medians[2] < medians[0] / 5.0, "{medians:?}");
+}
