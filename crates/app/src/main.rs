@@ -3,8 +3,7 @@
 //! With no arguments the editor opens on a built-in example. Subcommands work without a
 //! display; every one has `--help`.
 
-mod commands;
-mod load;
+use g3motion::{commands, editor};
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -16,6 +15,14 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    /// With no subcommand: the project to open in the editor (default: a built-in example).
+    project: Option<PathBuf>,
+    /// With no subcommand: save a screenshot of the window to this PNG and quit.
+    #[arg(long)]
+    screenshot: Option<PathBuf>,
+    /// Frames to draw before the screenshot.
+    #[arg(long, default_value_t = 10)]
+    frames: u32,
 }
 
 #[derive(Subcommand, Debug)]
@@ -27,6 +34,59 @@ enum Command {
     Solve {
         /// The project file (JSON).
         project: PathBuf,
+    },
+    /// Draw the scene (cuboid, keyframes, trajectories) to a PNG, with no window.
+    Render {
+        /// The project file (JSON).
+        project: PathBuf,
+        /// The PNG to write.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Time in seconds of the moving cuboid (default: the middle of the motion).
+        #[arg(long)]
+        time: Option<f64>,
+        /// Image size.
+        #[arg(long, default_value = "1280x800", value_parser = commands::render::parse_size)]
+        size: (u32, u32),
+        /// Also draw the trajectories of the cuboid's corners.
+        #[arg(long)]
+        corners: bool,
+    },
+    /// Export the motion as a glTF animation (.glb or .gltf by the extension).
+    ///
+    /// Sampling is adaptive by default: samples are added until glTF's LINEAR interpolation
+    /// (slerp, lerp) stays within the tolerance of the exact motion.
+    Export {
+        /// The project file (JSON).
+        project: PathBuf,
+        /// The .glb or .gltf to write.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Sample at a fixed rate instead (frames per second).
+        #[arg(long, conflicts_with = "tolerance")]
+        fps: Option<f64>,
+        /// Rotation tolerance of adaptive sampling, radians (positions: 1e-4 of the scene).
+        #[arg(long, default_value_t = 1e-4)]
+        tolerance: f64,
+        /// Add the keyframe cuboids as static nodes.
+        #[arg(long)]
+        keyframes: bool,
+        /// Add the cuboid centre's trajectory as a LINE_STRIP mesh.
+        #[arg(long)]
+        trajectories: bool,
+    },
+    /// Write the exact rational Bézier curves (degree 8) of body points' trajectories as JSON.
+    ///
+    /// The cuboid centre and the project's body points are always included.
+    ExportCurves {
+        /// The project file (JSON).
+        project: PathBuf,
+        /// The JSON to write.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// More body points, `x,y,z` in body coordinates (repeatable).
+        #[arg(long = "point", value_parser = commands::curves::parse_point)]
+        points: Vec<[f64; 3]>,
     },
     /// Print a readable report per segment: admissible, or which condition of the paper fails.
     ///
@@ -41,11 +101,19 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         None => {
-            eprintln!("the editor is not built yet; try `g3motion --help`");
-            Ok(ExitCode::from(1))
+            editor::run(editor::EditorArgs { project: cli.project, screenshot: cli.screenshot, frames: cli.frames })
+                .map(|()| ExitCode::SUCCESS)
         }
         Some(Command::Solve { project }) => commands::solve::run(&project),
         Some(Command::Check { project }) => commands::check::run(&project),
+        Some(Command::Render { project, output, time, size, corners }) => {
+            commands::render::run(&project, &output, time, size, corners)
+        }
+        Some(Command::Export { project, output, fps, tolerance, keyframes, trajectories }) => {
+            let rate = fps.map_or(commands::export::Rate::Tolerance(tolerance), commands::export::Rate::Fps);
+            commands::export::run(&project, &output, rate, keyframes, trajectories)
+        }
+        Some(Command::ExportCurves { project, output, points }) => commands::curves::run(&project, &output, &points),
     };
     match result {
         Ok(code) => code,

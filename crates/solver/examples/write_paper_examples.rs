@@ -10,6 +10,10 @@ use g3motion_solver::project::Reference;
 use g3motion_solver::{Keyframe, Project};
 use std::path::Path;
 
+/// The paper's examples are spherical motions: the cuboid sits away from the centre of rotation,
+/// so that its centre travels on a sphere (Figs 2–5, right).
+const SPHERICAL_OFFSET: [f64; 3] = [2.0, 0.0, 0.0];
+
 fn curve_project(name: &str, gamma: f64, with_u3: bool) -> Project {
     let keyframes = (0..6)
         .map(|i| {
@@ -32,6 +36,7 @@ fn curve_project(name: &str, gamma: f64, with_u3: bool) -> Project {
         gamma,
         algorithm1: !with_u3,
         u3_rule: U3Mode::Bisector,
+        cuboid_offset: SPHERICAL_OFFSET,
         reference: Some(Reference::PaperCurve38),
         keyframes,
         ..Project::default()
@@ -54,7 +59,15 @@ fn table_project(name: &str, gamma: f64, algorithm1: bool, rows: &[([f64; 4], [f
             f3: Some([0.0; 3]),
         })
         .collect();
-    Project { name: name.into(), gamma, algorithm1, u3_rule: U3Mode::Bisector, keyframes, ..Project::default() }
+    Project {
+        name: name.into(),
+        gamma,
+        algorithm1,
+        u3_rule: U3Mode::Bisector,
+        cuboid_offset: SPHERICAL_OFFSET,
+        keyframes,
+        ..Project::default()
+    }
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

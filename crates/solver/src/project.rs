@@ -129,6 +129,10 @@ pub struct Project {
     /// Half extents of the cuboid shown and exported.
     #[serde(default = "default_half_extents")]
     pub cuboid_half_extents: [f64; 3],
+    /// The cuboid's centre in body coordinates (for spherical motions, as in the paper's
+    /// figures, the cuboid sits away from the centre of rotation).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub cuboid_offset: [f64; 3],
     /// The motion the keyframes were sampled from, if known.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference: Option<Reference>,
@@ -152,6 +156,7 @@ impl Default for Project {
             margin: default_margin(),
             root_choices: Vec::new(),
             cuboid_half_extents: default_half_extents(),
+            cuboid_offset: [0.0; 3],
             reference: None,
             body_points: Vec::new(),
             keyframes: Vec::new(),
@@ -296,6 +301,10 @@ impl Project {
             if !(value > 0.0 && value.is_finite()) {
                 return Err(InputError::BadSetting { field, value });
             }
+        }
+        if let Some(i) = self.cuboid_offset.iter().position(|x| !x.is_finite()) {
+            let _ = i;
+            return Err(InputError::BadSetting { field: "cuboid_offset", value: f64::NAN });
         }
         for e in &self.cuboid_half_extents {
             if !(*e > 0.0 && e.is_finite()) {

@@ -1,6 +1,9 @@
 //! The subcommands.
 
 pub mod check;
+pub mod curves;
+pub mod export;
+pub mod render;
 pub mod solve;
 
 use anyhow::{Result, anyhow};
