@@ -74,6 +74,9 @@ enum Command {
         /// Add the cuboid centre's trajectory as a LINE_STRIP mesh.
         #[arg(long)]
         trajectories: bool,
+        /// Also write the exact poses at check times (for the consumer tests).
+        #[arg(long)]
+        expected: Option<PathBuf>,
     },
     /// Write the exact rational Bézier curves (degree 8) of body points' trajectories as JSON.
     ///
@@ -109,9 +112,9 @@ fn main() -> ExitCode {
         Some(Command::Render { project, output, time, size, corners }) => {
             commands::render::run(&project, &output, time, size, corners)
         }
-        Some(Command::Export { project, output, fps, tolerance, keyframes, trajectories }) => {
+        Some(Command::Export { project, output, fps, tolerance, keyframes, trajectories, expected }) => {
             let rate = fps.map_or(commands::export::Rate::Tolerance(tolerance), commands::export::Rate::Fps);
-            commands::export::run(&project, &output, rate, keyframes, trajectories)
+            commands::export::run(&project, &output, rate, keyframes, trajectories, expected.as_deref())
         }
         Some(Command::ExportCurves { project, output, points }) => commands::curves::run(&project, &output, &points),
     };

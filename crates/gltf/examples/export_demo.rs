@@ -17,8 +17,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use g3motion_gltf::demo::DemoMotion;
-use g3motion_gltf::{ExportOptions, PoseSource, Sampling, Z_UP_TO_Y_UP_XYZW, export};
-use serde_json::json;
+use g3motion_gltf::{ExportOptions, Sampling, export, expected_poses};
 
 fn main() -> ExitCode {
     match run() {
@@ -80,45 +79,10 @@ fn run() -> Result<(), String> {
     );
 
     // Times to check: an even grid, the keyframes, and midpoints between consecutive samples.
-    let (t0, t1) = motion.time_range();
-    let mut checks: Vec<(f64, &str)> = (0..=40).map(|i| (t0 + (t1 - t0) * f64::from(i) / 40.0, "grid")).collect();
-    checks.extend(DemoMotion::KEYFRAMES.iter().map(|&t| (t, "keyframe")));
-    let samples = exported.samples();
-    let step = (samples.len() / 25).max(1);
-    for i in (0..samples.len() - 1).step_by(step) {
-        checks.push((0.5 * (samples[i] + samples[i + 1]), "between samples"));
-        checks.push((samples[i] + 0.3 * (samples[i + 1] - samples[i]), "between samples"));
-    }
-    checks.sort_by(|a, b| a.0.total_cmp(&b.0));
-
-    let offset = stats.time_offset;
-    let poses: Vec<_> = checks
-        .iter()
-        .map(|&(t, kind)| {
-            let p = motion.pose(t + offset);
-            let q = p.rotation;
-            json!({
-                "t": t,
-                "kind": kind,
-                "rotation_xyzw": [q.x, q.y, q.z, q.w],
-                "translation": p.translation.to_array(),
-            })
-        })
-        .collect();
-    let doc = json!({
-        "description": "Exact poses of the demo motion in the animated node's local frame (glTF conventions: xyzw quaternions, metres).",
-        "node_index": exported.animated_node_index(),
-        "node_name": opts.name,
-        "root_rotation_xyzw": Z_UP_TO_Y_UP_XYZW,
-        "scene_size": stats.scene_size,
-        "rotation_tolerance_rad": 1e-3,
-        "position_tolerance": 1e-4 * stats.scene_size,
-        "duration": samples[samples.len() - 1],
-        "sample_count": stats.sample_count,
-        "poses": poses,
-    });
+    let doc = expected_poses(&motion, &exported, &opts);
+    let checks = doc["poses"].as_array().map_or(0, Vec::len);
     let text = serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?;
     std::fs::write(&expected, text).map_err(|e| format!("cannot write {}: {e}", expected.display()))?;
-    println!("wrote {}, {} and {} ({} check times)", glb.display(), gltf.display(), expected.display(), checks.len());
+    println!("wrote {}, {} and {} ({checks} check times)", glb.display(), gltf.display(), expected.display());
     Ok(())
 }

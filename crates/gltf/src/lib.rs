@@ -54,6 +54,8 @@
 #![warn(missing_docs)]
 
 pub mod demo;
+mod expected;
+pub use expected::expected_poses;
 mod document;
 mod encode;
 mod error;

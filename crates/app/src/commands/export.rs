@@ -16,7 +16,14 @@ pub enum Rate {
 }
 
 /// Runs the subcommand.
-pub fn run(path: &Path, out: &Path, rate: Rate, keyframes: bool, trajectories: bool) -> Result<ExitCode> {
+pub fn run(
+    path: &Path,
+    out: &Path,
+    rate: Rate,
+    keyframes: bool,
+    trajectories: bool,
+    expected: Option<&Path>,
+) -> Result<ExitCode> {
     let (project, motion) = super::motion(path)?;
     let source = MotionSource::new(&project, &motion);
     let sampling = match rate {
@@ -44,6 +51,11 @@ pub fn run(path: &Path, out: &Path, rate: Rate, keyframes: bool, trajectories: b
     let export =
         g3motion_gltf::export(&source, &opts, &mut |_| true).map_err(|e| anyhow!("{}: {e}", path.display()))?;
     export.write(out).map_err(|e| anyhow!("{e}"))?;
+    if let Some(exp) = expected {
+        let doc = g3motion_gltf::expected_poses(&source, &export, &opts);
+        std::fs::write(exp, serde_json::to_string_pretty(&doc)?)
+            .map_err(|e| anyhow!("{}: cannot write: {e}", exp.display()))?;
+    }
     let st = export.stats();
     eprintln!(
         "wrote {}: {} samples, max rotation error {:.2e} rad, max position error {:.2e}{}",

@@ -1,0 +1,159 @@
+//! The command line, run as a user runs it: exit codes, one-line errors, and the files written.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_g3motion"))
+}
+
+fn example(n: u32) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../assets/examples/example{n}.json"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn run(args: &[&str]) -> Output {
+    bin().args(args).output().unwrap()
+}
+
+#[test]
+fn solve_exit_codes_follow_admissibility() {
+    // Example 1: segment 3 has no real root of (21); Examples 2 and 3 are admissible.
+    for (n, code) in [(1, 2), (2, 0), (3, 0)] {
+        let out = run(&["solve", example(n).to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(code), "example {n}: {}", String::from_utf8_lossy(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let segs = v["segments"].as_array().unwrap();
+        assert_eq!(segs.len(), 5);
+        for s in segs {
+            for key in ["status", "error", "roots", "u", "v", "phi", "lambda", "quaternion_control_points", "translation_control_points"] {
+                assert!(s.get(key).is_some(), "missing {key}");
+            }
+            if s["status"] == "admissible" {
+                assert_eq!(s["quaternion_control_points"].as_array().unwrap().len(), 5);
+                assert_eq!(s["translation_control_points"].as_array().unwrap().len(), 8);
+            } else {
+                assert!(s["error"].as_str().unwrap().contains("(21)"));
+            }
+        }
+        for k in v["keyframes"].as_array().unwrap() {
+            for key in ["q", "u", "u2", "u3", "c", "f", "f2", "f3", "u2_modified"] {
+                assert!(k.get(key).is_some(), "missing keyframe field {key}");
+            }
+        }
+    }
+    // Example 2: Algorithm 1 modifies U^[2] at the second and fourth positions (the paper's claim).
+    let out = run(&["solve", example(2).to_str().unwrap()]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let modified: Vec<bool> = v["keyframes"].as_array().unwrap().iter().map(|k| k["u2_modified"].as_bool().unwrap()).collect();
+    assert_eq!(modified, [false, true, false, true, false, false]);
+}
+
+#[test]
+fn unreadable_input_is_one_line_naming_file_position_and_field() {
+    let p = tmp("bad.json");
+    std::fs::write(&p, "{\"keyframes\": [\n  {\"q\": [1, 0, 0, 0]},\n  {\"q\": [0, 1, \"x\", 0]}\n]}").unwrap();
+    for cmd in ["solve", "check", "export-curves"] {
+        let mut args = vec![cmd, p.to_str().unwrap()];
+        if cmd == "export-curves" {
+            args.extend(["-o", "/dev/null"]);
+        }
+        let out = run(&args);
+        assert_eq!(out.status.code(), Some(1));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(err.contains("bad.json") && err.contains("line 3") && err.contains("keyframes[1].q[2]"), "{err}");
+    }
+    let out = run(&["solve", "/nonexistent/project.json"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/project.json"));
+    // Parses, but cannot be interpolated: names the keyframe.
+    std::fs::write(&p, r#"{"keyframes": [{"q": [1, 0, 0, 0]}, {"q": [-2, 0, 0, 0]}]}"#).unwrap();
+    let out = run(&["solve", p.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("keyframes 0 and 1") && err.contains("equal orientations"), "{err}");
+}
+
+#[test]
+fn check_names_the_failing_condition() {
+    let out = run(&["check", example(1).to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("segment 3: FAILS") && text.contains("no real root"), "{text}");
+    assert!(text.contains("segment 1: admissible"), "{text}");
+    let out = run(&["check", example(2).to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("(37) failed at knot 1"));
+}
+
+#[test]
+fn every_subcommand_has_help() {
+    for cmd in ["solve", "check", "render", "export", "export-curves"] {
+        let out = run(&[cmd, "--help"]);
+        assert!(out.status.success(), "{cmd}");
+        assert!(String::from_utf8_lossy(&out.stdout).contains("Usage"), "{cmd}");
+    }
+}
+
+#[test]
+fn export_round_trips_through_the_gltf_importer() {
+    for n in 1..=4 {
+        for ext in ["glb", "gltf"] {
+            let out_path = tmp(&format!("example{n}.{ext}"));
+            let out = run(&["export", example(n).to_str().unwrap(), "-o", out_path.to_str().unwrap(), "--keyframes", "--trajectories"]);
+            assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+            let bytes = std::fs::read(&out_path).unwrap();
+            let (doc, buffers, _) = gltf::import_slice(&bytes).unwrap();
+            let anim = doc.animations().next().expect("one animation");
+            let mut paths: Vec<String> = anim.channels().map(|c| format!("{:?}", c.target().property())).collect();
+            paths.sort();
+            assert_eq!(paths, ["Rotation", "Translation"]);
+            for ch in anim.channels() {
+                assert_eq!(ch.sampler().interpolation(), gltf::animation::Interpolation::Linear);
+                let input = ch.sampler().input();
+                assert!(input.min().is_some() && input.max().is_some());
+                assert!(input.view().unwrap().stride().is_none());
+            }
+            // Rotations: unit and sign-continuous.
+            let reader = anim.channels().find(|c| c.target().property() == gltf::animation::Property::Rotation).unwrap().reader(|b| Some(&buffers[b.index()]));
+            let rot: Vec<[f32; 4]> = match reader.read_outputs().unwrap() {
+                gltf::animation::util::ReadOutputs::Rotations(r) => r.into_f32().collect(),
+                _ => panic!("rotation output"),
+            };
+            assert!(rot.len() > 20);
+            for w in rot.windows(2) {
+                let d: f32 = (0..4).map(|i| w[0][i] * w[1][i]).sum();
+                assert!(d >= 0.0);
+            }
+            for r in &rot {
+                let n2: f32 = r.iter().map(|x| x * x).sum();
+                assert!((n2 - 1.0).abs() < 1e-5);
+            }
+            // Keyframe cuboids and the trajectory line strip.
+            assert!(doc.meshes().any(|m| m.primitives().any(|p| p.mode() == gltf::mesh::Mode::LineStrip)));
+            assert!(doc.nodes().count() >= 3 + 6);
+        }
+    }
+}
+
+#[test]
+fn export_curves_writes_weights_and_control_points() {
+    let out_path = tmp("curves.json");
+    let out = run(&["export-curves", example(2).to_str().unwrap(), "-o", out_path.to_str().unwrap(), "--point", "0.5,0.25,0.125"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&out_path).unwrap()).unwrap();
+    let pts = v["points"].as_array().unwrap();
+    assert_eq!(pts.len(), 2);
+    let seg = &pts[1]["segments"][0]["curve"];
+    assert_eq!(seg["weights"].as_array().unwrap().len(), 9);
+    assert_eq!(seg["points"].as_array().unwrap().len(), 9);
+    let bad = run(&["export-curves", example(2).to_str().unwrap(), "-o", "/dev/null", "--point", "1,nan,2"]);
+    assert_eq!(bad.status.code(), Some(2)); // clap's usage error
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("not finite"));
+}

@@ -1,0 +1,350 @@
+//! Shared helpers of the independent verification tests (`conditions.rs`, `brute_force.rs`,
+//! `extended_precision.rs`, `paper_examples.rs`).
+//!
+//! Nothing here reuses the solver's formulas: a solved segment is checked against the defining
+//! conditions (3) of the paper from its control points alone ([`verify_candidate`]), and the
+//! frame coordinates (7), (8) are computed by an own 4x4 elimination ([`frame_coords`]).
+
+#![allow(dead_code)]
+
+use g3motion_solver::examples::curve38;
+use g3motion_solver::{Candidate, Motion, Project, SegmentData};
+use glam::DVec4;
+
+/// Relative tolerance of the residual of (3) at each end, for each derivative order.
+pub const RESIDUAL_TOL: f64 = 1e-9;
+/// Relative tolerance of the agreement of recovered and reported `lambda`, `phi`.
+pub const PARAM_TOL: f64 = 1e-8;
+/// Tolerance of the standard form (5), `q(j) = Q_j`, relative to `|Q_j|`.
+pub const END_TOL: f64 = 1e-14;
+
+// ---------------------------------------------------------------------------------------------
+// Deterministic random numbers.
+
+/// xorshift64* (Vigna), enough for reproducible test data.
+pub struct Rng(u64);
+
+impl Rng {
+    /// A generator from a non-zero seed.
+    pub fn new(seed: u64) -> Self {
+        Rng(seed.max(1))
+    }
+    /// Uniform in `[0, 1)`.
+    pub fn next_f64(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// Uniform in `[a, b)`.
+    pub fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.next_f64()
+    }
+    /// Log-uniform in `[a, b)`, `0 < a < b`.
+    pub fn log_range(&mut self, a: f64, b: f64) -> f64 {
+        (a.ln() + (b.ln() - a.ln()) * self.next_f64()).exp()
+    }
+    /// A vector with independent components uniform in `[-s, s)`.
+    pub fn vec4(&mut self, s: f64) -> DVec4 {
+        DVec4::new(self.range(-s, s), self.range(-s, s), self.range(-s, s), self.range(-s, s))
+    }
+    /// A unit vector of R^4 (rejection sampling in the ball).
+    pub fn unit4(&mut self) -> DVec4 {
+        loop {
+            let v = self.vec4(1.0);
+            let n = v.length();
+            if n > 0.1 && n <= 1.0 {
+                return v / n;
+            }
+        }
+    }
+}
+
+/// A random segment: unit `Q_0, Q_1` with `<Q_0, Q_1> > 0`, `U_j` mostly orthogonal to `Q_j`
+/// (plus a small component along it), `U^[2]`, `U^[3]` arbitrary.
+pub fn random_segment(rng: &mut Rng) -> SegmentData {
+    let q0 = rng.unit4();
+    let mut q1 = rng.unit4();
+    if q0.dot(q1) < 0.0 {
+        q1 = -q1;
+    }
+    let q = [q0, q1];
+    let u = q.map(|qj| {
+        let w = rng.vec4(1.5);
+        let t = w - qj * w.dot(qj);
+        t + qj * rng.range(-0.2, 0.2)
+    });
+    let u2 = [rng.vec4(3.0), rng.vec4(3.0)];
+    let u3 = [rng.vec4(8.0), rng.vec4(8.0)];
+    SegmentData { q, u, u2, u3 }
+}
+
+/// The segments of curve (38) sampled with its exact derivatives (`examples::curve38`) at
+/// spacing `h` over `s` in `[0, s_end]`: keyframe `i` at `s = i h`. The derivative data refer
+/// to the parameter `s`; for segment `[s_i, s_i + h]` they are those of (39).
+pub fn dense_curve38(h: f64, s_end: f64) -> Vec<SegmentData> {
+    let n = (s_end / h).round() as usize;
+    let d: Vec<[DVec4; 4]> = (0..=n).map(|i| curve38(i as f64 * h)).collect();
+    (1..=n)
+        .map(|l| SegmentData {
+            q: [d[l - 1][0], d[l][0]],
+            u: [d[l - 1][1], d[l][1]],
+            u2: [d[l - 1][2], d[l][2]],
+            u3: [d[l - 1][3], d[l][3]],
+        })
+        .collect()
+}
+
+/// The path of an example project.
+pub fn example_path(name: &str) -> String {
+    format!("{}/../../assets/examples/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The motion of `assets/examples/example{k}.json`.
+pub fn example_motion(k: usize) -> Motion {
+    let text = std::fs::read_to_string(example_path(&format!("example{k}.json"))).unwrap();
+    let project = Project::from_json(&text).unwrap();
+    Motion::new(&project).unwrap()
+}
+
+// ---------------------------------------------------------------------------------------------
+// Small dense linear algebra.
+
+/// Solves `A x = b` for a 4x4 `A` given by columns, by Gaussian elimination with partial
+/// pivoting. `None` if a pivot vanishes.
+pub fn solve4(cols: [DVec4; 4], b: DVec4) -> Option<[f64; 4]> {
+    let mut m = [[0.0f64; 5]; 4];
+    for r in 0..4 {
+        for (c, col) in cols.iter().enumerate() {
+            m[r][c] = col[r];
+        }
+        m[r][4] = b[r];
+    }
+    for k in 0..4 {
+        let p = (k..4).max_by(|&i, &j| m[i][k].abs().total_cmp(&m[j][k].abs()))?;
+        if m[p][k] == 0.0 {
+            return None;
+        }
+        m.swap(k, p);
+        for i in k + 1..4 {
+            let f = m[i][k] / m[k][k];
+            for c in k..5 {
+                m[i][c] -= f * m[k][c];
+            }
+        }
+    }
+    let mut x = [0.0; 4];
+    for k in (0..4).rev() {
+        let mut s = m[k][4];
+        for c in k + 1..4 {
+            s -= m[k][c] * x[c];
+        }
+        x[k] = s / m[k][k];
+    }
+    Some(x)
+}
+
+/// Coordinates `alpha[j]`, `beta[j]` of `U_j^[2]`, `U_j^[3]` in the frame `(Q_0, Q_1, U_0, U_1)`,
+/// (7) and (8), by [`solve4`], with one step of iterative refinement.
+pub fn frame_coords(d: &SegmentData) -> Option<([[f64; 4]; 2], [[f64; 4]; 2])> {
+    let cols = [d.q[0], d.q[1], d.u[0], d.u[1]];
+    let solve = |b: DVec4| -> Option<[f64; 4]> {
+        let x = solve4(cols, b)?;
+        let r = b - (cols[0] * x[0] + cols[1] * x[1] + cols[2] * x[2] + cols[3] * x[3]);
+        let dx = solve4(cols, r)?;
+        Some([x[0] + dx[0], x[1] + dx[1], x[2] + dx[2], x[3] + dx[3]])
+    };
+    let a = [solve(d.u2[0])?, solve(d.u2[1])?];
+    let b = [solve(d.u3[0])?, solve(d.u3[1])?];
+    Some((a, b))
+}
+
+/// Linear least squares `min |sum_k x_k cols[k] - b|` for `N <= 4` columns in R^4, by modified
+/// Gram–Schmidt with reorthogonalisation. Returns `(x, residual vector)`.
+pub fn lstsq<const N: usize>(cols: [DVec4; N], b: DVec4) -> ([f64; N], DVec4) {
+    // Q R = A with Q orthonormal columns, R upper triangular.
+    let mut q = cols;
+    let mut r = [[0.0f64; N]; N];
+    for k in 0..N {
+        for _pass in 0..2 {
+            for i in 0..k {
+                let c = q[i].dot(q[k]);
+                r[i][k] += c;
+                q[k] -= q[i] * c;
+            }
+        }
+        r[k][k] = q[k].length();
+        q[k] /= r[k][k];
+    }
+    // x = R^-1 Q^T b, with b's residual reorthogonalised.
+    let mut rhs = [0.0f64; N];
+    let mut res = b;
+    for _pass in 0..2 {
+        for k in 0..N {
+            let c = q[k].dot(res);
+            rhs[k] += c;
+            res -= q[k] * c;
+        }
+    }
+    let mut x = [0.0f64; N];
+    for k in (0..N).rev() {
+        let mut s = rhs[k];
+        for c in k + 1..N {
+            s -= r[k][c] * x[c];
+        }
+        x[k] = s / r[k][k];
+    }
+    (x, res)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Quartic Bézier curves.
+
+/// `q^(k)(t)`, `k = 0..=3`, at `t = 0` and `t = 1` from the control points of a quartic in the
+/// Bernstein basis: `q'(0) = 4 (B1 - B0)`, `q''(0) = 12 (B2 - 2 B1 + B0)`,
+/// `q'''(0) = 24 (B3 - 3 B2 + 3 B1 - B0)`, and symmetrically at `t = 1`.
+pub fn end_derivatives(b: &[DVec4; 5]) -> [[DVec4; 4]; 2] {
+    let left = [b[0], (b[1] - b[0]) * 4.0, (b[2] - b[1] * 2.0 + b[0]) * 12.0, (b[3] - (b[2] - b[1]) * 3.0 - b[0]) * 24.0];
+    let right =
+        [b[4], (b[4] - b[3]) * 4.0, (b[4] - b[3] * 2.0 + b[2]) * 12.0, (b[4] - (b[3] - b[2]) * 3.0 - b[1]) * 24.0];
+    [left, right]
+}
+
+/// `q(t)` and `q'(t)` by de Casteljau's algorithm.
+pub fn eval_quartic(b: &[DVec4; 5], t: f64) -> (DVec4, DVec4) {
+    let s = 1.0 - t;
+    let mut w = *b;
+    for level in 1..4 {
+        for i in 0..5 - level {
+            w[i] = w[i] * s + w[i + 1] * t;
+        }
+    }
+    let d = (w[1] - w[0]) * 4.0;
+    (w[0] * s + w[1] * t, d)
+}
+
+/// Arc length of the quartic in R^4 by composite 5-point Gauss–Legendre quadrature on
+/// `panels` panels (independent of the solver's 8-point rule).
+pub fn quartic_length(b: &[DVec4; 5], panels: usize) -> f64 {
+    const X: [f64; 5] = [0.0, 0.538_469_310_105_683_1, -0.538_469_310_105_683_1, 0.906_179_845_938_664, -0.906_179_845_938_664];
+    const W: [f64; 5] =
+        [0.568_888_888_888_888_9, 0.478_628_670_499_366_5, 0.478_628_670_499_366_5, 0.236_926_885_056_189_1, 0.236_926_885_056_189_1];
+    let h = 1.0 / panels as f64;
+    let mut s = 0.0;
+    for p in 0..panels {
+        let mid = (p as f64 + 0.5) * h;
+        for k in 0..5 {
+            s += W[k] * 0.5 * h * eval_quartic(b, mid + 0.5 * h * X[k]).1.length();
+        }
+    }
+    s
+}
+
+// ---------------------------------------------------------------------------------------------
+// The check of a solved segment against (3).
+
+/// What [`verify_candidate`] measured on one candidate.
+#[derive(Clone, Debug)]
+pub struct Verification {
+    /// `|q(j) - Q_j| / |Q_j|`, the standard form (5).
+    pub end_error: [f64; 2],
+    /// Relative residual of (3) at end `j` for derivative order `k = 1, 2, 3`: the norm of the
+    /// least-squares residual over the sum of the norms of the terms of (3) (the left-hand side
+    /// `q^(k)(j)` and every term of the right-hand side).
+    pub residual: [[f64; 3]; 2],
+    /// `lambda_{j,1..3}` recovered by least squares.
+    pub lambda: [[f64; 3]; 2],
+    /// `phi_{j,1..3}` recovered by least squares.
+    pub phi: [[f64; 3]; 2],
+    /// Largest disagreement of the recovered `lambda`, `phi` with the candidate's, each relative to
+    /// `max(|reported|, |q^(k)(j)| / min(|Q_j|, |U_j|))` (the scale of the coefficient of `Q_j`
+    /// or `U_j` in the order-`k` condition; it covers coefficients that are cancelling sums).
+    pub param_error: f64,
+}
+
+impl Verification {
+    /// The largest relative residual of (3).
+    pub fn max_residual(&self) -> f64 {
+        self.residual.iter().flatten().fold(0.0, |a: f64, &b| a.max(b))
+    }
+    /// Whether every check passes; otherwise what failed.
+    pub fn check(&self, cand: &Candidate) -> Result<(), String> {
+        let mut why = Vec::new();
+        if !(self.end_error[0] <= END_TOL && self.end_error[1] <= END_TOL) {
+            why.push(format!("standard form (5): |q(j) - Q_j| = {:?}", self.end_error));
+        }
+        if !(self.max_residual() <= RESIDUAL_TOL) {
+            why.push(format!("residual of (3) {:?} > {RESIDUAL_TOL:e}", self.residual));
+        }
+        if !(self.phi[0][0] > 0.0 && self.phi[1][0] > 0.0) {
+            why.push(format!("phi_01, phi_11 = {}, {} not positive", self.phi[0][0], self.phi[1][0]));
+        }
+        if !(self.param_error <= PARAM_TOL) {
+            why.push(format!(
+                "recovered phi {:?} lambda {:?} vs reported phi {:?} lambda {:?}: rel. diff {:e}",
+                self.phi, self.lambda, cand.phi, cand.lambda, self.param_error
+            ));
+        }
+        if why.is_empty() { Ok(()) } else { Err(why.join("; ")) }
+    }
+}
+
+/// Checks a solved segment from its control points alone.
+///
+/// At each end `j` the derivatives `q^(k)(j)`, `k = 1..3`, are taken from `B_0..B_4`
+/// ([`end_derivatives`]); then (3) with `lambda_{j,0} = 1` (5) is solved for the unknowns by
+/// three successive least-squares problems in R^4:
+///
+/// 1. `q'(j) = lambda_{j,1} Q_j + phi_{j,1} U_j` (4x2);
+/// 2. `q''(j) - phi_{j,1}^2 U_j^[2] = lambda_{j,2} Q_j + X U_j` (4x2), `X = 2 lambda_{j,1} phi_{j,1} + phi_{j,2}`;
+/// 3. `q'''(j) - phi_{j,1}^3 U_j^[3] - 3 (lambda_{j,1} phi_{j,1}^2 + phi_{j,1} phi_{j,2}) U_j^[2]
+///    = lambda_{j,3} Q_j + Y U_j` (4x2), `Y = 3 lambda_{j,2} phi_{j,1} + 3 lambda_{j,1} phi_{j,2} + phi_{j,3}`.
+///
+/// The coefficients of `U^[2]` and `U^[3]` are imposed, not fitted, so a small residual of
+/// step 2 and 3 tests them too (`U^[2]`, `U^[3]` are generically outside `span(Q, U)`).
+pub fn verify_candidate(data: &SegmentData, cand: &Candidate) -> Verification {
+    let d = end_derivatives(&cand.control_points);
+    let mut v = Verification {
+        end_error: [0.0; 2],
+        residual: [[0.0; 3]; 2],
+        lambda: [[0.0; 3]; 2],
+        phi: [[0.0; 3]; 2],
+        param_error: 0.0,
+    };
+    for j in 0..2 {
+        let (q, u, u2, u3) = (data.q[j], data.u[j], data.u2[j], data.u3[j]);
+        v.end_error[j] = (d[j][0] - q).length() / q.length();
+        // 1.
+        let ([l1, f1], r1) = lstsq([q, u], d[j][1]);
+        v.residual[j][0] = r1.length() / (d[j][1].length() + (q * l1).length() + (u * f1).length());
+        // 2.
+        let t2 = u2 * (f1 * f1);
+        let ([l2, x], r2) = lstsq([q, u], d[j][2] - t2);
+        let f2 = x - 2.0 * l1 * f1;
+        v.residual[j][1] = r2.length() / (d[j][2].length() + t2.length() + (q * l2).length() + (u * x).length());
+        // 3.
+        let t3a = u3 * (f1 * f1 * f1);
+        let t3b = u2 * (3.0 * (l1 * f1 * f1 + f1 * f2));
+        let ([l3, y], r3) = lstsq([q, u], d[j][3] - t3a - t3b);
+        let f3 = y - 3.0 * l2 * f1 - 3.0 * l1 * f2;
+        v.residual[j][2] = r3.length()
+            / (d[j][3].length() + t3a.length() + t3b.length() + (q * l3).length() + (u * y).length());
+        v.lambda[j] = [l1, l2, l3];
+        v.phi[j] = [f1, f2, f3];
+        let base = q.length().min(u.length());
+        for k in 0..3 {
+            let scale_k = d[j][k + 1].length() / base;
+            for (rec, rep) in [(v.lambda[j][k], cand.lambda[j][k]), (v.phi[j][k], cand.phi[j][k])] {
+                let e = (rec - rep).abs() / rep.abs().max(scale_k);
+                v.param_error = v.param_error.max(if e.is_nan() { f64::INFINITY } else { e });
+            }
+        }
+    }
+    v
+}
+
+/// `|a - b| / max(|a|, |b|)` (0 when both vanish).
+pub fn rel_diff(a: f64, b: f64) -> f64 {
+    let m = a.abs().max(b.abs());
+    if m == 0.0 { 0.0 } else { (a - b).abs() / m }
+}

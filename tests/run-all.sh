@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Every check of g3motion, as CI runs it (after tests/setup.sh):
+#   1. formatting and lints (cargo fmt --check, cargo clippy --all-targets -D warnings);
+#   2. all Rust tests and doc tests of the workspace (solver, renderer on lavapipe, glTF export,
+#      the command line, the editor through egui_kittest);
+#   3. the example projects and the extended-precision reference are regenerated and must equal
+#      the committed files;
+#   4. every example exported to .glb and .gltf: the Khronos glTF-Validator (0 errors, 0 warnings)
+#      and three.js's GLTFLoader + AnimationMixer in headless Chromium against the exact motion;
+#   5. the editor in a real window under Xvfb: a screenshot is written and checked.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+source tests/env.sh
+out="$root/target/ci-artifacts"
+mkdir -p "$out"
+step() { printf '\n== %s\n' "$*"; }
+
+step "cargo fmt --check"
+cargo fmt --all -- --check
+step "cargo clippy --all-targets -- -D warnings"
+cargo clippy --workspace --all-targets -- -D warnings
+step "cargo test (workspace, with doc tests)"
+cargo test --workspace
+step "doc warnings"
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps -q
+
+step "regenerated examples equal the committed ones"
+cargo run -q -p g3motion-solver --example write_paper_examples >/dev/null
+git diff --exit-code -- assets/examples
+
+bin="$root/target/debug/g3motion"
+step "glTF exports of every example: validator and three.js"
+for n in 1 2 3 4; do
+  p="assets/examples/example$n.json"
+  "$bin" export "$p" -o "$out/example$n.glb" --keyframes --trajectories --expected "$out/example$n.expected.json"
+  "$bin" export "$p" -o "$out/example$n.gltf"
+  G3_CONSUMERS_NO_INSTALL=1 tests/gltf-consumers/run.sh "$out/example$n.glb" "$out/example$n.expected.json" "$out/example$n.gltf"
+done
+
+step "headless render"
+"$bin" render assets/examples/example2.json -o "$out/example2.png" --size 960x600
+
+step "the editor under Xvfb"
+tests/editor-screenshot.sh "$out/editor.png"
+
+step "all checks passed"
