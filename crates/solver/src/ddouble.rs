@@ -43,7 +43,7 @@ fn fast_two_sum(a: f64, b: f64) -> (f64, f64) {
 
 /// Veltkamp's splitting of `a` into two halves of 26 significant bits.
 #[inline(always)]
-fn split(a: f64) -> (f64, f64) {
+pub(crate) fn split(a: f64) -> (f64, f64) {
     const FACTOR: f64 = 134_217_729.0; // 2^27 + 1
     let c = FACTOR * a;
     let hi = c - (c - a);

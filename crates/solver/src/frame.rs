@@ -23,7 +23,8 @@ use crate::real::{Real, gamma};
 /// The inverse of the frame matrix and what is needed to bound errors of coordinates in it.
 #[derive(Clone, Copy, Debug)]
 pub struct Frame<T> {
-    m: [[f64; 4]; 4],
+    /// `M` split into halves of 26 bits (Veltkamp), for exact products in the residual.
+    m_split: [[(f64, f64); 4]; 4],
     inv: [[T; 4]; 4],
     abs_inv: [[f64; 4]; 4],
     abs_lu: [[f64; 4]; 4],
@@ -126,15 +127,11 @@ impl<T: Real> Frame<T> {
                 abs_lu[perm[i]][c] = s;
             }
         }
+        // || |X| |M| ||_inf = || |X| (|M| e) ||_inf: the row sums of |M| first.
+        let row_sums: [f64; 4] = abs_m.map(|r| r.iter().sum());
         let mut condition: f64 = 0.0;
         for row in &abs_inv {
-            let mut s = 0.0;
-            for c in 0..4 {
-                for (k, x) in row.iter().enumerate() {
-                    s += x * abs_m[k][c];
-                }
-            }
-            condition = condition.max(s);
+            condition = condition.max((0..4).map(|k| row[k] * row_sums[k]).sum());
         }
         if !finite || !condition.is_finite() {
             return Err(Singular { condition: f64::INFINITY });
@@ -142,7 +139,8 @@ impl<T: Real> Frame<T> {
         if condition * 16.0 * T::UNIT_ROUNDOFF >= 1.0 {
             return Err(Singular { condition });
         }
-        Ok(Self { m, inv, abs_inv, abs_lu, condition })
+        let m_split = m.map(|r| r.map(crate::ddouble::split));
+        Ok(Self { m_split, inv, abs_inv, abs_lu, condition })
     }
 
     /// Coordinates `x` with `M x = b`, and a bound on the absolute error of each coordinate.
@@ -154,32 +152,47 @@ impl<T: Real> Frame<T> {
     /// for the correction, plus the residual's own error. It replaces the a-priori bound when
     /// smaller. (For double-double the a-priori bound is already far below what is needed.)
     pub fn coords(&self, b: &[T; 4]) -> ([T; 4], [f64; 4]) {
-        let (x, err) = self.apply(b);
         if T::UNIT_ROUNDOFF < 1e-20 {
-            return (x, err);
+            return self.apply(b);
         }
         let u = T::UNIT_ROUNDOFF;
+        let x = self.product(b);
         let xf = x.map(|v| v.to_f64());
         let mut r = [T::from_f64(0.0); 4];
         let mut rho = [0.0; 4];
+        let fma = has_fma();
         for i in 0..4 {
-            let (res, bound) = residual(b[i].to_f64(), &self.m[i], &xf);
+            let (res, bound) = if fma {
+                // SAFETY: the CPU supports FMA (checked at run time by `has_fma`).
+                #[allow(unsafe_code)]
+                unsafe {
+                    residual_fma(b[i].to_f64(), &self.m_split[i], &xf)
+                }
+            } else {
+                residual(b[i].to_f64(), &self.m_split[i], &xf)
+            };
             r[i] = T::from_f64(res);
             rho[i] = bound;
         }
         let (dx, dx_err) = self.apply(&r);
         let mut out = x;
-        let mut out_err = err;
+        let mut out_err = [0.0; 4];
         for i in 0..4 {
-            let refined = x[i] + dx[i];
+            out[i] = x[i] + dx[i];
             let xr: f64 = (0..4).map(|c| self.abs_inv[i][c] * rho[c]).sum();
-            let e = dx_err[i] + xr + 2.0 * u * refined.to_f64().abs();
-            if e < err[i] {
-                out[i] = refined;
-                out_err[i] = e;
-            }
+            out_err[i] = dx_err[i] + xr + 2.0 * u * out[i].to_f64().abs();
         }
         (out, out_err)
+    }
+
+    /// `X b`.
+    fn product(&self, b: &[T; 4]) -> [T; 4] {
+        let mut x = [T::from_f64(0.0); 4];
+        for (r, xr) in x.iter_mut().enumerate() {
+            let row = &self.inv[r];
+            *xr = row[0] * b[0] + row[1] * b[1] + row[2] * b[2] + row[3] * b[3];
+        }
+        x
     }
 
     /// `X b` with the a-priori bound of the module documentation.
@@ -215,16 +228,61 @@ impl<T: Real> Frame<T> {
 
 /// `b - m . x` by Dot2 (compensated: as if computed in twice the precision, then rounded), and a
 /// bound on its error: `u |res| + gamma_5^2 (|b| + |m| |x|)` (Ogita, Rump, Oishi, Prop. 5.5).
-fn residual(b: f64, m: &[f64; 4], x: &[f64; 4]) -> (f64, f64) {
+/// `m` and `x` come split by [`crate::ddouble::split`], so every product is exact at 7 flops.
+fn residual(b: f64, m: &[(f64, f64); 4], x: &[f64; 4]) -> (f64, f64) {
+    let xs = x.map(crate::ddouble::split);
     let mut p = b;
     let mut s = 0.0;
     let mut mag = b.abs();
     for k in 0..4 {
-        let (h, e) = two_prod(-m[k], x[k]);
+        let (mh, ml) = m[k];
+        let (xh, xl) = xs[k];
+        let a = mh + ml;
+        let h = -(a * x[k]);
+        // -(a x) = h + e exactly (Dekker's product with the halves given).
+        let e = -((((mh * xh + h) + mh * xl) + ml * xh) + ml * xl);
         let (np, q) = two_sum(p, h);
         p = np;
         s += q + e;
-        mag += (m[k] * x[k]).abs();
+        mag += h.abs();
+    }
+    let res = p + s;
+    let g5 = gamma::<f64>(5);
+    (res, f64::EPSILON * 0.5 * res.abs() + g5 * g5 * mag * 2.0)
+}
+
+/// Whether the CPU has fused multiply-add (detected once; cached by the standard library).
+#[inline]
+fn has_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// [`residual`] with the exact products of a fused multiply-add: `e = fma(a, x, -a x)`.
+///
+/// # Safety
+/// The CPU must support FMA (on x86_64); without it `mul_add` would still be exact but slow, and
+/// the `target_feature` attribute makes the call undefined.
+#[cfg_attr(target_arch = "x86_64", target_feature(enable = "fma"))]
+#[allow(unsafe_code)]
+unsafe fn residual_fma(b: f64, m: &[(f64, f64); 4], x: &[f64; 4]) -> (f64, f64) {
+    let mut p = b;
+    let mut s = 0.0;
+    let mut mag = b.abs();
+    for k in 0..4 {
+        let a = m[k].0 + m[k].1;
+        let h = -(a * x[k]);
+        let e = (-a).mul_add(x[k], -h);
+        let (np, q) = two_sum(p, h);
+        p = np;
+        s += q + e;
+        mag += h.abs();
     }
     let res = p + s;
     let g5 = gamma::<f64>(5);
@@ -236,11 +294,6 @@ fn two_sum(a: f64, b: f64) -> (f64, f64) {
     let s = a + b;
     let bb = s - a;
     (s, (a - (s - bb)) + (b - bb))
-}
-
-#[inline(always)]
-fn two_prod(a: f64, b: f64) -> (f64, f64) {
-    crate::ddouble::two_prod(a, b)
 }
 
 #[cfg(test)]

@@ -94,12 +94,10 @@ fn cauchy_bound<T: Real>(c: &[T]) -> f64 {
 /// The root of `p` in `[a, b]` where `p(a)`, `p(b)` differ in sign: Newton's method from
 /// `start`, safeguarded by bisection whenever a step would leave the bracket or does not halve
 /// the previous step (the rule of `rtsafe`, Press et al., *Numerical Recipes*, §9.4).
-fn bracketed<T: Real>(c: &[T], a: T, b: T, start: T) -> T {
-    let fa = eval(c, a);
+fn bracketed<T: Real>(c: &[T], (a, fa): (T, T), (b, fb): (T, T), start: T) -> T {
     if fa.to_f64() == 0.0 {
         return a;
     }
-    let fb = eval(c, b);
     if fb.to_f64() == 0.0 {
         return b;
     }
@@ -177,7 +175,8 @@ fn simple_roots<T: Real>(c: &[T]) -> ArrayVec<T, 4> {
         }
         _ => {
             let crit = simple_roots(&derivative(c));
-            isolate(c, &crit, &mut out);
+            let fcrit: ArrayVec<T, 4> = crit.iter().map(|&x| eval(c, x)).collect();
+            isolate(c, &crit, &fcrit, &mut out);
         }
     }
     out
@@ -188,7 +187,7 @@ fn simple_roots<T: Real>(c: &[T]) -> ArrayVec<T, 4> {
 /// Starting points: in an outer interval, beyond the last critical point `x_c`, the root of the
 /// quadratic Taylor model `p(x_c) + p''(x_c) (x - x_c)^2 / 2` (or, without critical points, the
 /// inflection point); between two critical points, the midpoint.
-fn isolate<T: Real>(c: &[T], crit: &[T], out: &mut ArrayVec<T, 4>) {
+fn isolate<T: Real>(c: &[T], crit: &[T], fcrit: &[T], out: &mut ArrayVec<T, 4>) {
     let half = T::from_f64(0.5);
     let z = T::from_f64(0.0);
     let n = c.len() - 1;
@@ -215,17 +214,16 @@ fn isolate<T: Real>(c: &[T], crit: &[T], out: &mut ArrayVec<T, 4>) {
             // Inflection point of a monotone cubic (or any odd degree): -c_{n-1} / (n c_n).
             let xi = -(c[n - 1] / c[n].scale(n as f64));
             let start = if (xi + r).to_f64() > 0.0 && (r - xi).to_f64() > 0.0 { xi } else { z };
-            out.push(bracketed(c, -r, r, start));
+            out.push(bracketed(c, (-r, fa), (r, fb), start));
         }
         return;
     }
     let m = crit.len();
-    let fcrit: ArrayVec<T, 4> = crit.iter().map(|&x| eval(c, x)).collect();
     // Left outer interval.
     let fl = eval(c, -r);
     if !same_sign(fl, fcrit[0]) && fcrit[0].to_f64() != 0.0 {
         let start = quadratic_start(crit[0], fcrit[0], -r);
-        out.push(bracketed(c, -r, crit[0], start));
+        out.push(bracketed(c, (-r, fl), (crit[0], fcrit[0]), start));
     }
     for w in 0..m {
         if fcrit[w].to_f64() == 0.0 {
@@ -235,13 +233,13 @@ fn isolate<T: Real>(c: &[T], crit: &[T], out: &mut ArrayVec<T, 4>) {
         if w + 1 < m {
             if !same_sign(fcrit[w], fcrit[w + 1]) && fcrit[w + 1].to_f64() != 0.0 {
                 let start = (crit[w] + crit[w + 1]) * half;
-                out.push(bracketed(c, crit[w], crit[w + 1], start));
+                out.push(bracketed(c, (crit[w], fcrit[w]), (crit[w + 1], fcrit[w + 1]), start));
             }
         } else {
             let fr = eval(c, r);
             if !same_sign(fcrit[w], fr) {
                 let start = quadratic_start(crit[w], fcrit[w], r);
-                out.push(bracketed(c, crit[w], r, start));
+                out.push(bracketed(c, (crit[w], fcrit[w]), (r, fr), start));
             }
         }
     }
@@ -284,16 +282,17 @@ pub fn real_roots<T: Real>(c: &[T; 5], err: &[f64; 5], rel_tol: f64) -> Roots<T>
     };
     let d = derivative(cs);
     let crit = simple_roots(&d);
+    let fcrit: ArrayVec<T, 4> = crit.iter().map(|&x| eval(cs, x)).collect();
     let mut xs = ArrayVec::<T, 4>::new();
     if n <= 2 {
         xs = simple_roots(cs);
     } else {
-        isolate(cs, &crit, &mut xs);
+        isolate(cs, &crit, &fcrit, &mut xs);
     }
     // Critical points where |p| is within its error: a pair of roots may be born or lost there.
     let mut near_double: ArrayVec<T, 4> = ArrayVec::new();
-    for &xc in &crit {
-        if eval(cs, xc).to_f64().abs() <= bound(xc.to_f64()) {
+    for (&xc, fc) in crit.iter().zip(&fcrit) {
+        if fc.to_f64().abs() <= bound(xc.to_f64()) {
             res.certain = false;
             near_double.push(xc);
         }

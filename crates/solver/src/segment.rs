@@ -139,8 +139,8 @@ pub struct SegmentAnalysis {
     pub candidates: ArrayVec<Candidate, 4>,
     /// Admissible roots whose control points could not be computed reliably: the two ends
     /// disagree by more than [`MAX_RESIDUAL`] even in double-double (extreme reparameterisations,
-    /// `phi` ratios beyond `1e4`). They are not offered as candidates.
-    pub unreliable: ArrayVec<Candidate, 4>,
+    /// `phi` ratios beyond `1e4`). They are not offered as candidates: `(u, residual)`.
+    pub unreliable: ArrayVec<(f64, f64), 4>,
     /// The arithmetic of the accepted result.
     pub precision: Precision,
     /// Whether the accepted result passed every check listed in the module documentation.
@@ -240,8 +240,8 @@ impl SegmentAnalysis {
     /// candidate, [`SegmentFailure::ChoiceOutOfRange`] for an index beyond the candidates.
     pub fn choose(&self, choice: RootChoice) -> Result<usize, SegmentFailure> {
         if self.candidates.is_empty() {
-            if let Some(c) = self.unreliable.first() {
-                return Err(SegmentFailure::Unreliable { u: c.u, residual: c.residual });
+            if let Some(&(u, residual)) = self.unreliable.first() {
+                return Err(SegmentFailure::Unreliable { u, residual });
             }
             return Err(if self.roots.is_empty() {
                 SegmentFailure::NoRealRoot { coefficients: self.quartic }
@@ -561,16 +561,23 @@ fn evaluate<T: Real>(data: &SegmentData) -> Result<Evaluation<T>, SegmentFailure
 
 fn convert<T: Real>(e: Evaluation<T>, precision: Precision) -> SegmentAnalysis {
     let f = |m: &[[T; 4]; 2]| m.map(|r| r.map(|x| x.to_f64()));
-    let (candidates, unreliable): (Vec<Candidate>, Vec<Candidate>) =
-        e.candidates.into_iter().partition(|c| c.residual <= MAX_RESIDUAL);
+    let mut candidates = e.candidates;
+    let mut unreliable = ArrayVec::new();
+    candidates.retain(|c| {
+        let ok = c.residual <= MAX_RESIDUAL;
+        if !ok {
+            unreliable.push((c.u, c.residual));
+        }
+        ok
+    });
     SegmentAnalysis {
         alpha: f(&e.alpha),
         beta: f(&e.beta),
         quartic: e.quartic.map(|x| x.to_f64()),
         roots: e.roots,
         root_v: e.root_v,
-        candidates: candidates.into_iter().collect(),
-        unreliable: unreliable.into_iter().collect(),
+        candidates,
+        unreliable,
         precision,
         certified: e.uncertain.is_none(),
         uncertain: e.uncertain,

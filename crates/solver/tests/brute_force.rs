@@ -14,140 +14,151 @@
 
 mod verify_common;
 
-use core::ops::{Add, Mul, Sub};
-use g3motion_solver::{SegmentData, solve_segment};
+use g3motion_solver::{Candidate, solve_segment};
 use verify_common::{Rng, frame_coords, random_segment, rel_diff};
 
 const N: usize = 12;
+thread_local! { static ITS: std::cell::RefCell<Vec<usize>> = const { std::cell::RefCell::new(Vec::new()) }; }
 /// Starting points per segment.
 const STARTS: usize = 200;
+/// Below this, a converged `phi_{j,1}` is a degenerate (non-regular) limit, not a solution.
+const PHI_DEGENERATE: f64 = 1e-6;
 
-/// A forward-mode dual number with the gradient in the twelve unknowns.
-#[derive(Clone, Copy, Debug)]
-struct D {
-    v: f64,
-    g: [f64; N],
+/// The system, set up for one segment.
+///
+/// Unknowns `z = [lambda_{0,1..3}, phi_{0,1..3}, lambda_{1,1..3}, phi_{1,1..3}]`. In frame
+/// coordinates `Q_0 = e_0`, `Q_1 = e_1`, `U_0 = e_2`, `U_1 = e_3`, `U_j^[2] = a_j`, `U_j^[3] = b_j`,
+/// conditions (3) with (5) give the end derivatives (end-`j` data and unknowns)
+///
+/// ```text
+/// q'(j)   = lambda_1 Q + phi_1 U
+/// q''(j)  = lambda_2 Q + (2 lambda_1 phi_1 + phi_2) U + phi_1^2 U^[2]
+/// q'''(j) = lambda_3 Q + (3 lambda_2 phi_1 + 3 lambda_1 phi_2 + phi_3) U
+///           + 3 (lambda_1 phi_1^2 + phi_1 phi_2) U^[2] + phi_1^3 U^[3]
+/// ```
+///
+/// i.e. `q^(k)(j)` is a combination of constant vectors with nine scalar polynomials `p_{j,m}(z)`
+/// per end. The Bézier relations `q'(0) = 4 (B1 - B0)`, `q''(0) = 12 (B2 - 2 B1 + B0)`,
+/// `q'''(0) = 24 (B3 - 3 B2 + 3 B1 - B0)` (and their mirror images at `t = 1`) give the inner
+/// control points from each end:
+///
+/// ```text
+/// left:  B1 = Q0 + q'(0)/4,  B2 = Q0 + q'(0)/2 + q''(0)/12,  B3 = Q0 + 3 q'(0)/4 + q''(0)/4 + q'''(0)/24
+/// right: B3 = Q1 - q'(1)/4,  B2 = Q1 - q'(1)/2 + q''(1)/12,  B1 = Q1 - 3 q'(1)/4 + q''(1)/4 - q'''(1)/24
+/// ```
+///
+/// and the twelve equations are `B_i(left) - B_i(right) = 0`, `i = 1, 2, 3`, in coordinates:
+/// `F(z) = c + sum_{j,m} p_{j,m}(z) w_{j,m}` with constant `c`, `w_{j,m}` in R^12.
+struct System {
+    c: [f64; N],
+    /// `w[j][m]`, `m` in the order of [`System::polys`].
+    w: [[[f64; N]; 9]; 2],
 }
 
-impl D {
-    fn c(v: f64) -> Self {
-        D { v, g: [0.0; N] }
-    }
-    fn var(v: f64, i: usize) -> Self {
-        let mut g = [0.0; N];
-        g[i] = 1.0;
-        D { v, g }
-    }
-}
-
-impl Add for D {
-    type Output = D;
-    fn add(self, o: D) -> D {
-        let mut g = self.g;
-        for (a, b) in g.iter_mut().zip(o.g) {
-            *a += b;
+impl System {
+    fn new(a: &[[f64; 4]; 2], b: &[[f64; 4]; 2]) -> Self {
+        let e = |i: usize| {
+            let mut v = [0.0; 4];
+            v[i] = 1.0;
+            v
+        };
+        // weights[j][order][block]: the weight of q^(order+1)(j) in block B_{block+1}(left) - B_{block+1}(right).
+        let weights: [[[f64; 3]; 3]; 2] = [
+            // End 0: B1 gets q'/4; B2 gets q'/2 + q''/12; B3 gets 3q'/4 + q''/4 + q'''/24.
+            [[0.25, 0.5, 0.75], [0.0, 1.0 / 12.0, 0.25], [0.0, 0.0, 1.0 / 24.0]],
+            // End 1, subtracted: B1 = Q1 - 3q'/4 + q''/4 - q'''/24, B2 = Q1 - q'/2 + q''/12, B3 = Q1 - q'/4.
+            [[0.75, 0.5, 0.25], [-0.25, -1.0 / 12.0, 0.0], [1.0 / 24.0, 0.0, 0.0]],
+        ];
+        let mut w = [[[0.0; N]; 9]; 2];
+        for j in 0..2 {
+            // (derivative order, vector) multiplied by each polynomial of `polys`.
+            let vecs: [(usize, [f64; 4]); 9] = [
+                (0, e(j)),
+                (0, e(2 + j)),
+                (1, e(j)),
+                (1, e(2 + j)),
+                (1, a[j]),
+                (2, e(j)),
+                (2, e(2 + j)),
+                (2, a[j]),
+                (2, b[j]),
+            ];
+            for (m, (order, v)) in vecs.iter().enumerate() {
+                for blk in 0..3 {
+                    for i in 0..4 {
+                        w[j][m][4 * blk + i] = weights[j][*order][blk] * v[i];
+                    }
+                }
+            }
         }
-        D { v: self.v + o.v, g }
-    }
-}
-
-impl Sub for D {
-    type Output = D;
-    fn sub(self, o: D) -> D {
-        let mut g = self.g;
-        for (a, b) in g.iter_mut().zip(o.g) {
-            *a -= b;
+        // c = Q0 - Q1 in each block.
+        let mut c = [0.0; N];
+        for blk in 0..3 {
+            c[4 * blk] = 1.0;
+            c[4 * blk + 1] = -1.0;
         }
-        D { v: self.v - o.v, g }
+        System { c, w }
     }
-}
 
-impl Mul for D {
-    type Output = D;
-    fn mul(self, o: D) -> D {
-        let mut g = [0.0; N];
-        for i in 0..N {
-            g[i] = self.g[i] * o.v + self.v * o.g[i];
+    /// The nine polynomials of one end and their gradients with respect to
+    /// `(lambda_1, lambda_2, lambda_3, phi_1, phi_2, phi_3)` of that end.
+    fn polys(z: &[f64; 6]) -> ([f64; 9], [[f64; 6]; 9]) {
+        let [l1, l2, l3, f1, f2, f3] = *z;
+        let p = [
+            l1,
+            f1,
+            l2,
+            2.0 * l1 * f1 + f2,
+            f1 * f1,
+            l3,
+            3.0 * l2 * f1 + 3.0 * l1 * f2 + f3,
+            3.0 * (l1 * f1 * f1 + f1 * f2),
+            f1 * f1 * f1,
+        ];
+        let g = [
+            [1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0, 0.0, 0.0, 0.0],
+            [2.0 * f1, 0.0, 0.0, 2.0 * l1, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 2.0 * f1, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+            [3.0 * f2, 3.0 * f1, 0.0, 3.0 * l2, 3.0 * l1, 1.0],
+            [3.0 * f1 * f1, 0.0, 0.0, 6.0 * l1 * f1 + 3.0 * f2, 3.0 * f1, 0.0],
+            [0.0, 0.0, 0.0, 3.0 * f1 * f1, 0.0, 0.0],
+        ];
+        (p, g)
+    }
+
+    /// `F(z)` and its Jacobian (rows: equations).
+    fn eval(&self, x: &[f64; N]) -> ([f64; N], [[f64; N]; N]) {
+        let (f, j, _) = self.eval_scaled(x);
+        (f, j)
+    }
+
+    /// `F(z)`, its Jacobian and the size of its terms, `|c| + sum |p_{j,m}(z)| |w_{j,m}|`, the
+    /// scale that rounding errors of `F` are relative to.
+    fn eval_scaled(&self, x: &[f64; N]) -> ([f64; N], [[f64; N]; N], f64) {
+        let mut scale = norm(&self.c);
+        let mut f = self.c;
+        let mut jac = [[0.0; N]; N];
+        for j in 0..2 {
+            let zj = [x[6 * j], x[6 * j + 1], x[6 * j + 2], x[6 * j + 3], x[6 * j + 4], x[6 * j + 5]];
+            let (p, g) = Self::polys(&zj);
+            for m in 0..9 {
+                let w = &self.w[j][m];
+                scale += p[m].abs() * norm(w);
+                for r in 0..N {
+                    if w[r] != 0.0 {
+                        f[r] += p[m] * w[r];
+                        for v in 0..6 {
+                            jac[r][6 * j + v] += g[m][v] * w[r];
+                        }
+                    }
+                }
+            }
         }
-        D { v: self.v * o.v, g }
+        (f, jac, scale)
     }
-}
-
-impl Mul<f64> for D {
-    type Output = D;
-    fn mul(self, s: f64) -> D {
-        D { v: self.v * s, g: self.g.map(|x| x * s) }
-    }
-}
-
-type V4 = [D; 4];
-
-fn lin(terms: &[(D, [f64; 4])]) -> V4 {
-    let mut out = [D::c(0.0); 4];
-    for (s, v) in terms {
-        for i in 0..4 {
-            out[i] = out[i] + *s * v[i];
-        }
-    }
-    out
-}
-
-fn comb(terms: &[(f64, V4)]) -> V4 {
-    let mut out = [D::c(0.0); 4];
-    for (s, v) in terms {
-        for i in 0..4 {
-            out[i] = out[i] + v[i] * *s;
-        }
-    }
-    out
-}
-
-const E: [[f64; 4]; 4] = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
-
-/// The unknowns: `z = [lambda_{0,1..3}, phi_{0,1..3}, lambda_{1,1..3}, phi_{1,1..3}]`.
-/// Returns the twelve residuals `B_i(left) - B_i(right)`, `i = 1, 2, 3`, in frame coordinates.
-fn residual(z: &[D; N], a: &[[f64; 4]; 2], b: &[[f64; 4]; 2]) -> [D; N] {
-    let c = D::c;
-    // Derivatives of q at the ends from (3); coordinates: Q0 = e0, Q1 = e1, U0 = e2, U1 = e3.
-    let ders = |j: usize| -> [V4; 3] {
-        let (q, u) = (E[j], E[2 + j]);
-        let l = [z[6 * j], z[6 * j + 1], z[6 * j + 2]];
-        let f = [z[6 * j + 3], z[6 * j + 4], z[6 * j + 5]];
-        let d1 = lin(&[(l[0], q), (f[0], u)]);
-        let d2 = lin(&[(l[1], q), (c(2.0) * l[0] * f[0] + f[1], u), (f[0] * f[0], a[j])]);
-        let d3 = lin(&[
-            (l[2], q),
-            (c(3.0) * l[1] * f[0] + c(3.0) * l[0] * f[1] + f[2], u),
-            (c(3.0) * (l[0] * f[0] * f[0] + f[0] * f[1]), a[j]),
-            (f[0] * f[0] * f[0], b[j]),
-        ]);
-        [d1, d2, d3]
-    };
-    let [l1, l2, l3] = ders(0);
-    let [r1, r2, r3] = ders(1);
-    let e0 = lin(&[(c(1.0), E[0])]);
-    let e1 = lin(&[(c(1.0), E[1])]);
-    // Left: B1 = B0 + q'(0)/4, B2 = 2 B1 - B0 + q''(0)/12, B3 = 3 B2 - 3 B1 + B0 + q'''(0)/24.
-    let b1l = comb(&[(1.0, e0), (0.25, l1)]);
-    let b2l = comb(&[(2.0, b1l), (-1.0, e0), (1.0 / 12.0, l2)]);
-    let b3l = comb(&[(3.0, b2l), (-3.0, b1l), (1.0, e0), (1.0 / 24.0, l3)]);
-    // Right: B3 = B4 - q'(1)/4, B2 = 2 B3 - B4 + q''(1)/12, B1 = 3 B2 - 3 B3 + B4 - q'''(1)/24.
-    let b3r = comb(&[(1.0, e1), (-0.25, r1)]);
-    let b2r = comb(&[(2.0, b3r), (-1.0, e1), (1.0 / 12.0, r2)]);
-    let b1r = comb(&[(3.0, b2r), (-3.0, b3r), (1.0, e1), (-1.0 / 24.0, r3)]);
-    let mut out = [c(0.0); N];
-    for i in 0..4 {
-        out[i] = b1l[i] - b1r[i];
-        out[4 + i] = b2l[i] - b2r[i];
-        out[8 + i] = b3l[i] - b3r[i];
-    }
-    out
-}
-
-fn eval(x: &[f64; N], a: &[[f64; 4]; 2], b: &[[f64; 4]; 2]) -> ([f64; N], [[f64; N]; N]) {
-    let z: [D; N] = core::array::from_fn(|i| D::var(x[i], i));
-    let r = residual(&z, a, b);
-    (r.map(|d| d.v), r.map(|d| d.g))
 }
 
 fn norm(v: &[f64; N]) -> f64 {
@@ -182,14 +193,33 @@ fn solve(mut m: [[f64; N]; N], mut rhs: [f64; N]) -> Option<[f64; N]> {
     y.iter().all(|v| v.is_finite()).then_some(y)
 }
 
-/// Levenberg–Marquardt (Marquardt's diagonal scaling) from `x`, then Newton polishing.
-/// Returns the solution if `|F| <= 1e-13` was reached.
-fn levenberg_marquardt(mut x: [f64; N], a: &[[f64; 4]; 2], b: &[[f64; 4]; 2]) -> Option<[f64; N]> {
-    let (mut f, mut j) = eval(&x, a, b);
+/// `F` and its Jacobian in the variables `y`, where `y = z` except `y_3 = ln phi_{0,1}`,
+/// `y_9 = ln phi_{1,1}`: the search then stays among `phi_{j,1} > 0`, and cannot fall into
+/// the degenerate limit `phi_{j,1} = 0` (where the equations have a continuum of solutions)
+/// without `y` diverging.
+fn eval_log(sys: &System, y: &[f64; N]) -> ([f64; N], [[f64; N]; N], f64) {
+    let mut x = *y;
+    x[3] = y[3].exp();
+    x[9] = y[9].exp();
+    let (f, mut j, scale) = sys.eval_scaled(&x);
+    for row in j.iter_mut() {
+        row[3] *= x[3];
+        row[9] *= x[9];
+    }
+    (f, j, scale)
+}
+
+/// Levenberg–Marquardt (Marquardt's diagonal scaling) in the variables of [`eval_log`] from `y`,
+/// the variables with `frozen[i]` held fixed; at most `iterations` steps, stopping at
+/// `|F| <= tol` times the size of its terms. `None` when it stalls or `phi_{j,1}` leaves `[1e-6, 1e6]`.
+fn levenberg_marquardt(mut y: [f64; N], sys: &System, frozen: &[bool; N], iterations: usize, tol: f64) -> Option<[f64; N]> {
+    let (mut f, mut j, mut scale) = eval_log(sys, &y);
     let mut mu = 1e-3;
-    for _ in 0..200 {
+    let bound = 1e6f64.ln();
+    for it in 0..iterations {
         let fn0 = norm(&f);
-        if fn0 <= 1e-11 {
+        if fn0 <= tol * scale {
+            if iterations > 100 { ITS.with(|c| c.borrow_mut().push(it)); }
             break;
         }
         // J^T J + mu diag(J^T J), J^T F.
@@ -197,45 +227,92 @@ fn levenberg_marquardt(mut x: [f64; N], a: &[[f64; 4]; 2], b: &[[f64; 4]; 2]) ->
         let mut jtf = [0.0; N];
         for r in 0..N {
             for p in 0..N {
+                if frozen[p] {
+                    continue;
+                }
                 jtf[p] += j[r][p] * f[r];
                 for q in 0..N {
-                    jtj[p][q] += j[r][p] * j[r][q];
+                    if !frozen[q] {
+                        jtj[p][q] += j[r][p] * j[r][q];
+                    }
                 }
             }
         }
+        for p in 0..N {
+            if frozen[p] {
+                jtj[p][p] = 1.0;
+            }
+        }
         let mut accepted = false;
-        for _ in 0..12 {
+        for _ in 0..10 {
             let mut m = jtj;
             for p in 0..N {
                 m[p][p] += mu * jtj[p][p].max(1e-12);
             }
             let Some(step) = solve(m, jtf.map(|v| -v)) else { break };
-            let xn: [f64; N] = core::array::from_fn(|i| x[i] + step[i]);
-            let (fnew, jnew) = eval(&xn, a, b);
+            let yn: [f64; N] = core::array::from_fn(|i| y[i] + step[i]);
+            let (fnew, jnew, snew) = eval_log(sys, &yn);
             if norm(&fnew) < fn0 {
-                (x, f, j) = (xn, fnew, jnew);
+                (y, f, j, scale) = (yn, fnew, jnew, snew);
                 mu = (mu / 3.0).max(1e-12);
                 accepted = true;
                 break;
             }
             mu *= 4.0;
         }
-        if !accepted || x.iter().any(|v| v.abs() > 1e8) {
+        if !accepted || y[3].abs() > bound || y[9].abs() > bound || y.iter().any(|v| !(v.abs() < 1e8)) {
             return None;
         }
     }
-    // Newton polishing.
-    for _ in 0..4 {
+    Some(y)
+}
+
+/// One start: Levenberg–Marquardt for the ten other unknowns with `phi_{0,1}`, `phi_{1,1}` fixed
+/// at their starting values (a cheap way to bring the start near the solution manifold), then
+/// for all twelve, then Newton's method to polish. Returns `z` if `|F| <= 1e-13` times the size
+/// of its terms.
+fn solve_from(start: [f64; N], sys: &System) -> Option<[f64; N]> {
+    let mut y = start;
+    y[3] = start[3].ln();
+    y[9] = start[9].ln();
+    let mut frozen = [false; N];
+    frozen[3] = true;
+    frozen[9] = true;
+    if let Some(y1) = levenberg_marquardt(y, sys, &frozen, 8, 1e-10) {
+        y = y1;
+    }
+    // Newton's method with backtracking on |F|.
+    let (mut f, mut j, mut scale) = eval_log(sys, &y);
+    let bound = 1e6f64.ln();
+    for it in 0..60 {
+        let fn0 = norm(&f);
+        if fn0 <= 1e-14 * scale {
+            ITS.with(|c| c.borrow_mut().push(it));
+            break;
+        }
         let step = solve(j, f.map(|v| -v))?;
-        let xn: [f64; N] = core::array::from_fn(|i| x[i] + step[i]);
-        let (fnew, jnew) = eval(&xn, a, b);
-        if norm(&fnew) <= norm(&f) {
-            (x, f, j) = (xn, fnew, jnew);
-        } else {
+        let mut t = 1.0;
+        let mut accepted = false;
+        for _ in 0..12 {
+            let yn: [f64; N] = core::array::from_fn(|i| y[i] + t * step[i]);
+            let (fnew, jnew, snew) = eval_log(sys, &yn);
+            if norm(&fnew) < fn0 {
+                (y, f, j, scale) = (yn, fnew, jnew, snew);
+                accepted = true;
+                break;
+            }
+            t *= 0.5;
+        }
+        // Give up on starts that stall far from a solution.
+        let stalled = it >= 25 && fn0 > 1e-4 * scale;
+        if !accepted || stalled || y[3].abs() > bound || y[9].abs() > bound {
             break;
         }
     }
-    (norm(&f) <= 1e-13).then_some(x)
+    let mut z = y;
+    z[3] = y[3].exp();
+    z[9] = y[9].exp();
+    (norm(&f) <= 1e-13 * scale).then_some(z)
 }
 
 /// A random start: `phi_{j,1}` log-uniform in `[0.02, 20]`, the higher-order unknowns of the
@@ -256,22 +333,53 @@ fn random_start(rng: &mut Rng) -> [f64; N] {
     x
 }
 
-/// The distinct admissible solutions `(phi_{0,1}, phi_{1,1})` found from [`STARTS`] starts,
-/// and how many starts converged at all.
-fn brute_force(d: &SegmentData, rng: &mut Rng) -> (Vec<(f64, f64)>, usize) {
-    let (a, b) = frame_coords(d).unwrap();
-    let mut found: Vec<(f64, f64)> = Vec::new();
-    let mut converged = 0;
+/// What the random starts found on one segment.
+struct Found {
+    /// Distinct admissible `(phi_{0,1}, phi_{1,1})`, increasing in `u = phi_{0,1} phi_{1,1}`.
+    admissible: Vec<(f64, f64)>,
+    /// Starts that converged to any solution.
+    converged: usize,
+    /// Converged to `phi_{0,1} < 0` or `phi_{1,1} < 0`.
+    negative: usize,
+    /// Converged to a degenerate limit `phi_{j,1} ~ 0`.
+    degenerate: usize,
+}
+
+fn brute_force(sys: &System, rng: &mut Rng) -> Found {
+    let mut out = Found { admissible: Vec::new(), converged: 0, negative: 0, degenerate: 0 };
     for _ in 0..STARTS {
-        let Some(x) = levenberg_marquardt(random_start(rng), &a, &b) else { continue };
-        converged += 1;
+        let Some(x) = solve_from(random_start(rng), sys) else { continue };
+        out.converged += 1;
         let (p0, p1) = (x[3], x[9]);
-        if p0 > 0.0 && p1 > 0.0 && !found.iter().any(|&(q0, q1)| rel_diff(p0, q0) < 1e-6 && rel_diff(p1, q1) < 1e-6) {
-            found.push((p0, p1));
+        if p0.abs() < PHI_DEGENERATE || p1.abs() < PHI_DEGENERATE {
+            out.degenerate += 1;
+        } else if p0 < 0.0 || p1 < 0.0 {
+            out.negative += 1;
+        } else if !out.admissible.iter().any(|&(q0, q1)| rel_diff(p0, q0) < 1e-6 && rel_diff(p1, q1) < 1e-6) {
+            out.admissible.push((p0, p1));
         }
     }
-    found.sort_by(|x, y| (x.0 * x.1).total_cmp(&(y.0 * y.1)));
-    (found, converged)
+    out.admissible.sort_by(|x, y| (x.0 * x.1).total_cmp(&(y.0 * y.1)));
+    out
+}
+
+/// `|F|` of the system at a candidate's reported `lambda`, `phi`.
+fn residual_at(sys: &System, c: &Candidate) -> f64 {
+    let x = [
+        c.lambda[0][0],
+        c.lambda[0][1],
+        c.lambda[0][2],
+        c.phi[0][0],
+        c.phi[0][1],
+        c.phi[0][2],
+        c.lambda[1][0],
+        c.lambda[1][1],
+        c.lambda[1][2],
+        c.phi[1][0],
+        c.phi[1][1],
+        c.phi[1][2],
+    ];
+    norm(&sys.eval(&x).0)
 }
 
 #[test]
@@ -282,15 +390,19 @@ fn twelve_equations_by_levenberg_marquardt_match_the_candidates() {
     let mut failures = Vec::new();
     let mut max_err = 0.0f64;
     let mut histogram = [0usize; 5];
-    println!("{:>4} {:>5} {:>9} {:>10} {:>10}  phi_01, phi_11 (solver)", "seg", "cands", "converged", "found", "max rel");
+    let (mut degenerate, mut negative, mut starts) = (0, 0, 0);
+    println!(
+        "{:>4} {:>5} {:>9} {:>6} {:>9}  solver (phi_01, phi_11) and |F| of (3) at them",
+        "seg", "cands", "converged", "found", "max rel"
+    );
     let mut tried = 0;
     while (with < 30 || without < 10) && tried < 2000 {
         tried += 1;
         let d = random_segment(&mut rng);
         let Ok(analysis) = solve_segment(&d) else { continue };
         let n = analysis.candidates.len();
-        // Keep moderately scaled segments, where random starts of the size of [`random_start`]
-        // can be expected to reach every solution.
+        // Keep moderately scaled, well-conditioned segments, where random starts of the size of
+        // `random_start` can be expected to reach every solution.
         let in_range = analysis.candidates.iter().all(|c| c.phi.iter().all(|p| (0.05..=10.0).contains(&p[0])));
         if analysis.frame_condition > 1e3 || !analysis.unreliable.is_empty() || !in_range {
             continue;
@@ -304,28 +416,46 @@ fn twelve_equations_by_levenberg_marquardt_match_the_candidates() {
             without += 1;
         }
         histogram[n] += 1;
-        let (found, converged) = brute_force(&d, &mut start_rng);
+        let (a, b) = frame_coords(&d).unwrap();
+        let sys = System::new(&a, &b);
+        let found = brute_force(&sys, &mut start_rng);
+        starts += STARTS;
+        degenerate += found.degenerate;
+        negative += found.negative;
         let solver: Vec<(f64, f64)> = analysis.candidates.iter().map(|c| (c.phi[0][0], c.phi[1][0])).collect();
+        let at_solver: Vec<String> = analysis.candidates.iter().map(|c| format!("{:.1e}", residual_at(&sys, c))).collect();
         let mut err = 0.0f64;
-        let mut ok = found.len() == solver.len();
+        let mut ok = found.admissible.len() == solver.len();
         if ok {
-            for (f, s) in found.iter().zip(&solver) {
+            for (f, s) in found.admissible.iter().zip(&solver) {
                 err = err.max(rel_diff(f.0, s.0)).max(rel_diff(f.1, s.1));
             }
             ok = err <= 1e-8;
             max_err = max_err.max(err);
         }
-        println!("{:>4} {:>5} {:>9} {:>10} {:>10.2e}  {:?}", tried, n, converged, found.len(), err, solver);
+        println!(
+            "{:>4} {:>5} {:>9} {:>6} {:>9.1e}  {:?} {:?}",
+            tried,
+            n,
+            found.converged,
+            found.admissible.len(),
+            err,
+            solver.iter().map(|p| format!("({:.6}, {:.6})", p.0, p.1)).collect::<Vec<_>>(),
+            at_solver
+        );
         if !ok {
             failures.push(format!(
-                "segment {tried}: solver (phi_01, phi_11) = {solver:?}, Levenberg-Marquardt found {found:?}\n  data: {d:?}"
+                "segment {tried}: solver (phi_01, phi_11) = {solver:?}, Levenberg-Marquardt found {:?}\n  data: {d:?}",
+                found.admissible
             ));
         }
     }
     println!(
-        "segments compared: {} with candidates, {} without; candidate-count histogram {:?}; max rel. phi difference {:.2e}",
-        with, without, histogram, max_err
+        "compared {with} segments with candidates and {without} without ({starts} starts); candidate-count histogram \
+         {histogram:?}; converged to phi < 0: {negative}, to the degenerate limit phi ~ 0: {degenerate}; max rel. \
+         (phi_01, phi_11) difference {max_err:.2e}"
     );
+    ITS.with(|c| { let mut v = c.borrow().clone(); v.sort(); let n = v.len(); println!("its: n {} median {} p90 {} p99 {} max {}", n, v[n/2], v[n*9/10], v[n*99/100], v[n-1]); });
     for f in &failures {
         println!("MISMATCH {f}");
     }

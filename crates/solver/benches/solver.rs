@@ -1,0 +1,77 @@
+//! Criterion benchmarks of the solver: one segment, whole splines with Algorithm 1, the whole
+//! motion (estimation, translation, time), and pose evaluation.
+//!
+//! `cargo bench -p g3motion-solver --bench solver`
+
+use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use g3motion_solver::examples::{curve38, smooth_motion_project};
+use g3motion_solver::prepare::Prepared;
+use g3motion_solver::spline::SphericalSpline;
+use g3motion_solver::{Motion, Pose, SegmentData, solve_segment};
+use std::hint::black_box;
+
+fn segment_data(h: f64, k: usize) -> SegmentData {
+    let a = curve38(k as f64 * h);
+    let b = curve38((k + 1) as f64 * h);
+    SegmentData { q: [a[0], b[0]], u: [a[1], b[1]], u2: [a[2], b[2]], u3: [a[3], b[3]] }
+}
+
+fn one_segment(c: &mut Criterion) {
+    let mut g = c.benchmark_group("segment");
+    // Example 2's segments (Algorithm 1 data, certified in f64) and Example 1's (exact data,
+    // clustered roots: double-double) and dense data (h = 1/32, double-double).
+    let p = smooth_motion_project(10, 0.5, 50.0);
+    let data = Prepared::new(&p).unwrap();
+    let alg1 = data.segment_data(3);
+    g.bench_function("algorithm1-data", |b| b.iter(|| solve_segment(black_box(&alg1))));
+    let ex1 = segment_data(1.0, 3);
+    g.bench_function("example1-exact-data", |b| b.iter(|| solve_segment(black_box(&ex1))));
+    let dense = segment_data(1.0 / 32.0, 40);
+    g.bench_function("dense-h-1/32", |b| b.iter(|| solve_segment(black_box(&dense))));
+    g.finish();
+}
+
+fn spline(c: &mut Criterion) {
+    let mut g = c.benchmark_group("spline-algorithm1");
+    g.sample_size(10);
+    for n in [10usize, 1_000, 100_000] {
+        let p = smooth_motion_project(n, 0.5, 50.0);
+        let prepared = Prepared::new(&p).unwrap();
+        g.throughput(Throughput::Elements(n as u64));
+        // Algorithm 1 and every segment's spherical solve, from the prepared data.
+        g.bench_with_input(BenchmarkId::new("algorithm1+solve", n), &n, |b, _| {
+            b.iter_batched(
+                || prepared.clone(),
+                |mut d| {
+                    d.apply_algorithm1(None);
+                    SphericalSpline::solve(&d, |_| Default::default())
+                },
+                BatchSize::LargeInput,
+            )
+        });
+        // Everything: validation, normalisation, Algorithm 1, solve, translation, time maps.
+        g.bench_with_input(BenchmarkId::new("motion", n), &n, |b, _| b.iter(|| Motion::new(black_box(&p)).unwrap()));
+    }
+    g.finish();
+}
+
+fn poses(c: &mut Criterion) {
+    let mut g = c.benchmark_group("pose");
+    let p = smooth_motion_project(1_000, 0.5, 50.0);
+    let m = Motion::new(&p).unwrap();
+    assert!(m.all_admissible());
+    let n = 1_000_000;
+    let params: Vec<f64> = (0..n).map(|i| 1000.0 * ((i as f64 * 0.618_033_988_75) % 1.0)).collect();
+    let mut out = vec![Pose::default(); n];
+    g.throughput(Throughput::Elements(n as u64));
+    g.bench_function("batch-1e6-random", |b| b.iter(|| m.poses(black_box(&params), &mut out)));
+    let sorted: Vec<f64> = (0..n).map(|i| 1000.0 * i as f64 / n as f64).collect();
+    g.bench_function("batch-1e6-sorted", |b| b.iter(|| m.poses(black_box(&sorted), &mut out)));
+    g.throughput(Throughput::Elements(1));
+    g.bench_function("single", |b| b.iter(|| m.pose(black_box(437.25))));
+    g.bench_function("single-by-time", |b| b.iter(|| m.pose_at_time(black_box(218.6))));
+    g.finish();
+}
+
+criterion_group!(benches, one_segment, spline, poses);
+criterion_main!(benches);
