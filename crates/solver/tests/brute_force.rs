@@ -1,5 +1,5 @@
-//! An independent solve of the twelve scalar equations of a segment by Levenberg–Marquardt from
-//! many random starting points, compared with the solver's admissible candidates.
+//! An independent solve of the twelve scalar equations of a segment by Newton's method from many
+//! random starting points, compared with the solver's admissible candidates.
 //!
 //! The equations are derived here directly from (3) with `lambda_{0,0} = lambda_{1,0} = 1` (5):
 //! the inner control points `B_1, B_2, B_3` computed from the left end ((9)–(11)) must equal
@@ -9,8 +9,14 @@
 //! the three quaternion equations are twelve scalar polynomial equations in the twelve unknowns
 //! `lambda_{j,1..3}`, `phi_{j,1..3}` — the system (15) up to linear combination.
 //!
-//! Every converged solution with `phi_{0,1} > 0` and `phi_{1,1} > 0` is an admissible solution;
-//! after deduplication their set must be the solver's candidate set.
+//! The search runs in the variables `ln phi_{0,1}`, `ln phi_{1,1}` (and the other ten as they
+//! are), so every solution it can converge to has `phi_{0,1} > 0`, `phi_{1,1} > 0`, i.e. is
+//! admissible; this also keeps it away from the degenerate limit `phi_{j,1} -> 0` (non-regular
+//! reparameterisations), which attracts most starts otherwise. Each of the
+//! [`STARTS`] starts draws `phi_{j,1}` log-uniformly and the other unknowns at the matching scale,
+//! fits the other ten unknowns by a few Levenberg–Marquardt steps with `phi_{j,1}` held, then runs
+//! Newton's method with backtracking on all twelve. The distinct converged solutions (`1e-6`
+//! relative) must be the solver's candidates: the same number, `(phi_{0,1}, phi_{1,1})` to `1e-8`.
 
 mod verify_common;
 
@@ -18,11 +24,8 @@ use g3motion_solver::{Candidate, solve_segment};
 use verify_common::{Rng, frame_coords, random_segment, rel_diff};
 
 const N: usize = 12;
-thread_local! { static ITS: std::cell::RefCell<Vec<usize>> = const { std::cell::RefCell::new(Vec::new()) }; }
 /// Starting points per segment.
 const STARTS: usize = 200;
-/// Below this, a converged `phi_{j,1}` is a degenerate (non-regular) limit, not a solution.
-const PHI_DEGENERATE: f64 = 1e-6;
 
 /// The system, set up for one segment.
 ///
@@ -51,8 +54,10 @@ const PHI_DEGENERATE: f64 = 1e-6;
 /// `F(z) = c + sum_{j,m} p_{j,m}(z) w_{j,m}` with constant `c`, `w_{j,m}` in R^12.
 struct System {
     c: [f64; N],
-    /// `w[j][m]`, `m` in the order of [`System::polys`].
-    w: [[[f64; N]; 9]; 2],
+    /// `w[j][m]`, `m` in the order of [`System::polys`], as its non-zero entries `(row, value)`.
+    w: [[Vec<(usize, f64)>; 9]; 2],
+    /// `|w[j][m]|`.
+    w_norm: [[f64; 9]; 2],
 }
 
 impl System {
@@ -97,7 +102,12 @@ impl System {
             c[4 * blk] = 1.0;
             c[4 * blk + 1] = -1.0;
         }
-        System { c, w }
+        let sparse = |v: &[f64; N]| v.iter().enumerate().filter(|e| *e.1 != 0.0).map(|(r, &x)| (r, x)).collect();
+        System {
+            c,
+            w: [0, 1].map(|j| core::array::from_fn(|m| sparse(&w[j][m]))),
+            w_norm: [0, 1].map(|j| core::array::from_fn(|m| norm(&w[j][m]))),
+        }
     }
 
     /// The nine polynomials of one end and their gradients with respect to
@@ -145,14 +155,12 @@ impl System {
             let zj = [x[6 * j], x[6 * j + 1], x[6 * j + 2], x[6 * j + 3], x[6 * j + 4], x[6 * j + 5]];
             let (p, g) = Self::polys(&zj);
             for m in 0..9 {
-                let w = &self.w[j][m];
-                scale += p[m].abs() * norm(w);
-                for r in 0..N {
-                    if w[r] != 0.0 {
-                        f[r] += p[m] * w[r];
-                        for v in 0..6 {
-                            jac[r][6 * j + v] += g[m][v] * w[r];
-                        }
+                scale += p[m].abs() * self.w_norm[j][m];
+                for &(r, w) in &self.w[j][m] {
+                    f[r] += p[m] * w;
+                    let row = &mut jac[r][6 * j..6 * j + 6];
+                    for (jv, gv) in row.iter_mut().zip(&g[m]) {
+                        *jv += gv * w;
                     }
                 }
             }
@@ -168,7 +176,12 @@ fn norm(v: &[f64; N]) -> f64 {
 /// Solves `m y = rhs` (12x12) by Gaussian elimination with partial pivoting.
 fn solve(mut m: [[f64; N]; N], mut rhs: [f64; N]) -> Option<[f64; N]> {
     for k in 0..N {
-        let p = (k..N).max_by(|&i, &j| m[i][k].abs().total_cmp(&m[j][k].abs()))?;
+        let mut p = k;
+        for i in k + 1..N {
+            if m[i][k].abs() > m[p][k].abs() {
+                p = i;
+            }
+        }
         if !(m[p][k].abs() > 0.0) {
             return None;
         }
@@ -194,9 +207,8 @@ fn solve(mut m: [[f64; N]; N], mut rhs: [f64; N]) -> Option<[f64; N]> {
 }
 
 /// `F` and its Jacobian in the variables `y`, where `y = z` except `y_3 = ln phi_{0,1}`,
-/// `y_9 = ln phi_{1,1}`: the search then stays among `phi_{j,1} > 0`, and cannot fall into
-/// the degenerate limit `phi_{j,1} = 0` (where the equations have a continuum of solutions)
-/// without `y` diverging.
+/// `y_9 = ln phi_{1,1}`: the search then stays among `phi_{j,1} > 0`, and cannot approach the
+/// degenerate limit `phi_{j,1} -> 0` without `y` diverging.
 fn eval_log(sys: &System, y: &[f64; N]) -> ([f64; N], [[f64; N]; N], f64) {
     let mut x = *y;
     x[3] = y[3].exp();
@@ -216,10 +228,9 @@ fn levenberg_marquardt(mut y: [f64; N], sys: &System, frozen: &[bool; N], iterat
     let (mut f, mut j, mut scale) = eval_log(sys, &y);
     let mut mu = 1e-3;
     let bound = 1e6f64.ln();
-    for it in 0..iterations {
+    for _ in 0..iterations {
         let fn0 = norm(&f);
         if fn0 <= tol * scale {
-            if iterations > 100 { ITS.with(|c| c.borrow_mut().push(it)); }
             break;
         }
         // J^T J + mu diag(J^T J), J^T F.
@@ -269,31 +280,32 @@ fn levenberg_marquardt(mut y: [f64; N], sys: &System, frozen: &[bool; N], iterat
 
 /// One start: Levenberg–Marquardt for the ten other unknowns with `phi_{0,1}`, `phi_{1,1}` fixed
 /// at their starting values (a cheap way to bring the start near the solution manifold), then
-/// for all twelve, then Newton's method to polish. Returns `z` if `|F| <= 1e-13` times the size
-/// of its terms.
-fn solve_from(start: [f64; N], sys: &System) -> Option<[f64; N]> {
+/// Newton's method with backtracking for all twelve. Returns `z` and the number of Newton steps
+/// if `|F| <= 1e-13` times the size of its terms.
+fn solve_from(start: [f64; N], sys: &System) -> Option<([f64; N], usize)> {
     let mut y = start;
     y[3] = start[3].ln();
     y[9] = start[9].ln();
     let mut frozen = [false; N];
     frozen[3] = true;
     frozen[9] = true;
-    if let Some(y1) = levenberg_marquardt(y, sys, &frozen, 8, 1e-10) {
+    if let Some(y1) = levenberg_marquardt(y, sys, &frozen, 15, 1e-10) {
         y = y1;
     }
     // Newton's method with backtracking on |F|.
     let (mut f, mut j, mut scale) = eval_log(sys, &y);
     let bound = 1e6f64.ln();
+    let mut steps = 0;
     for it in 0..60 {
         let fn0 = norm(&f);
         if fn0 <= 1e-14 * scale {
-            ITS.with(|c| c.borrow_mut().push(it));
             break;
         }
+        steps = it + 1;
         let step = solve(j, f.map(|v| -v))?;
         let mut t = 1.0;
         let mut accepted = false;
-        for _ in 0..12 {
+        for _ in 0..20 {
             let yn: [f64; N] = core::array::from_fn(|i| y[i] + t * step[i]);
             let (fnew, jnew, snew) = eval_log(sys, &yn);
             if norm(&fnew) < fn0 {
@@ -304,7 +316,7 @@ fn solve_from(start: [f64; N], sys: &System) -> Option<[f64; N]> {
             t *= 0.5;
         }
         // Give up on starts that stall far from a solution.
-        let stalled = it >= 25 && fn0 > 1e-4 * scale;
+        let stalled = it >= 30 && fn0 > 1e-4 * scale;
         if !accepted || stalled || y[3].abs() > bound || y[9].abs() > bound {
             break;
         }
@@ -312,7 +324,7 @@ fn solve_from(start: [f64; N], sys: &System) -> Option<[f64; N]> {
     let mut z = y;
     z[3] = y[3].exp();
     z[9] = y[9].exp();
-    (norm(&f) <= 1e-13 * scale).then_some(z)
+    (norm(&f) <= 1e-13 * scale).then_some((z, steps))
 }
 
 /// A random start: `phi_{j,1}` log-uniform in `[0.02, 20]`, the higher-order unknowns of the
@@ -337,29 +349,38 @@ fn random_start(rng: &mut Rng) -> [f64; N] {
 struct Found {
     /// Distinct admissible `(phi_{0,1}, phi_{1,1})`, increasing in `u = phi_{0,1} phi_{1,1}`.
     admissible: Vec<(f64, f64)>,
-    /// Starts that converged to any solution.
+    /// How many starts reached each of them.
+    hits: Vec<usize>,
+    /// Starts that converged.
     converged: usize,
-    /// Converged to `phi_{0,1} < 0` or `phi_{1,1} < 0`.
-    negative: usize,
-    /// Converged to a degenerate limit `phi_{j,1} ~ 0`.
-    degenerate: usize,
+    /// Newton steps of each converged start.
+    steps: Vec<usize>,
 }
 
 fn brute_force(sys: &System, rng: &mut Rng) -> Found {
-    let mut out = Found { admissible: Vec::new(), converged: 0, negative: 0, degenerate: 0 };
+    let mut out = Found { admissible: Vec::new(), hits: Vec::new(), converged: 0, steps: Vec::new() };
     for _ in 0..STARTS {
-        let Some(x) = solve_from(random_start(rng), sys) else { continue };
+        let Some((x, steps)) = solve_from(random_start(rng), sys) else { continue };
         out.converged += 1;
+        out.steps.push(steps);
         let (p0, p1) = (x[3], x[9]);
-        if p0.abs() < PHI_DEGENERATE || p1.abs() < PHI_DEGENERATE {
-            out.degenerate += 1;
-        } else if p0 < 0.0 || p1 < 0.0 {
-            out.negative += 1;
-        } else if !out.admissible.iter().any(|&(q0, q1)| rel_diff(p0, q0) < 1e-6 && rel_diff(p1, q1) < 1e-6) {
+        assert!(p0 > 0.0 && p1 > 0.0);
+        if let Some(k) =
+            out.admissible.iter().position(|&(q0, q1)| rel_diff(p0, q0) < 1e-6 && rel_diff(p1, q1) < 1e-6)
+        {
+            out.hits[k] += 1;
+        } else {
             out.admissible.push((p0, p1));
+            out.hits.push(1);
         }
     }
-    out.admissible.sort_by(|x, y| (x.0 * x.1).total_cmp(&(y.0 * y.1)));
+    let mut order: Vec<usize> = (0..out.admissible.len()).collect();
+    order.sort_by(|&x, &y| {
+        let (a, b) = (out.admissible[x], out.admissible[y]);
+        (a.0 * a.1).total_cmp(&(b.0 * b.1))
+    });
+    out.admissible = order.iter().map(|&k| out.admissible[k]).collect();
+    out.hits = order.iter().map(|&k| out.hits[k]).collect();
     out
 }
 
@@ -383,17 +404,18 @@ fn residual_at(sys: &System, c: &Candidate) -> f64 {
 }
 
 #[test]
-fn twelve_equations_by_levenberg_marquardt_match_the_candidates() {
+fn twelve_equations_by_newton_match_the_candidates() {
     let mut rng = Rng::new(0x5eed_b10c_0ddf_00d5);
     let mut start_rng = Rng::new(0x0123_4567_89ab_cdef);
     let (mut with, mut without) = (0, 0);
     let mut failures = Vec::new();
     let mut max_err = 0.0f64;
     let mut histogram = [0usize; 5];
-    let (mut degenerate, mut negative, mut starts) = (0, 0, 0);
+    let (mut starts, mut min_hits) = (0, usize::MAX);
+    let mut all_steps: Vec<usize> = Vec::new();
     println!(
-        "{:>4} {:>5} {:>9} {:>6} {:>9}  solver (phi_01, phi_11) and |F| of (3) at them",
-        "seg", "cands", "converged", "found", "max rel"
+        "{:>4} {:>5} {:>9} {:>6} {:>12} {:>9}  solver (phi_01, phi_11) and |F| at them",
+        "seg", "cands", "converged", "found", "hits", "max rel"
     );
     let mut tried = 0;
     while (with < 30 || without < 10) && tried < 2000 {
@@ -420,8 +442,8 @@ fn twelve_equations_by_levenberg_marquardt_match_the_candidates() {
         let sys = System::new(&a, &b);
         let found = brute_force(&sys, &mut start_rng);
         starts += STARTS;
-        degenerate += found.degenerate;
-        negative += found.negative;
+        all_steps.extend(&found.steps);
+        min_hits = found.hits.iter().fold(min_hits, |m, &h| m.min(h));
         let solver: Vec<(f64, f64)> = analysis.candidates.iter().map(|c| (c.phi[0][0], c.phi[1][0])).collect();
         let at_solver: Vec<String> = analysis.candidates.iter().map(|c| format!("{:.1e}", residual_at(&sys, c))).collect();
         let mut err = 0.0f64;
@@ -434,28 +456,37 @@ fn twelve_equations_by_levenberg_marquardt_match_the_candidates() {
             max_err = max_err.max(err);
         }
         println!(
-            "{:>4} {:>5} {:>9} {:>6} {:>9.1e}  {:?} {:?}",
+            "{:>4} {:>5} {:>9} {:>6} {:>12} {:>9.1e}  {:?} {:?}",
             tried,
             n,
             found.converged,
             found.admissible.len(),
+            format!("{:?}", found.hits),
             err,
             solver.iter().map(|p| format!("({:.6}, {:.6})", p.0, p.1)).collect::<Vec<_>>(),
             at_solver
         );
         if !ok {
             failures.push(format!(
-                "segment {tried}: solver (phi_01, phi_11) = {solver:?}, Levenberg-Marquardt found {:?}\n  data: {d:?}",
+                "segment {tried}: solver (phi_01, phi_11) = {solver:?}, Newton found {:?}\n  data: {d:?}",
                 found.admissible
             ));
         }
     }
     println!(
         "compared {with} segments with candidates and {without} without ({starts} starts); candidate-count histogram \
-         {histogram:?}; converged to phi < 0: {negative}, to the degenerate limit phi ~ 0: {degenerate}; max rel. \
-         (phi_01, phi_11) difference {max_err:.2e}"
+         {histogram:?}; max rel. \
+         (phi_01, phi_11) difference {max_err:.2e}; fewest starts reaching a solution: {min_hits}"
     );
-    ITS.with(|c| { let mut v = c.borrow().clone(); v.sort(); let n = v.len(); println!("its: n {} median {} p90 {} p99 {} max {}", n, v[n/2], v[n*9/10], v[n*99/100], v[n-1]); });
+    all_steps.sort_unstable();
+    if let Some(&max) = all_steps.last() {
+        println!(
+            "converged starts: {}; Newton steps median {}, 90th percentile {}, max {max}",
+            all_steps.len(),
+            all_steps[all_steps.len() / 2],
+            all_steps[all_steps.len() * 9 / 10]
+        );
+    }
     for f in &failures {
         println!("MISMATCH {f}");
     }

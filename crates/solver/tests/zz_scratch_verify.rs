@@ -1,15 +1,25 @@
 mod verify_common;
-use g3motion_solver::solve_segment;
+use g3motion_solver::*;
 #[test]
-fn dump() {
-    let segs = verify_common::dense_curve38(1.0/32.0, 5.0);
-    let mut out = Vec::new();
-    for l in [57usize, 58, 60, 10, 100] {
-        let d = segs[l-1];
-        let a = solve_segment(&d).unwrap();
-        let v = |x: glam::DVec4| x.to_array().to_vec();
-        out.push(serde_json::json!({"l": l, "q": [v(d.q[0]), v(d.q[1])], "u": [v(d.u[0]), v(d.u[1])], "u2": [v(d.u2[0]), v(d.u2[1])], "u3": [v(d.u3[0]), v(d.u3[1])],
-          "precision": format!("{:?}", a.precision), "cands": a.candidates.iter().map(|c| serde_json::json!({"u": c.u, "v": c.v, "phi": c.phi, "lambda": c.lambda, "B": c.control_points.iter().map(|b| v(*b)).collect::<Vec<_>>(), "residual": c.residual})).collect::<Vec<_>>()}));
+fn lengths_random() {
+    let mut rng = verify_common::Rng::new(0x9e37_79b9_7f4a_7c15);
+    let (mut multi, mut flips, mut maxerr) = (0, 0, 0.0f64);
+    for i in 0..20000 {
+        let d = verify_common::random_segment(&mut rng);
+        let Ok(a) = solve_segment(&d) else { continue };
+        if a.candidates.is_empty() { continue; }
+        let acc: Vec<f64> = a.candidates.iter().map(|c| verify_common::quartic_length(&c.control_points, 256)).collect();
+        for (c, l) in a.candidates.iter().zip(&acc) { maxerr = maxerr.max((c.length - l).abs() / l); }
+        if a.candidates.len() < 2 { continue; }
+        multi += 1;
+        let ch = a.choose(RootChoice::MinimalLength).unwrap();
+        let best = (0..acc.len()).min_by(|&x, &y| acc[x].total_cmp(&acc[y])).unwrap();
+        if ch != best {
+            flips += 1;
+            if flips <= 3 {
+                println!("seg {i}: solver lengths {:?} accurate {:?} chosen {ch} vs {best}\n data {:?}", a.candidates.iter().map(|c| c.length).collect::<Vec<_>>(), acc, d);
+            }
+        }
     }
-    std::fs::write("/tmp/scr/dump.json", serde_json::to_string(&out).unwrap()).unwrap();
+    println!("multi {multi} flips {flips} max rel length err {maxerr:e}");
 }

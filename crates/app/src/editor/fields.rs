@@ -117,7 +117,10 @@ pub fn vector_row(
                 buffers.errors.remove(&fid);
                 continue;
             }
-            if resp.lost_focus() && (editing || resp.changed()) {
+            // Commit when focus leaves (Enter, Tab, click elsewhere), or at once when the text was
+            // set without focus (assistive technology, tests).
+            let external = resp.changed() && !resp.has_focus();
+            if (resp.lost_focus() && (editing || resp.changed())) || external {
                 let typed = buffers.texts.get(&fid).cloned().unwrap_or(text);
                 match parse_number(&typed) {
                     Ok(x) => {

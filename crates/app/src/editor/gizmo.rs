@@ -107,6 +107,11 @@ fn rotate_keyframe(k: &Keyframe, r: DQuat) -> Keyframe {
 }
 
 impl Gizmo {
+    /// A gizmo in `mode`.
+    pub fn new(mode: GizmoMode) -> Self {
+        Gizmo { mode, ..Gizmo::default() }
+    }
+
     /// Whether a drag is in progress.
     pub fn dragging(&self) -> bool {
         self.drag.is_some()

@@ -79,7 +79,7 @@ pub fn ui(ui: &mut Ui, doc: &Document, i: usize, buffers: &mut FieldBuffers) -> 
 fn keyframe_pose(ui: &mut Ui, doc: &Document, i: usize, buffers: &mut FieldBuffers) -> Edit {
     let mut edit: Edit = None;
     let k = &doc.project.keyframes[i];
-    let id = |name: &str| Id::new(("inspector", i, name.to_string()));
+    let id = |name: &str| Id::unique(("inspector", i, name.to_string()));
     // Time.
     let t = doc.motion.data.times[i];
     ui.horizontal(|ui| {
@@ -261,7 +261,7 @@ fn derivatives(ui: &mut Ui, doc: &Document, i: usize, buffers: &mut FieldBuffers
         let values = pinned_value.clone().unwrap_or_else(|| shown.clone());
         let check = |v: &[f64]| check_project(edit_keyframe(doc, i, |k| field.set(k, Some(v))));
         if let Some(v) =
-            fields::vector_row(ui, buffers, Id::new(("deriv", i, field.name())), field.name(), names, &values, pinned, &check)
+            fields::vector_row(ui, buffers, Id::unique(("deriv", i, field.name())), field.name(), names, &values, pinned, &check)
         {
             edit = Some((edit_keyframe(doc, i, |k| field.set(k, Some(&v))), format!("keyframe {i}: {}", field.name())));
         }
@@ -314,7 +314,7 @@ fn construction(ui: &mut Ui, doc: &Document, buffers: &mut FieldBuffers) -> Edit
         });
         ui.label("Gamma (γ)");
         let check = |x: f64| positive(x).and_then(|()| check_project(Project { gamma: x, ..p.clone() }));
-        if let Some(x) = fields::number(ui, buffers, Id::new("gamma"), "Gamma", p.gamma, &check) {
+        if let Some(x) = fields::number(ui, buffers, Id::unique("gamma"), "Gamma", p.gamma, &check) {
             edit = Some((Project { gamma: x, ..p.clone() }, format!("gamma = {x}")));
         }
         ui.horizontal(|ui| {
@@ -323,7 +323,7 @@ fn construction(ui: &mut Ui, doc: &Document, buffers: &mut FieldBuffers) -> Edit
                 let check =
                     |x: f64| positive(x).and_then(|()| check_project(Project { last_knot_distance: x, ..p.clone() }));
                 if let Some(x) =
-                    fields::number(ui, buffers, Id::new("lastdist"), "Last knot distance", p.last_knot_distance, &check)
+                    fields::number(ui, buffers, Id::unique("lastdist"), "Last knot distance", p.last_knot_distance, &check)
                 {
                     edit = Some((Project { last_knot_distance: x, ..p.clone() }, format!("last knot distance = {x}")));
                 }
@@ -331,7 +331,7 @@ fn construction(ui: &mut Ui, doc: &Document, buffers: &mut FieldBuffers) -> Edit
             ui.vertical(|ui| {
                 ui.label("Margin");
                 let check = |x: f64| positive(x).and_then(|()| check_project(Project { margin: x, ..p.clone() }));
-                if let Some(x) = fields::number(ui, buffers, Id::new("margin"), "Margin", p.margin, &check) {
+                if let Some(x) = fields::number(ui, buffers, Id::unique("margin"), "Margin", p.margin, &check) {
                     edit = Some((Project { margin: x, ..p.clone() }, format!("margin = {x}")));
                 }
             });
@@ -345,13 +345,13 @@ fn construction(ui: &mut Ui, doc: &Document, buffers: &mut FieldBuffers) -> Edit
         Ok(())
     };
     if let Some(v) =
-        fields::vector_row(ui, buffers, Id::new("half"), "Half extents", &["x", "y", "z"], &p.cuboid_half_extents, true, &check)
+        fields::vector_row(ui, buffers, Id::unique("half"), "Half extents", &["x", "y", "z"], &p.cuboid_half_extents, true, &check)
     {
         edit = Some((Project { cuboid_half_extents: [v[0], v[1], v[2]], ..p.clone() }, "cuboid size".into()));
     }
     ui.label("Cuboid offset (body frame)");
     if let Some(v) =
-        fields::vector_row(ui, buffers, Id::new("offset"), "Offset", &["x", "y", "z"], &p.cuboid_offset, true, &fields::any)
+        fields::vector_row(ui, buffers, Id::unique("offset"), "Offset", &["x", "y", "z"], &p.cuboid_offset, true, &fields::any)
     {
         edit = Some((Project { cuboid_offset: [v[0], v[1], v[2]], ..p.clone() }, "cuboid offset".into()));
     }

@@ -92,7 +92,7 @@ impl MotionPlots {
     pub fn ui(&mut self, ui: &mut Ui, doc: &Document, point: Option<usize>, time: f64) -> Option<f64> {
         let curves = self.curves(doc, point).clone();
         let h = ((ui.available_height() - 12.0) / 3.0).max(60.0);
-        let link = ui.id().with("motion-plots-x");
+        let link = ui.scope_id().with("motion-plots-x");
         let mut clicked = None;
         let plots: [(&str, &str, &Vec<Vec<[f64; 2]>>, Color32); 3] = [
             ("angular speed", "|ω| (rad/s)", &curves.angular_speed, Color32::from_rgb(200, 90, 30)),
@@ -112,9 +112,9 @@ impl MotionPlots {
                 .allow_boxed_zoom(false)
                 .show(ui, |pui| {
                     for (k, seg) in data.iter().enumerate() {
-                        let mut line = Line::new(*name, PlotPoints::from(seg.clone())).color(*colour).width(1.8);
+                        let mut line = Line::new(name, PlotPoints::from(seg.clone())).color(colour).width(1.8);
                         if k > 0 {
-                            line = line.id(egui::Id::new((name, k)));
+                            line = line.id(egui::Id::unique((name, k)));
                         }
                         pui.line(line);
                     }
