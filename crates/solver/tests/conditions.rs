@@ -4,8 +4,10 @@
 
 mod verify_common;
 
-use g3motion_solver::{SegmentData, solve_segment};
-use verify_common::{Rng, Verification, dense_curve38, example_motion, random_segment, verify_candidate};
+use g3motion_solver::{RootChoice, SegmentAnalysis, SegmentData, solve_segment};
+use verify_common::{
+    Rng, Verification, dense_curve38, example_motion, quartic_length, random_segment, rel_diff, verify_candidate,
+};
 
 /// Tallies of a run of verifications.
 #[derive(Default)]
@@ -108,4 +110,81 @@ fn dense_curve38_satisfies_conditions_3() {
         total += t.candidates;
     }
     println!("dense curve (38): {total} candidates verified");
+}
+
+/// The arc length of every candidate (the paper's criterion for choosing among them) against an
+/// independent composite Gauss–Legendre quadrature (5 points on 128 panels, checked against 256
+/// panels), and `RootChoice::MinimalLength` against the argmin of those lengths. Examples 1–4
+/// and 12000 random segments.
+#[test]
+fn candidate_lengths_and_minimal_length_choice() {
+    let mut rng = Rng::new(0x9e37_79b9_7f4a_7c15);
+    let mut analyses: Vec<(String, SegmentAnalysis)> = Vec::new();
+    for k in 1..=4 {
+        let m = example_motion(k);
+        for seg in &m.spherical.segments {
+            if let Ok(a) = &seg.analysis {
+                analyses.push((format!("example {k} segment {}", seg.segment), a.clone()));
+            }
+        }
+    }
+    let mut data_of = Vec::new();
+    for i in 0..12000 {
+        let d = random_segment(&mut rng);
+        if let Ok(a) = solve_segment(&d)
+            && !a.candidates.is_empty()
+        {
+            analyses.push((format!("random segment {i}"), a));
+            data_of.push(d);
+        }
+    }
+    let (mut lengths, mut multi, mut unconverged) = (0, 0, 0);
+    let mut max_err = 0.0f64;
+    let mut bad_length = Vec::new();
+    let mut bad_choice = Vec::new();
+    for (label, a) in &analyses {
+        let mut acc = Vec::new();
+        for c in &a.candidates {
+            let (l1, l2) = (quartic_length(&c.control_points, 128), quartic_length(&c.control_points, 256));
+            if rel_diff(l1, l2) > 1e-11 {
+                unconverged += 1;
+            }
+            lengths += 1;
+            let e = rel_diff(c.length, l2);
+            max_err = max_err.max(e);
+            if e > 1e-8 {
+                bad_length.push(format!("{label}, u = {:e}: length {} vs {l2} (rel. error {e:.1e})", c.u, c.length));
+            }
+            acc.push(l2);
+        }
+        if acc.len() < 2 {
+            continue;
+        }
+        multi += 1;
+        let chosen = a.choose(RootChoice::MinimalLength).unwrap();
+        let best = (0..acc.len()).min_by(|&x, &y| acc[x].total_cmp(&acc[y])).unwrap();
+        // Only a decisive difference counts.
+        if chosen != best && rel_diff(acc[chosen], acc[best]) > 1e-9 {
+            bad_choice.push(format!(
+                "{label}: chose candidate {chosen} (u = {:e}), reported lengths {:?}, accurate lengths {acc:?}",
+                a.candidates[chosen].u,
+                a.candidates.iter().map(|c| c.length).collect::<Vec<_>>()
+            ));
+        }
+    }
+    println!(
+        "lengths compared {lengths} (quadrature not converged to 1e-11: {unconverged}); max rel. error of the \
+         reported length {max_err:.2e}; lengths off by > 1e-8: {}; segments with several candidates {multi}, \
+         wrong minimal-length choice: {}",
+        bad_length.len(),
+        bad_choice.len()
+    );
+    for f in bad_length.iter().take(5) {
+        println!("  LENGTH {f}");
+    }
+    for f in &bad_choice {
+        println!("  CHOICE {f}");
+    }
+    assert!(bad_choice.is_empty(), "{} segments: MinimalLength picks a longer candidate", bad_choice.len());
+    assert!(bad_length.is_empty(), "{} candidates: reported length off by more than 1e-8", bad_length.len());
 }

@@ -90,12 +90,6 @@ fn examples_1_to_3_match_the_mpmath_reference() {
             if chosen != ref_chosen {
                 why.push(format!("chosen {chosen:?} vs reference {ref_chosen:?} (reference lengths {ref_lengths:?})"));
             }
-            // The solver's lengths agree with the reference's quadrature.
-            for (c, lr) in a.candidates.iter().zip(&ref_lengths) {
-                if rel_diff(c.length, *lr) > 1e-9 {
-                    why.push(format!("length {} vs reference {lr}", c.length));
-                }
-            }
             if !why.is_empty() {
                 failures.push(format!("example {} segment {l}: {}", k + 1, why.join("; ")));
             }
@@ -106,6 +100,44 @@ fn examples_1_to_3_match_the_mpmath_reference() {
         println!("MISMATCH {f}");
     }
     assert!(failures.is_empty(), "{} segments differ from the mpmath reference", failures.len());
+}
+
+/// The candidates' arc lengths (the paper's criterion for the choice) against the reference's
+/// `mpmath.quad`, to `1e-9` relative.
+#[test]
+fn candidate_lengths_match_the_mpmath_reference() {
+    let r = reference();
+    let mut failures = Vec::new();
+    let mut max_err = 0.0f64;
+    let mut compared = 0;
+    for (k, ex) in r["examples"].as_array().unwrap().iter().enumerate() {
+        let m = example_motion(k + 1);
+        for seg in ex["segments"].as_array().unwrap() {
+            let l = seg["segment"].as_u64().unwrap() as usize;
+            let a = m.spherical.segments[l - 1].analysis.as_ref().unwrap();
+            let ref_lengths = floats(&seg["lengths"]);
+            assert_eq!(a.candidates.len(), ref_lengths.len(), "example {} segment {l}", k + 1);
+            for (i, (c, lr)) in a.candidates.iter().zip(&ref_lengths).enumerate() {
+                compared += 1;
+                let e = rel_diff(c.length, *lr);
+                max_err = max_err.max(e);
+                println!("example {} segment {l} candidate {i}: length {:.12} reference {lr:.12} rel. error {e:.1e}", k + 1, c.length);
+                if e > TOL {
+                    failures.push(format!(
+                        "example {} segment {l} candidate {i} (u = {:e}): length {} vs reference {lr}",
+                        k + 1,
+                        c.u,
+                        c.length
+                    ));
+                }
+            }
+        }
+    }
+    println!("{compared} candidate lengths compared, max rel. error {max_err:.2e}");
+    for f in &failures {
+        println!("MISMATCH {f}");
+    }
+    assert!(failures.is_empty(), "{} candidate lengths differ from the mpmath reference", failures.len());
 }
 
 /// Writes the solved documents the reference script reads, exactly as `g3motion solve` prints
