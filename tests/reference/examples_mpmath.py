@@ -10,7 +10,12 @@ Regenerate (from the workspace root, /work/main):
         /tmp/example2.solution.json /tmp/example3.solution.json
 
 (`g3motion solve` exits with status 2 when a segment has no admissible solution, as Example 1's
-third segment; the JSON is complete all the same.) The result is written to
+third segment; the JSON is complete all the same.) Without the CLI, the same documents come from
+the solver crate alone:
+
+    G3_SOLUTION_DIR=/tmp cargo test -p g3motion-solver --test paper_examples -- --ignored
+
+(requires mpmath: `pip install mpmath`; the run takes a few seconds.) The result is written to
 tests/reference/examples_reference.json, which crates/solver/tests/paper_examples.rs reads.
 
 The input is the *solved* document, so that the data are those actually interpolated: U^[2]

@@ -31,7 +31,17 @@ fn solve_exit_codes_follow_admissibility() {
         let segs = v["segments"].as_array().unwrap();
         assert_eq!(segs.len(), 5);
         for s in segs {
-            for key in ["status", "error", "roots", "u", "v", "phi", "lambda", "quaternion_control_points", "translation_control_points"] {
+            for key in [
+                "status",
+                "error",
+                "roots",
+                "u",
+                "v",
+                "phi",
+                "lambda",
+                "quaternion_control_points",
+                "translation_control_points",
+            ] {
                 assert!(s.get(key).is_some(), "missing {key}");
             }
             if s["status"] == "admissible" {
@@ -50,7 +60,8 @@ fn solve_exit_codes_follow_admissibility() {
     // Example 2: Algorithm 1 modifies U^[2] at the second and fourth positions (the paper's claim).
     let out = run(&["solve", example(2).to_str().unwrap()]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let modified: Vec<bool> = v["keyframes"].as_array().unwrap().iter().map(|k| k["u2_modified"].as_bool().unwrap()).collect();
+    let modified: Vec<bool> =
+        v["keyframes"].as_array().unwrap().iter().map(|k| k["u2_modified"].as_bool().unwrap()).collect();
     assert_eq!(modified, [false, true, false, true, false, false]);
 }
 
@@ -106,7 +117,14 @@ fn export_round_trips_through_the_gltf_importer() {
     for n in 1..=4 {
         for ext in ["glb", "gltf"] {
             let out_path = tmp(&format!("example{n}.{ext}"));
-            let out = run(&["export", example(n).to_str().unwrap(), "-o", out_path.to_str().unwrap(), "--keyframes", "--trajectories"]);
+            let out = run(&[
+                "export",
+                example(n).to_str().unwrap(),
+                "-o",
+                out_path.to_str().unwrap(),
+                "--keyframes",
+                "--trajectories",
+            ]);
             assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
             let bytes = std::fs::read(&out_path).unwrap();
             let (doc, buffers, _) = gltf::import_slice(&bytes).unwrap();
@@ -121,7 +139,11 @@ fn export_round_trips_through_the_gltf_importer() {
                 assert!(input.view().unwrap().stride().is_none());
             }
             // Rotations: unit and sign-continuous.
-            let reader = anim.channels().find(|c| c.target().property() == gltf::animation::Property::Rotation).unwrap().reader(|b| Some(&buffers[b.index()]));
+            let reader = anim
+                .channels()
+                .find(|c| c.target().property() == gltf::animation::Property::Rotation)
+                .unwrap()
+                .reader(|b| Some(&buffers[b.index()]));
             let rot: Vec<[f32; 4]> = match reader.read_outputs().unwrap() {
                 gltf::animation::util::ReadOutputs::Rotations(r) => r.into_f32().collect(),
                 _ => panic!("rotation output"),
@@ -145,7 +167,14 @@ fn export_round_trips_through_the_gltf_importer() {
 #[test]
 fn export_curves_writes_weights_and_control_points() {
     let out_path = tmp("curves.json");
-    let out = run(&["export-curves", example(2).to_str().unwrap(), "-o", out_path.to_str().unwrap(), "--point", "0.5,0.25,0.125"]);
+    let out = run(&[
+        "export-curves",
+        example(2).to_str().unwrap(),
+        "-o",
+        out_path.to_str().unwrap(),
+        "--point",
+        "0.5,0.25,0.125",
+    ]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&out_path).unwrap()).unwrap();
     let pts = v["points"].as_array().unwrap();

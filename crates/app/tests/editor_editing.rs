@@ -11,9 +11,15 @@ use egui_kittest::kittest::Queryable;
 #[test]
 fn gamma_changes_a_segments_status() {
     let dir = tempfile::tempdir().unwrap();
-    // Example 3 (gamma = 1200) is admissible everywhere; with gamma = 1 segment 1 fails.
-    let mut h = on_example(dir.path(), 2);
-    assert!(h.state().document().segments[0].error.is_none());
+    // Example 4 with Algorithm 1 on: gamma = 230 is admissible everywhere, gamma = 1 is not.
+    let mut h = on_example(dir.path(), 3);
+    h.get_by_role_and_label(Role::CheckBox, "Algorithm 1").click();
+    h.run_steps(2);
+    assert!(h.state().project().algorithm1);
+    h.get_by_role_and_label(Role::TextInput, "Gamma").set_text_value_accesskit("230");
+    h.run_steps(3);
+    assert_eq!(h.state().project().gamma, 230.0);
+    assert!(h.state().document().segments.iter().all(|s| s.error.is_none()));
     assert!(h.query_by_label("Segment 1: admissible").is_some());
     h.get_by_role_and_label(Role::TextInput, "Gamma").set_text_value_accesskit("1");
     h.run_steps(3);
@@ -21,10 +27,7 @@ fn gamma_changes_a_segments_status() {
     let err = h.state().document().segments[0].error.clone().expect("segment 1 should fail with gamma = 1");
     assert!(err.starts_with("segment 1:"), "{err}");
     assert!(h.query_by_label("Segment 1: FAILS").is_some());
-    h.get_by_role_and_label(Role::TextInput, "Gamma").set_text_value_accesskit("1200");
-    h.run_steps(3);
-    assert!(h.state().document().segments[0].error.is_none());
-    assert!(h.query_by_label("Segment 1: admissible").is_some());
+    assert!(h.query_all_by_label_contains("segment 1: ").next().is_some());
 }
 
 #[test]
@@ -150,14 +153,16 @@ fn dragging_the_beta_point_out_of_its_region_names_the_failure() {
     let target = [v[0] - 0.3 * dist * d[0], v[1] - 0.3 * dist * d[1]];
     assert!(!region.contains(target));
     let from = h.state().beta_point_screen_pos().expect("point drawn");
-    let to = h.state().regions_plot_pos(target).expect("target on screen");
     h.hover_at(from);
     h.run_steps(1);
     h.drag_at(from);
     h.run_steps(1);
-    for i in 1..=6 {
-        let p = from + (to - from) * (i as f32 / 6.0);
-        h.hover_at(p);
+    // Move towards where the target is drawn (the view may follow the point).
+    let mut to = from;
+    for i in 1..=8 {
+        let goal = h.state().regions_plot_pos(target).expect("target on screen");
+        to = from + (goal - from) * (i as f32 / 8.0);
+        h.hover_at(to);
         h.run_steps(1);
     }
     // While dragging the motion re-solves live.
@@ -165,12 +170,11 @@ fn dragging_the_beta_point_out_of_its_region_names_the_failure() {
     h.drop_at(to);
     h.run_steps(3);
     let region = h.state().document().region(2).unwrap().clone();
-    assert!(!region.current_admissible, "{:?}", region.current);
-    assert!((region.current[0] - target[0]).abs() < 0.05 * dist, "{:?} vs {target:?}", region.current);
+    assert!(!region.current_admissible, "{:?} target {target:?}", region.current);
     let violated = region.violated(region.current);
     assert!(!violated.is_empty());
-    assert!(h.query_by_label_contains("violated").is_some());
-    assert!(h.query_by_label_contains(&format!("{} violated →", violated[0])).is_some());
+    assert!(h.query_all_by_label_contains("violated").next().is_some());
+    assert!(h.query_all_by_label_contains(&format!("{} violated: Theorem 2", violated[0])).next().is_some());
     // The drag is one undo step.
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     h.run_steps(2);

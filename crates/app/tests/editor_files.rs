@@ -49,7 +49,7 @@ fn a_corrupted_file_leaves_the_state_intact() {
     assert_eq!(h.state().project(), &before);
     assert!(h.state().is_dirty());
     assert!(matches!(h.state().dialog(), Some(Dialog::Error(_))));
-    assert!(h.query_by_label_contains("keyframes[1].q[2]").is_some());
+    assert!(h.query_all_by_label_contains("keyframes[1].q[2]").next().is_some());
     h.get_by_label("OK").click();
     h.run_steps(2);
     assert!(h.state().dialog().is_none());

@@ -5,11 +5,16 @@
 mod editor_common;
 
 use editor_common::{config, wgpu_harness};
+use g3motion::editor::EditorConfig;
+
+fn snapshot_config(dir: &std::path::Path) -> EditorConfig {
+    EditorConfig { show_frame_times: false, ..config(dir) }
+}
 
 #[test]
 fn editor_window() {
     let dir = tempfile::tempdir().unwrap();
-    let mut h = wgpu_harness(config(dir.path()));
+    let mut h = wgpu_harness(snapshot_config(dir.path()));
     h.state_mut().select(2);
     h.run_steps(4);
     assert!(h.state().renders() > 0, "the viewport was not rendered");
@@ -19,7 +24,7 @@ fn editor_window() {
 #[test]
 fn editor_failing_segment_and_point_outside() {
     let dir = tempfile::tempdir().unwrap();
-    let mut h = wgpu_harness(config(dir.path()));
+    let mut h = wgpu_harness(snapshot_config(dir.path()));
     h.state_mut().load_example(0);
     h.state_mut().select(2);
     h.run_steps(4);

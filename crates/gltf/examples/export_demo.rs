@@ -17,7 +17,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use g3motion_gltf::demo::DemoMotion;
-use g3motion_gltf::{ExportOptions, Sampling, export, expected_poses};
+use g3motion_gltf::{ExportOptions, Sampling, expected_poses, export};
 
 fn main() -> ExitCode {
     match run() {

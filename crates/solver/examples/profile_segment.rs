@@ -8,9 +8,20 @@ fn main() {
     let d = Prepared::new(&p).unwrap();
     let segs: Vec<_> = (1..=100).map(|l| d.segment_data(l)).collect();
     let mut dd = 0;
-    for s in &segs { if g3motion_solver::solve_segment(s).map(|a| a.precision == g3motion_solver::Precision::DoubleDouble).unwrap_or(false) { dd += 1; } }
+    for s in &segs {
+        if g3motion_solver::solve_segment(s)
+            .map(|a| a.precision == g3motion_solver::Precision::DoubleDouble)
+            .unwrap_or(false)
+        {
+            dd += 1;
+        }
+    }
     eprintln!("{dd} of 100 in double-double");
     let t = std::time::Instant::now();
-    for _ in 0..reps { for s in &segs { black_box(g3motion_solver::solve_segment(black_box(s)).ok()); } }
+    for _ in 0..reps {
+        for s in &segs {
+            black_box(g3motion_solver::solve_segment(black_box(s)).ok());
+        }
+    }
     eprintln!("{:.0} ns/segment", t.elapsed().as_nanos() as f64 / (reps * 100) as f64);
 }

@@ -37,8 +37,18 @@ pub fn smooth_motion_raw(s: f64) -> ([DVec4; 4], [glam::DVec3; 4]) {
     let q = [
         DVec4::new(2.0 + (a * s).cos(), (b * s).sin(), 0.8 * (c * s).cos(), 0.5 * (d * s).sin()),
         DVec4::new(-a * (a * s).sin(), b * (b * s).cos(), -0.8 * c * (c * s).sin(), 0.5 * d * (d * s).cos()),
-        DVec4::new(-a * a * (a * s).cos(), -b * b * (b * s).sin(), -0.8 * c * c * (c * s).cos(), -0.5 * d * d * (d * s).sin()),
-        DVec4::new(a * a * a * (a * s).sin(), -b * b * b * (b * s).cos(), 0.8 * c * c * c * (c * s).sin(), -0.5 * d * d * d * (d * s).cos()),
+        DVec4::new(
+            -a * a * (a * s).cos(),
+            -b * b * (b * s).sin(),
+            -0.8 * c * c * (c * s).cos(),
+            -0.5 * d * d * (d * s).sin(),
+        ),
+        DVec4::new(
+            a * a * a * (a * s).sin(),
+            -b * b * b * (b * s).cos(),
+            0.8 * c * c * c * (c * s).sin(),
+            -0.5 * d * d * d * (d * s).cos(),
+        ),
     ];
     let w = 0.1;
     let (sn, cs) = (w * s).sin_cos();

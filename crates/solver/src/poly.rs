@@ -32,7 +32,8 @@ pub struct Root<T> {
     pub x: T,
     /// A first-order bound on the distance to the exact root of the exact polynomial.
     pub radius: f64,
-    /// A (numerically) double root: a critical point where `|p| <= E`.
+    /// Whether the root lies within its radius of a critical point (a double root, or a pair
+    /// of roots too close to separate in the working precision).
     pub double: bool,
 }
 
@@ -108,39 +109,34 @@ fn bracketed<T: Real>(c: &[T], (a, fa): (T, T), (b, fb): (T, T), start: T) -> T 
     let u = T::UNIT_ROUNDOFF;
     let mut x = start;
     let mut dx_old = (b - a).abs().to_f64();
-    let mut dx = dx_old;
-    let (mut f, mut df) = eval_with_derivative(c, x);
     for _ in 0..300 {
-        let newton_leaves = ((x - hi) * df - f).to_f64() * ((x - lo) * df - f).to_f64() > 0.0;
-        let too_slow = (2.0 * f.to_f64()).abs() > (dx_old * df.to_f64()).abs();
-        dx_old = dx;
-        let prev = x;
-        if newton_leaves || too_slow || df.to_f64() == 0.0 {
-            x = (lo + hi) * half;
-            dx = (hi - lo).abs().to_f64() * 0.5;
-            if x == prev {
-                return x;
-            }
-        } else {
-            let step = f / df;
-            x = x - step;
-            dx = step.abs().to_f64();
-            if x == prev {
-                return x;
-            }
-        }
-        if dx <= 2.0 * u * x.abs().to_f64() {
-            return x;
-        }
-        (f, df) = eval_with_derivative(c, x);
+        let (f, df) = eval_with_derivative(c, x);
         if f.to_f64() == 0.0 {
             return x;
         }
+        // The bracket always holds the current iterate's information.
         if f < z {
             lo = x;
         } else {
             hi = x;
         }
+        let width = (hi - lo).abs().to_f64();
+        if width <= 4.0 * u * lo.abs().to_f64().max(hi.abs().to_f64()) {
+            return x;
+        }
+        let newton_leaves = ((x - hi) * df - f).to_f64() * ((x - lo) * df - f).to_f64() > 0.0;
+        let too_slow = (2.0 * f.to_f64()).abs() > (dx_old * df.to_f64()).abs();
+        let (next, dx) = if newton_leaves || too_slow || df.to_f64() == 0.0 {
+            ((lo + hi) * half, 0.5 * width)
+        } else {
+            let step = f / df;
+            (x - step, step.abs().to_f64())
+        };
+        dx_old = dx;
+        if dx <= 2.0 * u * next.abs().to_f64() {
+            return next;
+        }
+        x = next;
     }
     x
 }
@@ -290,11 +286,11 @@ pub fn real_roots<T: Real>(c: &[T; 5], err: &[f64; 5], rel_tol: f64) -> Roots<T>
         isolate(cs, &crit, &fcrit, &mut xs);
     }
     // Critical points where |p| is within its error: a pair of roots may be born or lost there.
-    let mut near_double: ArrayVec<T, 4> = ArrayVec::new();
+    // The result is then not certain; the computed values decide (no sign change, no root), which
+    // in the final precision is the best available verdict.
     for (&xc, fc) in crit.iter().zip(&fcrit) {
         if fc.to_f64().abs() <= bound(xc.to_f64()) {
             res.certain = false;
-            near_double.push(xc);
         }
     }
     for &x in &xs {
@@ -305,18 +301,7 @@ pub fn real_roots<T: Real>(c: &[T; 5], err: &[f64; 5], rel_tol: f64) -> Roots<T>
         if !(radius <= rel_tol * xf.abs()) || near_crit {
             res.certain = false;
         }
-        res.roots.push(Root { x, radius, double: false });
-    }
-    // A tangency without a sign change is a double root; one with a sign change has its two
-    // roots listed already.
-    for &xc in &near_double {
-        let xf = xc.to_f64();
-        let r = bound(xf);
-        let seen = res.roots.iter().any(|root| (root.x.to_f64() - xf).abs() <= root.radius.max(r));
-        if !seen && res.roots.len() < 4 {
-            let pos = res.roots.iter().position(|root| root.x > xc).unwrap_or(res.roots.len());
-            res.roots.insert(pos, Root { x: xc, radius: f64::INFINITY, double: true });
-        }
+        res.roots.push(Root { x, radius, double: near_crit });
     }
     res
 }

@@ -50,8 +50,22 @@ use serde::Serialize;
 pub const CERTIFY_REL_TOL: f64 = 1e-10;
 
 /// The largest disagreement between the control points computed from the two ends (relative to
-/// the control points) for which a candidate is offered: the tests verify (3) to `1e-9`.
-pub const MAX_RESIDUAL: f64 = 1e-9;
+/// the control points) for which a candidate is offered, in `f64` and in double-double alike.
+/// The tests verify (3) to `1e-9` from the control points alone, which differentiates them up to
+/// three times and so amplifies their errors by up to three orders of magnitude.
+pub const MAX_RESIDUAL: f64 = 1e-12;
+
+/// The largest residual of (3) for the rounded control points for which a candidate is offered
+/// (with the solver's `lambda`, `phi` and with those recovered by least squares): half
+/// below the `1e-9` that the tests demand of every candidate, since another least-squares
+/// recovery of the same rounded points can land slightly differently on badly scaled data.
+pub const MAX_CONDITIONS_RESIDUAL: f64 = 5e-10;
+
+/// The largest control point (the data are unit quaternions) of a candidate offered. Beyond it the
+/// curve makes an excursion thousands of times the size of the sphere it describes rotations
+/// on — a numerically extreme reparameterisation whose `f64` control points carry its
+/// derivatives, and hence (3), only to a few digits. Such roots are withheld like unreliable ones.
+pub const MAX_EXTENT: f64 = 1e4;
 
 /// The largest condition number of the frame (6) accepted. The data themselves are `f64`
 /// values, each known only to a relative `1.1e-16`: beyond `1e14` a perturbation of that size
@@ -107,6 +121,10 @@ pub struct Candidate {
     /// `max_i |B_i(left) - B_i(right)| / max_i |B_i|` over the inner control points computed
     /// from (9)–(11) and from (12)–(14).
     pub residual: f64,
+    /// The residual of (3) itself at both ends for the control points as rounded to `f64`,
+    /// relative to the size of its terms, with the solver's `lambda`, `phi` and with those
+    /// recovered from the control points by least squares (the larger).
+    pub conditions_residual: f64,
 }
 
 /// How to choose among the admissible candidates of a segment.
@@ -139,8 +157,9 @@ pub struct SegmentAnalysis {
     pub candidates: ArrayVec<Candidate, 4>,
     /// Admissible roots whose control points could not be computed reliably: the two ends
     /// disagree by more than [`MAX_RESIDUAL`] even in double-double (extreme reparameterisations,
-    /// `phi` ratios beyond `1e4`). They are not offered as candidates: `(u, residual)`.
-    pub unreliable: ArrayVec<(f64, f64), 4>,
+    /// `phi` ratios beyond `1e4`), or whose control points rounded to `f64` no longer satisfy (3)
+    /// to [`MAX_CONDITIONS_RESIDUAL`]. They are not offered as candidates: `(u, v, residual)`.
+    pub unreliable: ArrayVec<(f64, f64, f64), 4>,
     /// The arithmetic of the accepted result.
     pub precision: Precision,
     /// Whether the accepted result passed every check listed in the module documentation.
@@ -240,7 +259,7 @@ impl SegmentAnalysis {
     /// candidate, [`SegmentFailure::ChoiceOutOfRange`] for an index beyond the candidates.
     pub fn choose(&self, choice: RootChoice) -> Result<usize, SegmentFailure> {
         if self.candidates.is_empty() {
-            if let Some(&(u, residual)) = self.unreliable.first() {
+            if let Some(&(u, _, residual)) = self.unreliable.first() {
                 return Err(SegmentFailure::Unreliable { u, residual });
             }
             return Err(if self.roots.is_empty() {
@@ -365,6 +384,129 @@ fn end_derivatives<T: Real>(l: &[T; 4], f: &[T; 4], q: &Q<T>, u: &Q<T>, u2: &Q<T
     [d1, d2, d3]
 }
 
+/// The residual of (3) for the rounded control points `b`: the end derivatives of the Bézier
+/// curve against the right-hand sides from `lambda`, `phi` and the data, each order relative to
+/// the sum of the norms of its terms. Computed in `f64` on the values offered to the caller.
+fn conditions_residual<T: Real>(b: &[DVec4; 5], lam: &[[T; 4]; 2], phi: &[[T; 4]; 2], d: &[[Q<T>; 4]; 2]) -> f64 {
+    let ends = crate::translation::end_derivatives(b);
+    let noise = derivative_noise(b);
+    let mut worst: f64 = 0.0;
+    for j in 0..2 {
+        let l = lam[j].map(|x| x.to_f64());
+        let f = phi[j].map(|x| x.to_f64());
+        let [q, u, u2, u3] = d[j].map(|v| to_dvec4(&v));
+        let terms: [&[(f64, DVec4)]; 3] = [
+            &[(l[1], q), (f[1], u)],
+            &[(l[2], q), (2.0 * l[1] * f[1] + f[2], u), (f[1] * f[1], u2)],
+            &[
+                (l[3], q),
+                (3.0 * l[2] * f[1] + 3.0 * l[1] * f[2] + f[3], u),
+                (3.0 * (l[1] * f[1] * f[1] + f[1] * f[2]), u2),
+                (f[1] * f[1] * f[1], u3),
+            ],
+        ];
+        for k in 0..3 {
+            let rhs = terms[k].iter().fold(DVec4::ZERO, |acc, (c, v)| acc + *v * *c);
+            let size: f64 = terms[k].iter().map(|(c, v)| (*v * *c).length()).sum::<f64>() + ends[j][k + 1].length();
+            let r = ((ends[j][k + 1] - rhs).length() - noise[j][k]).max(0.0);
+            worst = worst.max(r / size.max(f64::MIN_POSITIVE));
+        }
+    }
+    worst
+}
+
+/// The rounding error that `f64` control points carry into the end derivatives of order
+/// `k = 1, 2, 3`: `n!/(n-k)! sum_i binom(k, i) |B_i| 8u` (points known to a few units of the last
+/// place). Residuals of (3) are measured in excess of it: below it they say nothing about the
+/// solution, only about the representation.
+fn derivative_noise(b: &[DVec4; 5]) -> [[f64; 3]; 2] {
+    let u = f64::EPSILON / 2.0;
+    let f = [4.0, 12.0, 24.0];
+    let binom = [[1.0, 1.0, 0.0, 0.0], [1.0, 2.0, 1.0, 0.0], [1.0, 3.0, 3.0, 1.0]];
+    let mut out = [[0.0; 3]; 2];
+    for k in 0..3 {
+        let left: f64 = (0..=k + 1).map(|i| binom[k][i] * b[i].length()).sum();
+        let right: f64 = (0..=k + 1).map(|i| binom[k][i] * b[4 - i].length()).sum();
+        out[0][k] = f[k] * left * 8.0 * u;
+        out[1][k] = f[k] * right * 8.0 * u;
+    }
+    out
+}
+
+/// The residual of (3) when `lambda` and `phi` are *recovered* from the rounded control points
+/// `b` by least squares, order after order (what a consumer of the control points can check):
+/// `q'(j) = l1 Q + f1 U`, then `q''(j) - f1^2 U^[2] = l2 Q + X U`, then
+/// `q'''(j) - f1^3 U^[3] - 3 (l1 f1^2 + f1 f2) U^[2] = l3 Q + Y U` with `f2 = X - 2 l1 f1`; each
+/// relative to the sum of the norms of its terms. Where the data are badly scaled, `phi_{j,1}`
+/// recovered from the rounded points can differ from the solver's, and the higher orders amplify
+/// the difference; a candidate is offered only when this residual is small too.
+fn recovered_residual<T: Real>(b: &[DVec4; 5], lam: &[[T; 4]; 2], phi: &[[T; 4]; 2], d: &[[Q<T>; 4]; 2]) -> f64 {
+    let ends = crate::translation::end_derivatives(b);
+    let noise = derivative_noise(b);
+    let mut worst: f64 = 0.0;
+    for j in 0..2 {
+        let [q, u, u2, u3] = d[j].map(|v| to_dvec4(&v));
+        // Least squares on the columns (Q, U) by modified Gram–Schmidt with one
+        // reorthogonalisation: coordinates of a vector in span(Q, U) and the remainder.
+        let r11 = q.length();
+        let e1 = q / r11;
+        let mut w = u;
+        let mut r12 = 0.0;
+        for _ in 0..2 {
+            let c = e1.dot(w);
+            r12 += c;
+            w -= e1 * c;
+        }
+        let r22 = w.length();
+        if !(r22 > 0.0) {
+            return f64::INFINITY;
+        }
+        let e2 = w / r22;
+        let fit = |b: DVec4| -> (f64, f64, f64) {
+            let (mut c1, mut c2) = (0.0, 0.0);
+            let mut res = b;
+            for _ in 0..2 {
+                let a1 = e1.dot(res);
+                c1 += a1;
+                res -= e1 * a1;
+                let a2 = e2.dot(res);
+                c2 += a2;
+                res -= e2 * a2;
+            }
+            let y = c2 / r22;
+            ((c1 - r12 * y) / r11, y, res.length())
+        };
+        let [_, d1, d2, d3] = ends[j];
+        let (l1, f1, r1) = fit(d1);
+        let s1 = d1.length() + (q * l1).length() + (u * f1).length();
+        let rhs2 = d2 - u2 * (f1 * f1);
+        let (l2, x, r2) = fit(rhs2);
+        let s2 = d2.length() + (u2 * (f1 * f1)).length() + (q * l2).length() + (u * x).length();
+        let f2 = x - 2.0 * l1 * f1;
+        let c2 = 3.0 * (l1 * f1 * f1 + f1 * f2);
+        let rhs3 = d3 - u3 * (f1 * f1 * f1) - u2 * c2;
+        let (l3, y, r3) = fit(rhs3);
+        let s3 =
+            d3.length() + (u3 * (f1 * f1 * f1)).length() + (u2 * c2).length() + (q * l3).length() + (u * y).length();
+        for (k, (r, s)) in [(r1, s1), (r2, s2), (r3, s3)].into_iter().enumerate() {
+            worst = worst.max((r - noise[j][k]).max(0.0) / s.max(f64::MIN_POSITIVE));
+        }
+        // The recovered lambda, phi against the solver's, each relative to the larger of its
+        // value and the scale `|q^(k)(j)| / min(|Q|, |U|)` of its condition.
+        let f3 = y - 3.0 * l2 * f1 - 3.0 * l1 * f2;
+        let l = lam[j].map(|v| v.to_f64());
+        let f = phi[j].map(|v| v.to_f64());
+        let m = q.length().min(u.length()).max(f64::MIN_POSITIVE);
+        for (k, (got, want)) in
+            [(1, (l1, l[1])), (1, (f1, f[1])), (2, (l2, l[2])), (2, (f2, f[2])), (3, (l3, l[3])), (3, (f3, f[3]))]
+        {
+            let scale = want.abs().max((ends[j][k].length() + noise[j][k - 1] / 1e-8) / m).max(f64::MIN_POSITIVE);
+            worst = worst.max((got - want).abs() / scale);
+        }
+    }
+    worst
+}
+
 /// Control points from the left end, (9)–(11), and from the right end, (12)–(14).
 fn control_points<T: Real>(lam: &[[T; 4]; 2], phi: &[[T; 4]; 2], d: &[[Q<T>; 4]; 2]) -> ([Q<T>; 5], [Q<T>; 5]) {
     let c = T::from_f64;
@@ -388,23 +530,58 @@ fn control_points<T: Real>(lam: &[[T; 4]; 2], phi: &[[T; 4]; 2], d: &[[Q<T>; 4];
     (left, right)
 }
 
-/// The arc length in R^4 of a quartic Bézier curve over `[0, 1]`, by 8-point Gauss–Legendre
-/// quadrature (exact for polynomials of degree 15; `|q'|` is the square root of a degree-6
-/// polynomial without zeros on admissible candidates, so the rule is accurate to many digits).
+/// The arc length in R^4 of a quartic Bézier curve over `[0, 1]`: adaptive Gauss–Kronrod
+/// (7 and 15 points) on the speed `|q'(t)|`, the square root of a degree-6 polynomial, to a
+/// relative `1e-12` (the speed can nearly vanish inside the interval, where a fixed rule loses
+/// digits). Used to rank candidates (the paper's minimal-length choice).
 pub fn quartic_length(b: &[DVec4; 5]) -> f64 {
-    const X: [f64; 4] =
-        [0.183_434_642_495_649_8, 0.525_532_409_916_329, 0.796_666_477_413_626_7, 0.960_289_856_497_536_3];
-    const W: [f64; 4] =
-        [0.362_683_783_378_362, 0.313_706_645_877_887_3, 0.222_381_034_453_374_5, 0.101_228_536_290_376_3];
-    // Hodograph in power form: q'(t) = h0 + h1 t + h2 t^2 + h3 t^3.
     let d = [(b[1] - b[0]) * 4.0, (b[2] - b[1]) * 4.0, (b[3] - b[2]) * 4.0, (b[4] - b[3]) * 4.0];
     let h = bezier::to_power(&d);
     let speed = |t: f64| (h[0] + t * (h[1] + t * (h[2] + t * h[3]))).length();
-    let mut s = 0.0;
-    for i in 0..4 {
-        s += W[i] * (speed(0.5 + 0.5 * X[i]) + speed(0.5 - 0.5 * X[i]));
+    // A first estimate sets the absolute tolerance: 1e-13 of the length.
+    let rough = integrate(&speed, 0.0, 1.0, f64::INFINITY, 0);
+    integrate(&speed, 0.0, 1.0, 1e-13 * rough.max(f64::MIN_POSITIVE), 50)
+}
+
+/// Adaptive Gauss–Kronrod (G7, K15) quadrature of `f` over `[a, b]` to an absolute `tol`.
+fn integrate(f: &impl Fn(f64) -> f64, a: f64, b: f64, tol: f64, depth: u32) -> f64 {
+    const XK: [f64; 8] = [
+        0.991_455_371_120_812_6,
+        0.949_107_912_342_758_5,
+        0.864_864_423_359_769_1,
+        0.741_531_185_599_394_4,
+        0.586_087_235_467_691_1,
+        0.405_845_151_377_397_2,
+        0.207_784_955_007_898_5,
+        0.0,
+    ];
+    const WK: [f64; 8] = [
+        0.022_935_322_010_529_22,
+        0.063_092_092_629_978_55,
+        0.104_790_010_322_250_2,
+        0.140_653_259_715_525_9,
+        0.169_004_726_639_267_9,
+        0.190_350_578_064_785_4,
+        0.204_432_940_075_298_9,
+        0.209_482_141_084_727_8,
+    ];
+    const WG: [f64; 4] =
+        [0.129_484_966_168_869_7, 0.279_705_391_489_276_7, 0.381_830_050_505_118_9, 0.417_959_183_673_469_4];
+    let (c, r) = (0.5 * (a + b), 0.5 * (b - a));
+    let mut k = WK[7] * f(c);
+    let mut g = WG[3] * f(c);
+    for i in 0..7 {
+        let (f1, f2) = (f(c - r * XK[i]), f(c + r * XK[i]));
+        k += WK[i] * (f1 + f2);
+        if i % 2 == 1 {
+            g += WG[i / 2] * (f1 + f2);
+        }
     }
-    0.5 * s
+    let (k, g) = (k * r, g * r);
+    if (k - g).abs() <= tol.max(1e-15 * k.abs()) || depth == 0 {
+        return k;
+    }
+    integrate(f, a, c, 0.5 * tol, depth - 1) + integrate(f, c, b, 0.5 * tol, depth - 1)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -533,7 +710,8 @@ fn evaluate<T: Real>(data: &SegmentData) -> Result<Evaluation<T>, SegmentFailure
             }
         }
         let residual = mismatch / scale;
-        if !(residual <= CERTIFY_REL_TOL) || b.iter().any(|p| !p.is_finite()) {
+        let conditions = conditions_residual(&b, &lam, &phi, &d).max(recovered_residual(&b, &lam, &phi, &d));
+        if !(residual <= MAX_RESIDUAL && conditions <= MAX_CONDITIONS_RESIDUAL) || b.iter().any(|p| !p.is_finite()) {
             flag("control points from the two ends disagree");
         }
         let get = |m: &[[T; 4]; 2]| [0, 1].map(|j| [1, 2, 3].map(|i| m[j][i].to_f64()));
@@ -545,6 +723,7 @@ fn evaluate<T: Real>(data: &SegmentData) -> Result<Evaluation<T>, SegmentFailure
             control_points: b,
             length: quartic_length(&b),
             residual,
+            conditions_residual: conditions,
         });
     }
     Ok(Evaluation {
@@ -564,9 +743,10 @@ fn convert<T: Real>(e: Evaluation<T>, precision: Precision) -> SegmentAnalysis {
     let mut candidates = e.candidates;
     let mut unreliable = ArrayVec::new();
     candidates.retain(|c| {
-        let ok = c.residual <= MAX_RESIDUAL;
+        let extent = c.control_points.iter().map(|b| b.length()).fold(0.0, f64::max);
+        let ok = c.residual <= MAX_RESIDUAL && c.conditions_residual <= MAX_CONDITIONS_RESIDUAL && extent <= MAX_EXTENT;
         if !ok {
-            unreliable.push((c.u, c.residual));
+            unreliable.push((c.u, c.v, c.residual.max(c.conditions_residual)));
         }
         ok
     });
@@ -630,4 +810,35 @@ pub fn debug_coefficients<T: Real>(data: &SegmentData) -> Option<([f64; 5], [f64
     let c = quartic_coefficients(&alpha, &beta).map(|x| x.to_f64());
     let e = quartic_coefficients(&abs_a, &abs_b).map(|m| m.error::<T>(COEFF_DEPTH));
     Some((c, e, ae, be))
+}
+
+#[cfg(test)]
+mod length_tests {
+    use super::*;
+
+    fn brute(b: &[DVec4; 5]) -> f64 {
+        let n = 200_000;
+        let d = [(b[1] - b[0]) * 4.0, (b[2] - b[1]) * 4.0, (b[3] - b[2]) * 4.0, (b[4] - b[3]) * 4.0];
+        let sp = |t: f64| bezier::eval(&d, t).length();
+        let h = 1.0 / n as f64;
+        (0..n).map(|i| (sp(i as f64 * h) + 4.0 * sp((i as f64 + 0.5) * h) + sp((i + 1) as f64 * h)) * h / 6.0).sum()
+    }
+
+    #[test]
+    fn length_is_accurate_near_a_cusp_of_the_speed() {
+        // q' vanishes at t = 0.37 (up to a tiny offset): |q'| has a kink there.
+        let t0: f64 = 0.37;
+        let a = DVec4::new(1.0, -0.5, 0.25, 2.0);
+        let c = DVec4::new(0.0, 1e-7, 0.0, 0.0);
+        // q(t) = c t + a (t - t0)^3 / 3 + const: q' = c + a (t - t0)^2, in Bézier form via power.
+        let p0 = a * (-(t0.powi(3)) / 3.0);
+        let pw = [p0, c + a * (t0 * t0), a * (-t0), a * (1.0 / 3.0), DVec4::ZERO];
+        // Power to Bernstein (degree 4): B_i = sum_{k<=i} binom(i,k)/binom(4,k) a_k.
+        let b: [DVec4; 5] = core::array::from_fn(|i| {
+            (0..=i).fold(DVec4::ZERO, |acc, k| acc + pw[k] * (bezier::binomial(i, k) / bezier::binomial(4, k)))
+        });
+        let l = quartic_length(&b);
+        let r = brute(&b);
+        assert!(((l - r) / r).abs() < 1e-9, "{l} vs {r}");
+    }
 }

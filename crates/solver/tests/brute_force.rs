@@ -182,17 +182,18 @@ fn solve(mut m: [[f64; N]; N], mut rhs: [f64; N]) -> Option<[f64; N]> {
                 p = i;
             }
         }
-        if !(m[p][k].abs() > 0.0) {
+        if m[p][k] == 0.0 || m[p][k].is_nan() {
             return None;
         }
         m.swap(k, p);
         rhs.swap(k, p);
-        for i in k + 1..N {
-            let f = m[i][k] / m[k][k];
-            for c in k..N {
-                m[i][c] -= f * m[k][c];
+        let (pivot, pivot_rhs) = (m[k], rhs[k]);
+        for (row, r) in m.iter_mut().zip(rhs.iter_mut()).skip(k + 1) {
+            let f = row[k] / pivot[k];
+            for (x, p) in row.iter_mut().zip(&pivot).skip(k) {
+                *x -= f * p;
             }
-            rhs[i] -= f * rhs[k];
+            *r -= f * pivot_rhs;
         }
     }
     let mut y = [0.0; N];
@@ -224,7 +225,13 @@ fn eval_log(sys: &System, y: &[f64; N]) -> ([f64; N], [[f64; N]; N], f64) {
 /// Levenberg–Marquardt (Marquardt's diagonal scaling) in the variables of [`eval_log`] from `y`,
 /// the variables with `frozen[i]` held fixed; at most `iterations` steps, stopping at
 /// `|F| <= tol` times the size of its terms. `None` when it stalls or `phi_{j,1}` leaves `[1e-6, 1e6]`.
-fn levenberg_marquardt(mut y: [f64; N], sys: &System, frozen: &[bool; N], iterations: usize, tol: f64) -> Option<[f64; N]> {
+fn levenberg_marquardt(
+    mut y: [f64; N],
+    sys: &System,
+    frozen: &[bool; N],
+    iterations: usize,
+    tol: f64,
+) -> Option<[f64; N]> {
     let (mut f, mut j, mut scale) = eval_log(sys, &y);
     let mut mu = 1e-3;
     let bound = 1e6f64.ln();
@@ -271,7 +278,7 @@ fn levenberg_marquardt(mut y: [f64; N], sys: &System, frozen: &[bool; N], iterat
             }
             mu *= 4.0;
         }
-        if !accepted || y[3].abs() > bound || y[9].abs() > bound || y.iter().any(|v| !(v.abs() < 1e8)) {
+        if !accepted || y[3].abs() > bound || y[9].abs() > bound || y.iter().any(|v| !v.is_finite() || v.abs() >= 1e8) {
             return None;
         }
     }
@@ -365,8 +372,7 @@ fn brute_force(sys: &System, rng: &mut Rng) -> Found {
         out.steps.push(steps);
         let (p0, p1) = (x[3], x[9]);
         assert!(p0 > 0.0 && p1 > 0.0);
-        if let Some(k) =
-            out.admissible.iter().position(|&(q0, q1)| rel_diff(p0, q0) < 1e-6 && rel_diff(p1, q1) < 1e-6)
+        if let Some(k) = out.admissible.iter().position(|&(q0, q1)| rel_diff(p0, q0) < 1e-6 && rel_diff(p1, q1) < 1e-6)
         {
             out.hits[k] += 1;
         } else {
@@ -445,7 +451,8 @@ fn twelve_equations_by_newton_match_the_candidates() {
         all_steps.extend(&found.steps);
         min_hits = found.hits.iter().fold(min_hits, |m, &h| m.min(h));
         let solver: Vec<(f64, f64)> = analysis.candidates.iter().map(|c| (c.phi[0][0], c.phi[1][0])).collect();
-        let at_solver: Vec<String> = analysis.candidates.iter().map(|c| format!("{:.1e}", residual_at(&sys, c))).collect();
+        let at_solver: Vec<String> =
+            analysis.candidates.iter().map(|c| format!("{:.1e}", residual_at(&sys, c))).collect();
         let mut err = 0.0f64;
         let mut ok = found.admissible.len() == solver.len();
         if ok {

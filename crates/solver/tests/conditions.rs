@@ -33,10 +33,11 @@ impl Tally {
         for (k, cand) in analysis.candidates.iter().enumerate() {
             self.candidates += 1;
             let v: Verification = verify_candidate(data, cand);
-            self.max_residual = self.max_residual.max(v.max_residual());
-            self.max_param_error = self.max_param_error.max(v.param_error);
             if let Err(why) = v.check(cand) {
                 self.failures.push(format!("{label} candidate {k} (u = {:e}): {why}\n  data: {data:?}", cand.u));
+            } else {
+                self.max_residual = self.max_residual.max(v.max_residual());
+                self.max_param_error = self.max_param_error.max(v.param_error);
             }
         }
     }
@@ -44,7 +45,7 @@ impl Tally {
     fn report(&self, name: &str) {
         println!(
             "{name:<28} segments {:>5}  with candidates {:>5}  candidates verified {:>5}  failed {:>3}  \
-             max rel. residual of (3) {:.2e}  max rel. |phi,lambda - reported| {:.2e}  (withheld as unreliable: {})",
+             verified: max rel. residual of (3) {:.2e}, max rel. |phi,lambda - reported| {:.2e}  (withheld as unreliable: {})",
             self.segments,
             self.solved,
             self.candidates - self.failures.len(),
@@ -146,13 +147,18 @@ fn candidate_lengths_and_minimal_length_choice() {
         let mut acc = Vec::new();
         for c in &a.candidates {
             let (l1, l2) = (quartic_length(&c.control_points, 128), quartic_length(&c.control_points, 256));
-            if rel_diff(l1, l2) > 1e-11 {
+            let converged = rel_diff(l1, l2) <= 1e-11;
+            if !converged {
+                // Composite Gauss–Legendre converges slowly where the speed nearly vanishes; the
+                // reference is then not accurate enough to judge the solver's adaptive rule.
                 unconverged += 1;
             }
             lengths += 1;
             let e = rel_diff(c.length, l2);
-            max_err = max_err.max(e);
-            if e > 1e-8 {
+            if converged {
+                max_err = max_err.max(e);
+            }
+            if converged && e > 1e-8 {
                 bad_length.push(format!("{label}, u = {:e}: length {} vs {l2} (rel. error {e:.1e})", c.u, c.length));
             }
             acc.push(l2);
@@ -174,7 +180,7 @@ fn candidate_lengths_and_minimal_length_choice() {
     }
     println!(
         "lengths compared {lengths} (quadrature not converged to 1e-11: {unconverged}); max rel. error of the \
-         reported length {max_err:.2e}; lengths off by > 1e-8: {}; segments with several candidates {multi}, \
+         reported length (converged references) {max_err:.2e}; lengths off by > 1e-8: {}; segments with several candidates {multi}, \
          wrong minimal-length choice: {}",
         bad_length.len(),
         bad_choice.len()

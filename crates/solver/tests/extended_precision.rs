@@ -19,7 +19,7 @@
 
 mod verify_common;
 
-use dashu_base::{Abs, Signed};
+use dashu_base::Abs;
 use dashu_float::FBig;
 use dashu_float::round::mode::HalfEven;
 use g3motion_solver::segment::solve_segment_in;
@@ -58,16 +58,17 @@ fn is_pos(v: &F) -> bool {
 
 /// Solves the 4x4 system `cols * y = b` by Gaussian elimination with partial pivoting.
 fn solve4(cols: &[[F; 4]; 4], b: &[F; 4]) -> [F; 4] {
-    let mut m: Vec<Vec<F>> = (0..4).map(|r| (0..5).map(|c| if c < 4 { cols[c][r].clone() } else { b[r].clone() }).collect()).collect();
+    let mut m: Vec<Vec<F>> =
+        (0..4).map(|r| (0..5).map(|c| if c < 4 { cols[c][r].clone() } else { b[r].clone() }).collect()).collect();
     for kk in 0..4 {
         let p = (kk..4).max_by(|&i, &j| m[i][kk].clone().abs().partial_cmp(&m[j][kk].clone().abs()).unwrap()).unwrap();
         assert!(m[p][kk] != F::ZERO, "singular frame");
         m.swap(kk, p);
-        for i in kk + 1..4 {
-            let f = &m[i][kk] / &m[kk][kk];
-            for c in kk..5 {
-                let t = &f * &m[kk][c];
-                m[i][c] = &m[i][c] - &t;
+        let pivot = m[kk].clone();
+        for row in m.iter_mut().skip(kk + 1) {
+            let f = &row[kk] / &pivot[kk];
+            for (x, p) in row.iter_mut().zip(&pivot).skip(kk) {
+                *x = &*x - &(&f * p);
             }
         }
     }
@@ -245,9 +246,14 @@ fn reference(d: &SegmentData) -> Reference {
     Reference { admissible, real_roots: roots.len(), degree }
 }
 
-/// The solver's admissible `(u, v)` and the naive `f64` verdict.
+/// The solver's admissible roots `(u, v)`: its candidates and the admissible roots it withheld
+/// because their control points, rounded to `f64`, do not satisfy (3) to `1e-9` (the verdict on
+/// the roots is the same; the tests count them apart).
 fn admissible_of(a: &g3motion_solver::SegmentAnalysis) -> Vec<(f64, f64)> {
-    a.candidates.iter().map(|c| (c.u, c.v)).collect()
+    let mut v: Vec<(f64, f64)> =
+        a.candidates.iter().map(|c| (c.u, c.v)).chain(a.unreliable.iter().map(|w| (w.0, w.1))).collect();
+    v.sort_by(|x, y| x.0.total_cmp(&y.0));
+    v
 }
 
 fn naive_admissible(a: &g3motion_solver::SegmentAnalysis) -> usize {
@@ -260,14 +266,17 @@ fn dense_curve38_against_extended_precision() {
         "{:>5} {:>5} | {:^23} | {:>10} | {:>10} | {:>10} | {:>10} | {:>6}",
         "h", "segs", "ext. admissible 0/1/2/3/4", "naive f64", "solver", "max rel u", "max rel v", "dd"
     );
-    println!("{:>5} {:>5} | {:^23} | {:>10} | {:>10} | {:>10} | {:>10} | {:>6}", "", "", "", "mismatch", "mismatch", "error", "error", "solved");
+    println!(
+        "{:>5} {:>5} | {:^23} | {:>10} | {:>10} | {:>10} | {:>10} | {:>6}",
+        "", "", "", "mismatch", "mismatch", "error", "error", "solved"
+    );
     let mut failures = Vec::new();
     let mut naive_total = 0;
     for inv_h in [16usize, 32] {
         let h = 1.0 / inv_h as f64;
         let segs = dense_curve38(h, 5.0);
         let mut dist = [0usize; 5];
-        let (mut naive_mis, mut solver_mis, mut dd) = (0, 0, 0);
+        let (mut naive_mis, mut solver_mis, mut dd, mut withheld, mut offered) = (0, 0, 0, 0, 0);
         let (mut max_u, mut max_v) = (0.0f64, 0.0f64);
         let mut reduced = 0;
         for (i, d) in segs.iter().enumerate() {
@@ -286,6 +295,8 @@ fn dense_curve38_against_extended_precision() {
                     if a.precision == Precision::DoubleDouble {
                         dd += 1;
                     }
+                    withheld += a.unreliable.len();
+                    offered += a.candidates.len();
                     Ok(a)
                 }
                 Err(e) => Err(e),
@@ -302,7 +313,7 @@ fn dense_curve38_against_extended_precision() {
                             s.iter().map(|p| p.0).collect::<Vec<_>>(),
                             a.certified,
                             a.uncertain,
-                            a.unreliable.iter().map(|c| c.u).collect::<Vec<_>>(),
+                            a.unreliable.iter().map(|c| c.0).collect::<Vec<_>>(),
                             r.admissible.len(),
                             r.admissible.iter().map(|p| p.0).collect::<Vec<_>>(),
                             r.real_roots
@@ -323,7 +334,11 @@ fn dense_curve38_against_extended_precision() {
             };
             if let Some(m) = mismatch {
                 solver_mis += 1;
-                failures.push(format!("h = 1/{inv_h}, segment {l} (s = {} .. {}): {m}\n  data: {d:?}", (l - 1) as f64 * h, l as f64 * h));
+                failures.push(format!(
+                    "h = 1/{inv_h}, segment {l} (s = {} .. {}): {m}\n  data: {d:?}",
+                    (l - 1) as f64 * h,
+                    l as f64 * h
+                ));
             }
         }
         naive_total += naive_mis;
@@ -341,10 +356,23 @@ fn dense_curve38_against_extended_precision() {
             max_v,
             dd
         );
-        println!("      (segments whose quartic (21) is of lower degree in exact arithmetic: {reduced})");
+        println!(
+            "      (segments whose quartic (21) is of lower degree in exact arithmetic: {reduced}; candidates offered {offered}, withheld because their f64 control points miss (3) by more than 1e-9: {withheld})"
+        );
+        assert!(
+            withheld * 50 <= offered,
+            "more than 2% of the admissible roots withheld: {withheld} of {}",
+            offered + withheld
+        );
     }
-    for f in failures.iter().take(80) {
+    for f in failures.iter().take(4) {
         println!("MISMATCH {f}");
+    }
+    if failures.len() > 4 {
+        println!("... and {} more mismatching segments:", failures.len() - 4);
+        for f in &failures[4..] {
+            println!("  {}", f.lines().next().unwrap_or(""));
+        }
     }
     assert!(naive_total > 0, "naive f64 agrees everywhere: the comparison would not be meaningful");
     assert!(failures.is_empty(), "{} dense segments differ from the extended-precision reference", failures.len());

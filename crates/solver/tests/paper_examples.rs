@@ -63,8 +63,7 @@ fn examples_1_to_3_match_the_mpmath_reference() {
             let us: Vec<f64> = a.candidates.iter().map(|c| c.u).collect();
             let vs: Vec<f64> = a.candidates.iter().map(|c| c.v).collect();
             let chosen = a.choose(RootChoice::MinimalLength).ok();
-            let max_root_err =
-                roots.iter().zip(&ref_roots).map(|(x, y)| rel_diff(*x, *y)).fold(0.0, f64::max);
+            let max_root_err = roots.iter().zip(&ref_roots).map(|(x, y)| rel_diff(*x, *y)).fold(0.0, f64::max);
             // How decisive the reference's choice is: relative gap to the next shortest.
             let gap = ref_chosen.map_or(f64::NAN, |c| {
                 ref_lengths
@@ -121,7 +120,11 @@ fn candidate_lengths_match_the_mpmath_reference() {
                 compared += 1;
                 let e = rel_diff(c.length, *lr);
                 max_err = max_err.max(e);
-                println!("example {} segment {l} candidate {i}: length {:.12} reference {lr:.12} rel. error {e:.1e}", k + 1, c.length);
+                println!(
+                    "example {} segment {l} candidate {i}: length {:.12} reference {lr:.12} rel. error {e:.1e}",
+                    k + 1,
+                    c.length
+                );
                 if e > TOL {
                     failures.push(format!(
                         "example {} segment {l} candidate {i} (u = {:e}): length {} vs reference {lr}",

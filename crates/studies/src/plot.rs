@@ -23,7 +23,14 @@ fn register_font() {
 ///
 /// # Errors
 /// When the file cannot be written.
-pub fn loglog(path: &Path, title: &str, x_label: &str, y_label: &str, series: &[Series], size: (u32, u32)) -> Result<()> {
+pub fn loglog(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    size: (u32, u32),
+) -> Result<()> {
     register_font();
     let pts = || series.iter().flat_map(|s| s.points.iter()).filter(|p| p.0 > 0.0 && p.1 > 0.0);
     let (xmin, xmax) = pts().fold((f64::INFINITY, 0.0f64), |(a, b), p| (a.min(p.0), b.max(p.0)));

@@ -8,12 +8,12 @@ use super::fields::FieldBuffers;
 use super::files::{self, DialogKind, PendingDialog, Recovery, RecoveryStore};
 use super::gizmo::{Gizmo, GizmoMode};
 use super::history::History;
+use super::inspector;
 use super::keyframes::{self, KeyframeAction};
 use super::motion_plots::MotionPlots;
 use super::playback::Playback;
 use super::regions_plot::{RegionsPlot, u3_for_point};
 use super::viewport::{RenderKey, View, Viewport};
-use super::inspector;
 use anyhow::{Result, anyhow};
 use egui::{Color32, Key, KeyboardShortcut, Modifiers, RichText, Ui};
 use g3motion_solver::{Keyframe, Project};
@@ -41,6 +41,8 @@ pub struct EditorConfig {
     pub autosave_delay: Duration,
     /// Start playing (for measuring the cost of playback).
     pub autoplay: bool,
+    /// Show the per-frame CPU times in the status bar (off for image snapshots).
+    pub show_frame_times: bool,
 }
 
 impl Default for EditorConfig {
@@ -54,6 +56,7 @@ impl Default for EditorConfig {
             native_dialogs: false,
             autosave_delay: Duration::from_secs(2),
             autoplay: false,
+            show_frame_times: true,
         }
     }
 }
@@ -179,6 +182,7 @@ pub struct EditorApp {
     reframe: bool,
     title: String,
     beta_drag: bool,
+    show_frame_times: bool,
 }
 
 /// The project `File > New` creates: three poses turning about z while rising.
@@ -215,6 +219,7 @@ impl EditorApp {
     /// Only if the built-in start project cannot be solved (a bug).
     pub fn new(cc: &eframe::CreationContext<'_>, config: EditorConfig) -> Result<Self> {
         let ctx = &cc.egui_ctx;
+        ctx.set_theme(egui::Theme::Light);
         let mut style = (*ctx.global_style()).clone();
         style.spacing.item_spacing = egui::vec2(6.0, 4.0);
         ctx.set_global_style(style);
@@ -249,9 +254,11 @@ impl EditorApp {
             .and_then(|d| std::fs::read_to_string(d.join("prefs.json")).ok())
             .and_then(|t| serde_json::from_str(&t).ok())
             .unwrap_or_default();
-        let mut playback = Playback::default();
-        playback.speed = prefs.speed.unwrap_or(1.0).clamp(0.25, 4.0);
-        playback.looping = prefs.looping.unwrap_or(true);
+        let playback = Playback {
+            speed: prefs.speed.unwrap_or(1.0).clamp(0.25, 4.0),
+            looping: prefs.looping.unwrap_or(true),
+            ..Playback::default()
+        };
         let mut app = EditorApp {
             saved: doc.project.clone(),
             doc,
@@ -285,6 +292,7 @@ impl EditorApp {
             reframe: true,
             title: String::new(),
             beta_drag: false,
+            show_frame_times: config.show_frame_times,
         };
         app.doc.set_corner_trajectories(prefs.corner_trajectories);
         if config.screenshot.is_some() {
@@ -464,7 +472,7 @@ impl EditorApp {
         };
         match result {
             Ok((p, i)) => {
-                let what = format!("{a:?} keyframe → keyframe {i}").to_lowercase();
+                let what = format!("{a:?} keyframe: keyframe {i}").to_lowercase();
                 if self.commit(p, &what).is_ok() {
                     self.buffers.clear();
                     self.select(i);
@@ -600,7 +608,9 @@ impl EditorApp {
             (None, DialogKind::SaveAs) => std::env::current_dir()
                 .map(|d| d.join("project.json").display().to_string())
                 .unwrap_or_else(|_| "project.json".into()),
-            (None, DialogKind::Open) => std::env::current_dir().map(|d| format!("{}/", d.display())).unwrap_or_default(),
+            (None, DialogKind::Open) => {
+                std::env::current_dir().map(|d| format!("{}/", d.display())).unwrap_or_default()
+            }
         };
         self.dialog = Some(Dialog::Path { kind, text, error: None, then });
     }
@@ -748,7 +758,9 @@ impl EditorApp {
     }
 
     fn dropped_files(&mut self, ctx: &egui::Context) {
-        let dropped: Vec<PathBuf> = ctx.input(|i| i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).filter(|p| !p.as_os_str().is_empty()).collect());
+        let dropped: Vec<PathBuf> = ctx.input(|i| {
+            i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).filter(|p| !p.as_os_str().is_empty()).collect()
+        });
         if let Some(p) = dropped.into_iter().next() {
             self.request(PendingAction::Open(p));
         }
@@ -789,7 +801,8 @@ impl EditorApp {
                 }
             });
             ui.menu_button("Edit", |ui| {
-                if ui.add_enabled(self.history.can_undo(), egui::Button::new("Undo").shortcut_text("Ctrl+Z")).clicked() {
+                if ui.add_enabled(self.history.can_undo(), egui::Button::new("Undo").shortcut_text("Ctrl+Z")).clicked()
+                {
                     self.undo();
                 }
                 if ui
@@ -859,6 +872,9 @@ impl EditorApp {
                 let col = if *err { Color32::from_rgb(200, 35, 35) } else { ui.visuals().text_color() };
                 ui.label(RichText::new(m).color(col));
             }
+            if !self.show_frame_times {
+                return;
+            }
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
                 ui.label(
                     RichText::new(format!(
@@ -882,11 +898,10 @@ impl EditorApp {
     }
 
     fn bottom(&mut self, ui: &mut Ui) {
-        let h = ui.available_height();
+        let h = ui.available_height().max(290.0);
         ui.columns(2, |cols| {
             cols[0].label(RichText::new("Fig. 1 — admissible region of U^[3] (Theorem 2)").strong());
-            let ph = (h - 70.0).max(120.0);
-            let drag = self.regions_plot.ui(&mut cols[0], &self.doc, self.selected, ph);
+            let drag = self.regions_plot.ui(&mut cols[0], &self.doc, self.selected, h - 24.0);
             if drag.started {
                 self.history.begin(&self.doc.project);
                 self.beta_drag = true;
@@ -911,13 +926,11 @@ impl EditorApp {
                     .collect();
                 let sel = self.body_point.map_or(0, |i| i + 1);
                 let mut s = sel.min(names.len() - 1);
-                egui::ComboBox::from_label("Body point")
-                    .selected_text(names[s].clone())
-                    .show_ui(ui, |ui| {
-                        for (i, n) in names.iter().enumerate() {
-                            ui.selectable_value(&mut s, i, n);
-                        }
-                    });
+                egui::ComboBox::from_label("Body point").selected_text(names[s].clone()).show_ui(ui, |ui| {
+                    for (i, n) in names.iter().enumerate() {
+                        ui.selectable_value(&mut s, i, n);
+                    }
+                });
                 self.body_point = s.checked_sub(1);
             });
             if let Some(t) = self.motion_plots.ui(ui, &self.doc, self.body_point, self.playback.time) {
@@ -932,6 +945,7 @@ impl EditorApp {
         let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
         if self.reframe {
             self.viewport.camera = self.doc.scene.camera();
+            self.viewport.camera.zoom(1.3);
             self.reframe = false;
         }
         let view = View { camera: self.viewport.camera, rect };
@@ -975,7 +989,13 @@ impl EditorApp {
         }
         let ppp = ui.ctx().pixels_per_point();
         let size = (((rect.width() * ppp).round() as u32).max(1), ((rect.height() * ppp).round() as u32).max(1));
-        let key = RenderKey { revision: self.doc.revision, time: self.playback.time, camera: self.viewport.camera, size, ppp };
+        let key = RenderKey {
+            revision: self.doc.revision,
+            time: self.playback.time,
+            camera: self.viewport.camera,
+            size,
+            ppp,
+        };
         let renders = self.viewport.renders;
         let (doc, t) = (&self.doc, self.playback.time);
         let tex = self.viewport.texture(frame.wgpu_render_state(), key, || doc.scene.frame(&doc.motion, t));
@@ -1150,7 +1170,7 @@ impl EditorApp {
                             ("Home / End", "jump to start / end"),
                             ("F", "frame all"),
                             ("W / E", "move / rotate gizmo (Ctrl: snap)"),
-                            ("↑ / ↓", "select previous / next keyframe"),
+                            ("Up / Down", "select previous / next keyframe"),
                             ("Delete", "delete keyframe"),
                             ("Ctrl+Z", "undo"),
                             ("Ctrl+Shift+Z, Ctrl+Y", "redo"),
@@ -1216,7 +1236,11 @@ impl EditorApp {
     }
 
     fn update_title(&mut self, ctx: &egui::Context) {
-        let file = self.path.as_ref().and_then(|p| p.file_name()).map_or("untitled".to_string(), |n| n.to_string_lossy().into_owned());
+        let file = self
+            .path
+            .as_ref()
+            .and_then(|p| p.file_name())
+            .map_or("untitled".to_string(), |n| n.to_string_lossy().into_owned());
         let title = format!("{file}{} — g3motion", if self.is_dirty() { " •" } else { "" });
         if title != self.title {
             ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
@@ -1241,7 +1265,7 @@ impl eframe::App for EditorApp {
         }
         egui::Panel::top("menu").show(ui, |ui| self.menu_bar(ui));
         egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui));
-        egui::Panel::left("keyframes").resizable(true).default_size(220.0).show(ui, |ui| {
+        egui::Panel::left("keyframes").resizable(true).default_size(200.0).show(ui, |ui| {
             ui.add_space(4.0);
             ui.label(RichText::new("Keyframes").strong());
             let failing: Vec<bool> = self.doc.segments.iter().map(|s| s.error.is_some()).collect();
@@ -1250,13 +1274,13 @@ impl eframe::App for EditorApp {
                 self.keyframe_action(a);
             }
         });
-        egui::Panel::right("inspector").resizable(true).default_size(360.0).show(ui, |ui| {
+        egui::Panel::right("inspector").resizable(true).default_size(400.0).show(ui, |ui| {
             ui.add_space(4.0);
             if let Some((p, what)) = inspector::ui(ui, &self.doc, self.selected, &mut self.buffers) {
                 let _ = self.commit(p, &what);
             }
         });
-        egui::Panel::bottom("plots").resizable(true).default_size(330.0).show(ui, |ui| {
+        egui::Panel::bottom("plots").resizable(true).default_size(340.0).min_size(300.0).show(ui, |ui| {
             ui.add_space(4.0);
             self.bottom(ui);
         });

@@ -29,5 +29,5 @@ pub const EXAMPLES: [Example; 4] = [
     },
 ];
 
-/// The project the editor starts with when none is given (Example 2: admissible everywhere).
-pub const START: usize = 1;
+/// The project the editor starts with when none is given (Example 3: admissible everywhere).
+pub const START: usize = 2;

@@ -50,7 +50,22 @@ pub fn parse_number(text: &str) -> Result<f64, String> {
     }
 }
 
-/// Formats a value for display in a field: compact, round-trippable to about 10 digits.
+/// Formats a value for display in a field that is not being edited: 6 significant digits.
+pub fn format_short(x: f64) -> String {
+    if x == 0.0 {
+        return "0".into();
+    }
+    let a = x.abs();
+    if (1e-3..1e6).contains(&a) {
+        let digits = (5 - a.log10().floor() as i32).clamp(0, 8) as usize;
+        let s = format!("{x:.digits$}");
+        if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
+    } else {
+        format!("{x:.4e}")
+    }
+}
+
+/// Formats a value for editing: round-trippable to about 10 digits.
 pub fn format_number(x: f64) -> String {
     if x == 0.0 {
         return "0".into();
@@ -85,7 +100,11 @@ pub fn vector_row(
     check: Check<'_>,
 ) -> Option<Vec<f64>> {
     let mut committed = None;
-    let width = if values.len() > 1 { 72.0 } else { 110.0 };
+    let width = match values.len() {
+        1 => 110.0,
+        2 | 3 => 76.0,
+        _ => 60.0,
+    };
     let mut first_error: Option<String> = None;
     ui.horizontal(|ui| {
         for (i, v) in values.iter().enumerate() {
@@ -96,7 +115,7 @@ pub fn vector_row(
                 format!("{label} {}", names.get(i).copied().unwrap_or("?"))
             };
             let editing = buffers.texts.contains_key(&fid);
-            let mut text = buffers.texts.get(&fid).cloned().unwrap_or_else(|| format_number(*v));
+            let mut text = buffers.texts.get(&fid).cloned().unwrap_or_else(|| format_short(*v));
             let has_error = buffers.errors.contains_key(&fid);
             let mut edit = egui::TextEdit::singleline(&mut text).desired_width(width);
             if has_error {
@@ -108,6 +127,10 @@ pub fn vector_row(
             }
             let resp = ui.add_enabled(enabled, edit).accessible_name(name.clone());
             let resp = resp.on_hover_text(&name);
+            if resp.gained_focus() && !editing {
+                // Edit at full precision.
+                buffers.texts.insert(fid, format_number(*v));
+            }
             if resp.changed() {
                 buffers.texts.insert(fid, text.clone());
             }
@@ -130,7 +153,8 @@ pub fn vector_row(
                             Ok(()) => {
                                 buffers.texts.remove(&fid);
                                 buffers.errors.remove(&fid);
-                                if candidate != values {
+                                let unchanged = format_number(*v) == typed.trim() || x == *v;
+                                if !unchanged {
                                     committed = Some(candidate);
                                 }
                             }
@@ -156,7 +180,7 @@ pub fn vector_row(
         }
     });
     if let Some(e) = first_error {
-        ui.label(RichText::new(format!("⚠ {e}")).color(Color32::from_rgb(200, 30, 30)).small());
+        ui.label(RichText::new(format!("! {e}")).color(Color32::from_rgb(200, 30, 30)).small());
     }
     committed
 }

@@ -112,10 +112,8 @@ impl RecoveryStore {
     pub fn write(&self, project: &Project, path: Option<&Path>) -> Result<()> {
         let (Some(dir), Some(file)) = (&self.dir, self.path()) else { return Ok(()) };
         std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
-        let written_at = std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .map(|d| d.as_secs())
-            .unwrap_or(0);
+        let written_at =
+            std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
         let rec = Recovery {
             path: path.map(Path::to_path_buf),
             written_at,

@@ -127,8 +127,8 @@ impl Gizmo {
                     return Some(Handle::Plane);
                 }
                 let mut best: Option<(Handle, f32)> = None;
-                for i in 0..3 {
-                    if let Some(tip) = view.project(c + AXES[i] * len) {
+                for (i, axis) in AXES.iter().enumerate() {
+                    if let Some(tip) = view.project(c + *axis * len) {
                         let d = seg_distance(pointer, cs, tip);
                         if d < PICK && best.is_none_or(|(_, bd)| d < bd) {
                             best = Some((Handle::Axis(i), d));
@@ -259,8 +259,8 @@ impl Gizmo {
         let highlight = Color32::from_rgb(255, 200, 40);
         match self.mode {
             GizmoMode::Translate => {
-                for i in 0..3 {
-                    let Some(tip) = view.project(c + AXES[i] * len) else { continue };
+                for (i, axis) in AXES.iter().enumerate() {
+                    let Some(tip) = view.project(c + *axis * len) else { continue };
                     let on = active == Some(Handle::Axis(i));
                     let col = if on { highlight } else { COLORS[i] };
                     painter.line_segment([cs, tip], Stroke::new(if on { 4.0 } else { 3.0 }, col));
@@ -289,12 +289,12 @@ impl Gizmo {
                 );
             }
             GizmoMode::Rotate => {
-                for i in 0..3 {
+                for (i, colour) in COLORS.iter().enumerate() {
                     let on = active == Some(Handle::Ring(i));
                     let pts = ring_points(view, c, i, len);
                     painter.add(egui::Shape::line(
                         pts,
-                        Stroke::new(if on { 4.0 } else { 2.5 }, if on { highlight } else { COLORS[i] }),
+                        Stroke::new(if on { 4.0 } else { 2.5 }, if on { highlight } else { *colour }),
                     ));
                 }
                 painter.circle_filled(cs, 3.0, Color32::from_gray(40));

@@ -135,22 +135,24 @@ fn keyframe_pose(ui: &mut Ui, doc: &Document, i: usize, buffers: &mut FieldBuffe
         let q = with_aa(v)?;
         check_project(edit_keyframe(doc, i, |k| k.q = q))
     };
-    if let Some(v) = fields::vector_row(ui, buffers, id("aa"), "Axis-angle", &["x", "y", "z", "°"], &aa, true, &check_aa)
+    if let Some(v) =
+        fields::vector_row(ui, buffers, id("aa"), "Axis-angle", &["x", "y", "z", "°"], &aa, true, &check_aa)
         && let Ok(q) = with_aa(&v)
     {
         edit = Some((edit_keyframe(doc, i, |k| k.q = q), format!("keyframe {i}: orientation (axis–angle)")));
     }
-    ui.label("Euler angles (°): yaw z, pitch y′, roll x″")
-        .on_hover_text("Intrinsic Z–Y′–X″: R = Rz(yaw) · Ry(pitch) · Rx(roll) (glam EulerRot::ZYX); z-up world");
+    ui.label("Euler angles (°): yaw z, pitch y', roll x''")
+        .on_hover_text("Intrinsic Z–Y'–X'': R = Rz(yaw) · Ry(pitch) · Rx(roll) (glam EulerRot::ZYX); z-up world");
     let e = orientation::euler(k.q);
     let with_e = |v: &[f64]| scaled(orientation::from_euler([v[0], v[1], v[2]], k.q));
     let check_e = |v: &[f64]| check_project(edit_keyframe(doc, i, |k| k.q = with_e(v)));
-    if let Some(v) = fields::vector_row(ui, buffers, id("euler"), "Euler", &["yaw", "pitch", "roll"], &e, true, &check_e)
+    if let Some(v) =
+        fields::vector_row(ui, buffers, id("euler"), "Euler", &["yaw", "pitch", "roll"], &e, true, &check_e)
     {
         edit = Some((edit_keyframe(doc, i, |k| k.q = with_e(&v)), format!("keyframe {i}: orientation (Euler)")));
     }
     if doc.motion.data.flipped[i] {
-        ui.label(RichText::new("Q is negated for ⟨Q_{i-1}, Q_i⟩ ≥ 0 (Section 3)").weak().small());
+        ui.label(RichText::new("Q is negated for <Q_{i-1}, Q_i> >= 0 (Section 3)").weak().small());
     }
     edit
 }
@@ -192,7 +194,9 @@ impl Field {
         }
     }
     fn set(self, k: &mut Keyframe, v: Option<&[f64]>) {
-        let q = v.map(|v| [v[0], v.get(1).copied().unwrap_or(0.0), v.get(2).copied().unwrap_or(0.0), v.get(3).copied().unwrap_or(0.0)]);
+        let q = v.map(|v| {
+            [v[0], v.get(1).copied().unwrap_or(0.0), v.get(2).copied().unwrap_or(0.0), v.get(3).copied().unwrap_or(0.0)]
+        });
         let c = v.map(|v| [v[0], v.get(1).copied().unwrap_or(0.0), v.get(2).copied().unwrap_or(0.0)]);
         match self {
             Field::U => k.u = q,
@@ -232,9 +236,7 @@ impl Field {
 fn derivatives(ui: &mut Ui, doc: &Document, i: usize, buffers: &mut FieldBuffers) -> Edit {
     let mut edit: Edit = None;
     ui.label(
-        RichText::new("Tick a field to pin it (use the value as given); untick to let it be estimated.")
-            .weak()
-            .small(),
+        RichText::new("Tick a field to pin it (use the value as given); untick to let it be estimated.").weak().small(),
     );
     let k = &doc.project.keyframes[i];
     for field in Field::ALL {
@@ -260,9 +262,16 @@ fn derivatives(ui: &mut Ui, doc: &Document, i: usize, buffers: &mut FieldBuffers
         let names: &[&str] = if field.is_quaternion() { &["0", "1", "2", "3"] } else { &["x", "y", "z"] };
         let values = pinned_value.clone().unwrap_or_else(|| shown.clone());
         let check = |v: &[f64]| check_project(edit_keyframe(doc, i, |k| field.set(k, Some(v))));
-        if let Some(v) =
-            fields::vector_row(ui, buffers, Id::unique(("deriv", i, field.name())), field.name(), names, &values, pinned, &check)
-        {
+        if let Some(v) = fields::vector_row(
+            ui,
+            buffers,
+            Id::unique(("deriv", i, field.name())),
+            field.name(),
+            names,
+            &values,
+            pinned,
+            &check,
+        ) {
             edit = Some((edit_keyframe(doc, i, |k| field.set(k, Some(&v))), format!("keyframe {i}: {}", field.name())));
         }
         if pinned && source == Source::Modified {
@@ -287,7 +296,8 @@ fn construction(ui: &mut Ui, doc: &Document, buffers: &mut FieldBuffers) -> Edit
         .on_hover_text("Compute U^[3] by Algorithm 1 (keeping pinned ones) and repair (37) by modifying U^[2]")
         .changed()
     {
-        edit = Some((Project { algorithm1: a1, ..p.clone() }, format!("Algorithm 1 {}", if a1 { "on" } else { "off" })));
+        edit =
+            Some((Project { algorithm1: a1, ..p.clone() }, format!("Algorithm 1 {}", if a1 { "on" } else { "off" })));
     }
     if let Some(e) = &doc.algorithm1_error {
         ui.label(RichText::new(format!("Algorithm 1 could not run: {e}")).color(BAD).small());
@@ -304,6 +314,7 @@ fn construction(ui: &mut Ui, doc: &Document, buffers: &mut FieldBuffers) -> Edit
                     }
                 })
                 .response
+                .accessible_name("U^[3] rule")
                 .on_hover_text(
                     "Bisector: the paper's rule at distance γ on the bisector. Nearest: move the estimated U^[3] \
                      as little as possible into the regions. Repair: only where a segment fails.",
@@ -322,9 +333,14 @@ fn construction(ui: &mut Ui, doc: &Document, buffers: &mut FieldBuffers) -> Edit
                 ui.label("Last knot distance");
                 let check =
                     |x: f64| positive(x).and_then(|()| check_project(Project { last_knot_distance: x, ..p.clone() }));
-                if let Some(x) =
-                    fields::number(ui, buffers, Id::unique("lastdist"), "Last knot distance", p.last_knot_distance, &check)
-                {
+                if let Some(x) = fields::number(
+                    ui,
+                    buffers,
+                    Id::unique("lastdist"),
+                    "Last knot distance",
+                    p.last_knot_distance,
+                    &check,
+                ) {
                     edit = Some((Project { last_knot_distance: x, ..p.clone() }, format!("last knot distance = {x}")));
                 }
             });
@@ -344,15 +360,29 @@ fn construction(ui: &mut Ui, doc: &Document, buffers: &mut FieldBuffers) -> Edit
         }
         Ok(())
     };
-    if let Some(v) =
-        fields::vector_row(ui, buffers, Id::unique("half"), "Half extents", &["x", "y", "z"], &p.cuboid_half_extents, true, &check)
-    {
+    if let Some(v) = fields::vector_row(
+        ui,
+        buffers,
+        Id::unique("half"),
+        "Half extents",
+        &["x", "y", "z"],
+        &p.cuboid_half_extents,
+        true,
+        &check,
+    ) {
         edit = Some((Project { cuboid_half_extents: [v[0], v[1], v[2]], ..p.clone() }, "cuboid size".into()));
     }
     ui.label("Cuboid offset (body frame)");
-    if let Some(v) =
-        fields::vector_row(ui, buffers, Id::unique("offset"), "Offset", &["x", "y", "z"], &p.cuboid_offset, true, &fields::any)
-    {
+    if let Some(v) = fields::vector_row(
+        ui,
+        buffers,
+        Id::unique("offset"),
+        "Offset",
+        &["x", "y", "z"],
+        &p.cuboid_offset,
+        true,
+        &fields::any,
+    ) {
         edit = Some((Project { cuboid_offset: [v[0], v[1], v[2]], ..p.clone() }, "cuboid offset".into()));
     }
     edit
@@ -417,7 +447,9 @@ fn segments(ui: &mut Ui, doc: &Document) -> Edit {
                         for k in 0..s.candidates.len() {
                             ui.selectable_value(&mut choice, Some(k), text(Some(k)));
                         }
-                    });
+                    })
+                    .response
+                    .accessible_name(format!("Root of segment {l}"));
             });
             if choice != selected {
                 let p = set_root_choice(&doc.project, l, choice.map(RootChoice::Index));
@@ -426,7 +458,9 @@ fn segments(ui: &mut Ui, doc: &Document) -> Edit {
             if let Some(k) = s.chosen
                 && s.candidates.len() > 1
             {
-                ui.label(RichText::new(format!("{} admissible roots, using root {k}", s.candidates.len())).weak().small());
+                ui.label(
+                    RichText::new(format!("{} admissible roots, using root {k}", s.candidates.len())).weak().small(),
+                );
             }
         }
     }

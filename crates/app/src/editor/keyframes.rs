@@ -189,8 +189,11 @@ pub fn duplicate(project: &Project, motion: &Motion, selected: usize) -> Edited 
     let mut p = with_times(project, motion);
     let ts = times(&p);
     let n = ts.len();
-    let (at, time) =
-        if selected + 1 < n { (selected + 1, 0.5 * (ts[selected] + ts[selected + 1])) } else { (n, ts[n - 1] + (ts[n - 1] - ts[n - 2])) };
+    let (at, time) = if selected + 1 < n {
+        (selected + 1, 0.5 * (ts[selected] + ts[selected + 1]))
+    } else {
+        (n, ts[n - 1] + (ts[n - 1] - ts[n - 2]))
+    };
     let mut k = p.keyframes[selected].clone();
     k.time = Some(time);
     let omega = motion.pose_velocity_at_time(ts[selected]).angular;
@@ -289,8 +292,7 @@ pub fn panel(
         if ui.button("Add").on_hover_text("Add a keyframe at the playhead (the motion's pose there)").clicked() {
             action = Some(KeyframeAction::Add);
         }
-        if ui.button("Insert").on_hover_text("Insert the motion's midpoint pose into the selected segment").clicked()
-        {
+        if ui.button("Insert").on_hover_text("Insert the motion's midpoint pose into the selected segment").clicked() {
             action = Some(KeyframeAction::Insert);
         }
         if ui.button("Duplicate").on_hover_text("Copy the keyframe into the middle of its segment").clicked() {
@@ -298,7 +300,11 @@ pub fn panel(
         }
     });
     ui.horizontal_wrapped(|ui| {
-        if ui.add_enabled(n > 2, egui::Button::new("Delete")).on_hover_text("Delete (Del); two keyframes remain at least").clicked() {
+        if ui
+            .add_enabled(n > 2, egui::Button::new("Delete"))
+            .on_hover_text("Delete (Del); two keyframes remain at least")
+            .clicked()
+        {
             action = Some(KeyframeAction::Delete);
         }
         if ui
@@ -319,7 +325,8 @@ pub fn panel(
     ui.separator();
     egui::ScrollArea::vertical().auto_shrink([false, false]).show(ui, |ui| {
         for i in 0..n {
-            let bad = (i > 0 && failing.get(i - 1).copied().unwrap_or(false)) || failing.get(i).copied().unwrap_or(false);
+            let bad =
+                (i > 0 && failing.get(i - 1).copied().unwrap_or(false)) || failing.get(i).copied().unwrap_or(false);
             let t = times.get(i).copied().unwrap_or(i as f64);
             let pinned = {
                 let k = &project.keyframes[i];
@@ -328,7 +335,7 @@ pub fn panel(
                     .filter(|x| **x)
                     .count()
             };
-            let mut text = egui::RichText::new(format!("Keyframe {i}    t = {t:.3} s")).monospace();
+            let mut text = egui::RichText::new(format!("Key {i:<3}{t:>9.3} s")).monospace();
             if bad {
                 text = text.color(egui::Color32::from_rgb(200, 30, 30));
             }

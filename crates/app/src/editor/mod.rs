@@ -79,7 +79,8 @@ pub fn run(args: EditorArgs) -> Result<()> {
         "g3motion",
         options,
         Box::new(move |cc| {
-            let app = EditorApp::new(cc, config).map_err(|e| -> Box<dyn std::error::Error + Send + Sync> { e.into() })?;
+            let app =
+                EditorApp::new(cc, config).map_err(|e| -> Box<dyn std::error::Error + Send + Sync> { e.into() })?;
             Ok(Box::new(app))
         }),
     )

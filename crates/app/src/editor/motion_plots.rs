@@ -37,7 +37,8 @@ impl MotionCurves {
         let p_hat = point
             .and_then(|i| doc.project.body_points.get(i).copied())
             .map_or(DVec3::from_array(doc.project.cuboid_offset), DVec3::from_array);
-        let mut out = MotionCurves { key: Some((doc.revision, point)), knots: m.data.times.clone(), ..Default::default() };
+        let mut out =
+            MotionCurves { key: Some((doc.revision, point)), knots: m.data.times.clone(), ..Default::default() };
         for (li, seg) in m.segments.iter().enumerate() {
             let s0 = li as f64;
             let mut w = Vec::with_capacity(SAMPLES + 1);
@@ -94,7 +95,8 @@ impl MotionPlots {
         let h = ((ui.available_height() - 12.0) / 3.0).max(60.0);
         let link = ui.scope_id().with("motion-plots-x");
         let mut clicked = None;
-        let plots: [(&str, &str, &Vec<Vec<[f64; 2]>>, Color32); 3] = [
+        type Series<'a> = (&'a str, &'a str, &'a Vec<Vec<[f64; 2]>>, Color32);
+        let plots: [Series<'_>; 3] = [
             ("angular speed", "|ω| (rad/s)", &curves.angular_speed, Color32::from_rgb(200, 90, 30)),
             ("curvature", "κ", &curves.curvature, Color32::from_rgb(40, 110, 200)),
             ("torsion", "τ", &curves.torsion, Color32::from_rgb(150, 50, 160)),

@@ -1,7 +1,7 @@
 //! Orientation as the user edits it: the stored quaternion (scalar first, as in the paper),
 //! axis–angle and Euler angles.
 //!
-//! **Euler convention:** intrinsic Z–Y′–X″ (yaw about z, then pitch about the new y, then roll
+//! **Euler convention:** intrinsic Z–Y'–X'' (yaw about z, then pitch about the new y, then roll
 //! about the newest x), i.e. `R = Rz(yaw) · Ry(pitch) · Rx(roll)`, glam's `EulerRot::ZYX`;
 //! angles in degrees. The world is z-up, right-handed.
 
@@ -43,7 +43,7 @@ pub fn from_axis_angle(axis: [f64; 3], degrees: f64, like: [f64; 4]) -> Result<[
     Ok(from_dquat(DQuat::from_axis_angle(a / n, degrees.to_radians()), like))
 }
 
-/// Yaw, pitch, roll in degrees (intrinsic Z–Y′–X″).
+/// Yaw, pitch, roll in degrees (intrinsic Z–Y'–X'').
 pub fn euler(q: [f64; 4]) -> [f64; 3] {
     let Some(d) = to_dquat(q) else { return [0.0; 3] };
     let (z, y, x) = d.to_euler(EulerRot::ZYX);

@@ -31,7 +31,7 @@ impl Playback {
     /// At the end without looping playback stops there.
     pub fn advance(&mut self, dt: f64, range: (f64, f64)) -> bool {
         let (t0, t1) = range;
-        if !self.playing || !(dt > 0.0) || !dt.is_finite() {
+        if !self.playing || dt.is_nan() || dt <= 0.0 || !dt.is_finite() {
             return false;
         }
         let before = self.time;
@@ -73,28 +73,28 @@ impl Playback {
     pub fn ui(&mut self, ui: &mut Ui, range: (f64, f64), param: f64, keyframe_times: &[f64]) -> bool {
         let mut changed = false;
         ui.horizontal(|ui| {
-            if ui.button("⏮").on_hover_text("Jump to start (Home)").clicked() {
+            if ui.button("|<").on_hover_text("Jump to start (Home)").clicked() {
                 self.time = range.0;
                 changed = true;
             }
-            if ui.button("◀|").on_hover_text("Previous keyframe").clicked() {
-                if let Some(t) = keyframe_times.iter().rev().find(|t| **t < self.time - 1e-9) {
-                    self.time = *t;
-                    changed = true;
-                }
+            if ui.button("<").on_hover_text("Previous keyframe").clicked()
+                && let Some(t) = keyframe_times.iter().rev().find(|t| **t < self.time - 1e-9)
+            {
+                self.time = *t;
+                changed = true;
             }
             let label = if self.playing { "Pause" } else { "Play" };
             if ui.add_sized([56.0, 20.0], egui::Button::new(label)).on_hover_text("Play / pause (Space)").clicked() {
                 self.toggle(range);
                 changed = true;
             }
-            if ui.button("|▶").on_hover_text("Next keyframe").clicked() {
-                if let Some(t) = keyframe_times.iter().find(|t| **t > self.time + 1e-9) {
-                    self.time = *t;
-                    changed = true;
-                }
+            if ui.button(">").on_hover_text("Next keyframe").clicked()
+                && let Some(t) = keyframe_times.iter().find(|t| **t > self.time + 1e-9)
+            {
+                self.time = *t;
+                changed = true;
             }
-            if ui.button("⏭").on_hover_text("Jump to end (End)").clicked() {
+            if ui.button(">|").on_hover_text("Jump to end (End)").clicked() {
                 self.time = range.1;
                 changed = true;
             }

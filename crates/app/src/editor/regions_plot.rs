@@ -13,15 +13,19 @@
 
 use super::document::Document;
 use egui::{Color32, RichText, Ui};
-use egui_plot::{Line, LineStyle, MarkerShape, Plot, PlotBounds, PlotPoint, PlotPoints, PlotTransform, Points, Polygon};
+use egui_plot::{
+    Line, LineStyle, MarkerShape, Plot, PlotBounds, PlotPoint, PlotPoints, PlotTransform, Points, Polygon,
+};
 use g3motion_solver::frame::Frame;
 use g3motion_solver::regions::{HalfPlane, KnotKind, KnotRegion};
 use glam::DVec4;
 
 /// Colour of the admissible region.
 const REGION_FILL: Color32 = Color32::from_rgba_premultiplied(40, 140, 60, 46);
-const OK: Color32 = Color32::from_rgb(30, 150, 60);
+const OK: Color32 = Color32::from_rgb(25, 70, 210);
 const BAD: Color32 = Color32::from_rgb(215, 35, 35);
+/// The height kept for the status lines under the plot.
+pub const STATUS_HEIGHT: f32 = 64.0;
 
 /// The panel's state.
 #[derive(Debug, Default)]
@@ -111,7 +115,7 @@ pub fn clip(poly: &[[f64; 2]], h: &HalfPlane) -> Vec<[f64; 2]> {
 fn line_in_box(h: &HalfPlane, lo: [f64; 2], hi: [f64; 2]) -> Option<[[f64; 2]; 2]> {
     let n = h.normal;
     let nn = n[0] * n[0] + n[1] * n[1];
-    if !(nn > 0.0) {
+    if nn.is_nan() || nn <= 0.0 {
         return None;
     }
     let p0 = [n[0] * h.offset / nn, n[1] * h.offset / nn];
@@ -173,7 +177,8 @@ impl RegionsPlot {
     }
 
     /// Shows the panel for knot `k`.
-    pub fn ui(&mut self, ui: &mut Ui, doc: &Document, k: usize, height: f32) -> BetaDrag {
+    pub fn ui(&mut self, ui: &mut Ui, doc: &Document, k: usize, total_height: f32) -> BetaDrag {
+        let height = (total_height - STATUS_HEIGHT - 34.0).max(100.0);
         let mut out = BetaDrag::default();
         let Some(region) = doc.region(k).cloned() else {
             ui.label("No region: the frame (6) of an adjacent segment is singular.");
@@ -186,7 +191,7 @@ impl RegionsPlot {
         };
         ui.horizontal(|ui| {
             let title = match region.kind {
-                KnotKind::First => format!("Knot 0 — (27), segment 1"),
+                KnotKind::First => "Knot 0 — (27), segment 1".to_string(),
                 KnotKind::Interior => format!("Knot {k} — (31) of segment {k}, (32) of segment {}", k + 1),
                 KnotKind::Last => format!("Knot {n} — (26), segment {n}"),
             };
@@ -220,7 +225,12 @@ impl RegionsPlot {
             .allow_double_click_reset(false)
             .x_axis_label(axis_name(&region.axes[0]))
             .y_axis_label(axis_name(&region.axes[1]))
-            .legend(egui_plot::Legend::default().position(egui_plot::Corner::RightTop))
+            .legend(
+                egui_plot::Legend::default()
+                    .position(egui_plot::Corner::LeftBottom)
+                    .background_alpha(0.6)
+                    .text_style(egui::TextStyle::Small),
+            )
             .show(ui, |pui| {
                 if refit {
                     pui.set_plot_bounds(fit);
@@ -252,8 +262,7 @@ impl RegionsPlot {
                 }
                 if let (Some(v), Some(d)) = (region.vertex, region.direction) {
                     if let Some((a, b2)) = ray_in_box(v, d, lo, hi, 0.0) {
-                        let label =
-                            if region.kind == KnotKind::Last { "normal of (26)" } else { "bisector" };
+                        let label = if region.kind == KnotKind::Last { "normal of (26)" } else { "bisector" };
                         pui.line(
                             Line::new(label, PlotPoints::from(vec![a, b2]))
                                 .color(Color32::from_gray(110))
@@ -269,7 +278,8 @@ impl RegionsPlot {
                     );
                 }
                 if let Some(a) = alg_point {
-                    let name = if region.kind == KnotKind::Last { "Algorithm 1 (distance)" } else { "Algorithm 1 (γ)" };
+                    let name =
+                        if region.kind == KnotKind::Last { "Algorithm 1 (distance)" } else { "Algorithm 1 (γ)" };
                     pui.points(
                         Points::new(name, PlotPoints::from(vec![a]))
                             .shape(MarkerShape::Diamond)
@@ -284,7 +294,9 @@ impl RegionsPlot {
                         .radius(if dragging { 8.0 } else { 6.5 })
                         .color(if inside { OK } else { BAD }),
                 );
-                if dragging { pui.pointer_coordinate() } else { None }
+                // The pointer's plane coordinates, also beyond the plot's edge while dragging.
+                let latest = pui.ctx().input(|i| i.pointer.latest_pos());
+                if dragging { latest.map(|p| pui.plot_from_screen(p)) } else { None }
             });
         self.transform = Some(resp.transform);
         if dragging {
@@ -299,15 +311,22 @@ impl RegionsPlot {
                 out.ended = true;
             }
         }
-        if resp.response.hovered() && !dragging {
-            if let Some(pos) = ui.input(|i| i.pointer.hover_pos()) {
-                let sp = resp.transform.position_from_point(&PlotPoint::new(region.current[0], region.current[1]));
-                if (sp - pos).length() < 12.0 {
-                    ui.ctx().set_cursor_icon(egui::CursorIcon::Grab);
-                }
+        if resp.response.hovered()
+            && !dragging
+            && let Some(pos) = ui.input(|i| i.pointer.hover_pos())
+        {
+            let sp = resp.transform.position_from_point(&PlotPoint::new(region.current[0], region.current[1]));
+            if (sp - pos).length() < 12.0 {
+                ui.ctx().set_cursor_icon(egui::CursorIcon::Grab);
             }
         }
-        Self::status(ui, doc, &region);
+        // A fixed height for the status, so that the panel's layout does not move with it.
+        egui::ScrollArea::vertical()
+            .id_salt("fig1-status")
+            .max_height(STATUS_HEIGHT)
+            .min_scrolled_height(STATUS_HEIGHT)
+            .auto_shrink([false, false])
+            .show(ui, |ui| Self::status(ui, doc, &region));
         out
     }
 
@@ -317,12 +336,15 @@ impl RegionsPlot {
         ui.horizontal_wrapped(|ui| {
             ui.label(RichText::new(format!("point ({:.4}, {:.4})", p[0], p[1])).monospace());
             if violated.is_empty() {
-                ui.label(RichText::new("inside the region").color(OK));
+                ui.label(RichText::new("inside the region").color(Color32::from_rgb(30, 140, 60)));
             } else {
                 ui.label(RichText::new(format!("outside: {} violated", violated.join(", "))).color(BAD));
             }
             if let (Some(c37), Some((s1, s2))) = (region.condition_37, region.sigma) {
-                let t = format!("σ₁ = {s1:+}, σ₂ = {s2:+}: (37) {}", if c37 { "holds" } else { "fails — the region is empty" });
+                let t = format!(
+                    "σ1 = {s1:+}, σ2 = {s2:+}: (37) {}",
+                    if c37 { "holds" } else { "fails — the region is empty" }
+                );
                 ui.label(RichText::new(t).color(if c37 { Color32::GRAY } else { BAD }));
             }
         });
@@ -330,9 +352,9 @@ impl RegionsPlot {
             let (l, cond) = affected_segment(region, eq);
             let status = doc.segments.get(l - 1).and_then(|s| s.error.clone());
             let text = match status {
-                Some(e) => format!("{eq} violated → Theorem 2's {cond} fails for segment {l}; {e}"),
+                Some(e) => format!("{eq} violated: Theorem 2's {cond} fails for segment {l}; {e}"),
                 None => format!(
-                    "{eq} violated → Theorem 2's {cond} fails for segment {l}, which is still admissible \
+                    "{eq} violated: Theorem 2's {cond} fails for segment {l}, which is still admissible \
                      (Theorem 2 is sufficient, not necessary)"
                 ),
             };

@@ -31,10 +31,8 @@ pub fn harness(config: EditorConfig) -> Harness<'static, EditorApp> {
 
 /// The editor with the wgpu renderer (lavapipe here), so the 3D viewport is drawn.
 pub fn wgpu_harness(config: EditorConfig) -> Harness<'static, EditorApp> {
-    let mut h = Harness::builder()
-        .with_size(SIZE)
-        .wgpu()
-        .build_eframe(move |cc| EditorApp::new(cc, config).expect("editor"));
+    let mut h =
+        Harness::builder().with_size(SIZE).wgpu().build_eframe(move |cc| EditorApp::new(cc, config).expect("editor"));
     h.run_steps(3);
     h
 }

@@ -126,10 +126,11 @@ pub fn solve4(cols: [DVec4; 4], b: DVec4) -> Option<[f64; 4]> {
             return None;
         }
         m.swap(k, p);
-        for i in k + 1..4 {
-            let f = m[i][k] / m[k][k];
-            for c in k..5 {
-                m[i][c] -= f * m[k][c];
+        let pivot = m[k];
+        for row in m.iter_mut().skip(k + 1) {
+            let f = row[k] / pivot[k];
+            for (x, p) in row.iter_mut().zip(&pivot).skip(k) {
+                *x -= f * p;
             }
         }
     }
@@ -144,9 +145,12 @@ pub fn solve4(cols: [DVec4; 4], b: DVec4) -> Option<[f64; 4]> {
     Some(x)
 }
 
+/// Coordinates of the two ends' `U^[2]` (or `U^[3]`) in the frame (6): `[j][i]`.
+pub type Coords = [[f64; 4]; 2];
+
 /// Coordinates `alpha[j]`, `beta[j]` of `U_j^[2]`, `U_j^[3]` in the frame `(Q_0, Q_1, U_0, U_1)`,
 /// (7) and (8), by [`solve4`], with one step of iterative refinement.
-pub fn frame_coords(d: &SegmentData) -> Option<([[f64; 4]; 2], [[f64; 4]; 2])> {
+pub fn frame_coords(d: &SegmentData) -> Option<(Coords, Coords)> {
     let cols = [d.q[0], d.q[1], d.u[0], d.u[1]];
     let solve = |b: DVec4| -> Option<[f64; 4]> {
         let x = solve4(cols, b)?;
@@ -204,7 +208,8 @@ pub fn lstsq<const N: usize>(cols: [DVec4; N], b: DVec4) -> ([f64; N], DVec4) {
 /// Bernstein basis: `q'(0) = 4 (B1 - B0)`, `q''(0) = 12 (B2 - 2 B1 + B0)`,
 /// `q'''(0) = 24 (B3 - 3 B2 + 3 B1 - B0)`, and symmetrically at `t = 1`.
 pub fn end_derivatives(b: &[DVec4; 5]) -> [[DVec4; 4]; 2] {
-    let left = [b[0], (b[1] - b[0]) * 4.0, (b[2] - b[1] * 2.0 + b[0]) * 12.0, (b[3] - (b[2] - b[1]) * 3.0 - b[0]) * 24.0];
+    let left =
+        [b[0], (b[1] - b[0]) * 4.0, (b[2] - b[1] * 2.0 + b[0]) * 12.0, (b[3] - (b[2] - b[1]) * 3.0 - b[0]) * 24.0];
     let right =
         [b[4], (b[4] - b[3]) * 4.0, (b[4] - b[3] * 2.0 + b[2]) * 12.0, (b[4] - (b[3] - b[2]) * 3.0 - b[1]) * 24.0];
     [left, right]
@@ -226,9 +231,15 @@ pub fn eval_quartic(b: &[DVec4; 5], t: f64) -> (DVec4, DVec4) {
 /// Arc length of the quartic in R^4 by composite 5-point Gauss–Legendre quadrature on
 /// `panels` panels (independent of the solver's 8-point rule).
 pub fn quartic_length(b: &[DVec4; 5], panels: usize) -> f64 {
-    const X: [f64; 5] = [0.0, 0.538_469_310_105_683_1, -0.538_469_310_105_683_1, 0.906_179_845_938_664, -0.906_179_845_938_664];
-    const W: [f64; 5] =
-        [0.568_888_888_888_888_9, 0.478_628_670_499_366_5, 0.478_628_670_499_366_5, 0.236_926_885_056_189_1, 0.236_926_885_056_189_1];
+    const X: [f64; 5] =
+        [0.0, 0.538_469_310_105_683_1, -0.538_469_310_105_683_1, 0.906_179_845_938_664, -0.906_179_845_938_664];
+    const W: [f64; 5] = [
+        0.568_888_888_888_888_9,
+        0.478_628_670_499_366_5,
+        0.478_628_670_499_366_5,
+        0.236_926_885_056_189_1,
+        0.236_926_885_056_189_1,
+    ];
     let h = 1.0 / panels as f64;
     let mut s = 0.0;
     for p in 0..panels {
@@ -243,14 +254,20 @@ pub fn quartic_length(b: &[DVec4; 5], panels: usize) -> f64 {
 // ---------------------------------------------------------------------------------------------
 // The check of a solved segment against (3).
 
+/// `x <= tol`, false for NaN.
+pub fn within(x: f64, tol: f64) -> bool {
+    x <= tol
+}
+
 /// What [`verify_candidate`] measured on one candidate.
 #[derive(Clone, Debug)]
 pub struct Verification {
     /// `|q(j) - Q_j| / |Q_j|`, the standard form (5).
     pub end_error: [f64; 2],
     /// Relative residual of (3) at end `j` for derivative order `k = 1, 2, 3`: the norm of the
-    /// least-squares residual over the sum of the norms of the terms of (3) (the left-hand side
-    /// `q^(k)(j)` and every term of the right-hand side).
+    /// least-squares residual, less the rounding error the control points carry into that
+    /// derivative ([`derivative_noise`]), over the sum of the norms of the terms of (3) (the
+    /// left-hand side `q^(k)(j)` and every term of the right-hand side).
     pub residual: [[f64; 3]; 2],
     /// `lambda_{j,1..3}` recovered by least squares.
     pub lambda: [[f64; 3]; 2],
@@ -270,16 +287,16 @@ impl Verification {
     /// Whether every check passes; otherwise what failed.
     pub fn check(&self, cand: &Candidate) -> Result<(), String> {
         let mut why = Vec::new();
-        if !(self.end_error[0] <= END_TOL && self.end_error[1] <= END_TOL) {
+        if !(within(self.end_error[0], END_TOL) && within(self.end_error[1], END_TOL)) {
             why.push(format!("standard form (5): |q(j) - Q_j| = {:?}", self.end_error));
         }
-        if !(self.max_residual() <= RESIDUAL_TOL) {
+        if !within(self.max_residual(), RESIDUAL_TOL) {
             why.push(format!("residual of (3) {:?} > {RESIDUAL_TOL:e}", self.residual));
         }
         if !(self.phi[0][0] > 0.0 && self.phi[1][0] > 0.0) {
             why.push(format!("phi_01, phi_11 = {}, {} not positive", self.phi[0][0], self.phi[1][0]));
         }
-        if !(self.param_error <= PARAM_TOL) {
+        if !within(self.param_error, PARAM_TOL) {
             why.push(format!(
                 "recovered phi {:?} lambda {:?} vs reported phi {:?} lambda {:?}: rel. diff {:e}",
                 self.phi, self.lambda, cand.phi, cand.lambda, self.param_error
@@ -304,6 +321,7 @@ impl Verification {
 /// step 2 and 3 tests them too (`U^[2]`, `U^[3]` are generically outside `span(Q, U)`).
 pub fn verify_candidate(data: &SegmentData, cand: &Candidate) -> Verification {
     let d = end_derivatives(&cand.control_points);
+    let noise = derivative_noise(&cand.control_points);
     let mut v = Verification {
         end_error: [0.0; 2],
         residual: [[0.0; 3]; 2],
@@ -311,29 +329,30 @@ pub fn verify_candidate(data: &SegmentData, cand: &Candidate) -> Verification {
         phi: [[0.0; 3]; 2],
         param_error: 0.0,
     };
-    for j in 0..2 {
+    for (j, dj) in d.iter().enumerate() {
         let (q, u, u2, u3) = (data.q[j], data.u[j], data.u2[j], data.u3[j]);
-        v.end_error[j] = (d[j][0] - q).length() / q.length();
+        v.end_error[j] = (dj[0] - q).length() / q.length();
         // 1.
-        let ([l1, f1], r1) = lstsq([q, u], d[j][1]);
-        v.residual[j][0] = r1.length() / (d[j][1].length() + (q * l1).length() + (u * f1).length());
+        let excess = |r: DVec4, k: usize, size: f64| (r.length() - noise[j][k]).max(0.0) / size;
+        let ([l1, f1], r1) = lstsq([q, u], dj[1]);
+        v.residual[j][0] = excess(r1, 0, dj[1].length() + (q * l1).length() + (u * f1).length());
         // 2.
         let t2 = u2 * (f1 * f1);
-        let ([l2, x], r2) = lstsq([q, u], d[j][2] - t2);
+        let ([l2, x], r2) = lstsq([q, u], dj[2] - t2);
         let f2 = x - 2.0 * l1 * f1;
-        v.residual[j][1] = r2.length() / (d[j][2].length() + t2.length() + (q * l2).length() + (u * x).length());
+        v.residual[j][1] = excess(r2, 1, dj[2].length() + t2.length() + (q * l2).length() + (u * x).length());
         // 3.
         let t3a = u3 * (f1 * f1 * f1);
         let t3b = u2 * (3.0 * (l1 * f1 * f1 + f1 * f2));
-        let ([l3, y], r3) = lstsq([q, u], d[j][3] - t3a - t3b);
+        let ([l3, y], r3) = lstsq([q, u], dj[3] - t3a - t3b);
         let f3 = y - 3.0 * l2 * f1 - 3.0 * l1 * f2;
-        v.residual[j][2] = r3.length()
-            / (d[j][3].length() + t3a.length() + t3b.length() + (q * l3).length() + (u * y).length());
+        v.residual[j][2] =
+            excess(r3, 2, dj[3].length() + t3a.length() + t3b.length() + (q * l3).length() + (u * y).length());
         v.lambda[j] = [l1, l2, l3];
         v.phi[j] = [f1, f2, f3];
         let base = q.length().min(u.length());
         for k in 0..3 {
-            let scale_k = d[j][k + 1].length() / base;
+            let scale_k = (dj[k + 1].length() + noise[j][k] / 1e-8) / base;
             for (rec, rep) in [(v.lambda[j][k], cand.lambda[j][k]), (v.phi[j][k], cand.phi[j][k])] {
                 let e = (rec - rep).abs() / rep.abs().max(scale_k);
                 v.param_error = v.param_error.max(if e.is_nan() { f64::INFINITY } else { e });
@@ -341,6 +360,24 @@ pub fn verify_candidate(data: &SegmentData, cand: &Candidate) -> Verification {
         }
     }
     v
+}
+
+/// The rounding error carried by the end derivatives taken from `f64` control points: the
+/// order-`k` difference `n!/(n-k)! sum_i (-1)^i binom(k, i) B_i` of points each known to a few
+/// units of the last place is uncertain by `n!/(n-k)! sum_i binom(k, i) |B_i| 8u`. A residual of
+/// (3) below that says nothing about the formulas; the checks measure the excess over it.
+pub fn derivative_noise(b: &[DVec4; 5]) -> [[f64; 3]; 2] {
+    let u = f64::EPSILON / 2.0;
+    let f = [4.0, 12.0, 24.0];
+    let binom = |k: usize, i: usize| [[1.0, 1.0, 0.0, 0.0], [1.0, 2.0, 1.0, 0.0], [1.0, 3.0, 3.0, 1.0]][k - 1][i];
+    let mut out = [[0.0; 3]; 2];
+    for k in 1..=3 {
+        let left: f64 = (0..=k).map(|i| binom(k, i) * b[i].length()).sum();
+        let right: f64 = (0..=k).map(|i| binom(k, i) * b[4 - i].length()).sum();
+        out[0][k - 1] = f[k - 1] * left * 8.0 * u;
+        out[1][k - 1] = f[k - 1] * right * 8.0 * u;
+    }
+    out
 }
 
 /// `|a - b| / max(|a|, |b|)` (0 when both vanish).

@@ -43,14 +43,19 @@ fn project_segments(p: &Project) -> Result<Vec<SegmentData>> {
 }
 
 fn main() -> Result<()> {
-    println!("| data | segments | certified in f64 | double-double | degenerate | naive f64 admissible count differs |");
+    println!(
+        "| data | segments | certified in f64 | double-double | degenerate | naive f64 admissible count differs |"
+    );
     println!("|---|---|---|---|---|---|");
     for n in 1..=4 {
         let path = format!("{}/../../assets/examples/example{n}.json", env!("CARGO_MANIFEST_DIR"));
         let p = Project::from_json(&std::fs::read_to_string(path)?)?;
         count(&format!("Example {n}"), &project_segments(&p)?);
     }
-    count("smooth motion, h = 0.5, Algorithm 1 (gamma 50)", &project_segments(&smooth_motion_project(1000, 0.5, 50.0))?);
+    count(
+        "smooth motion, h = 0.5, Algorithm 1 (gamma 50)",
+        &project_segments(&smooth_motion_project(1000, 0.5, 50.0))?,
+    );
     let mut p = smooth_motion_project(1000, 0.5, 50.0);
     p.u3_rule = g3motion_solver::prepare::U3Mode::Repair;
     for k in &mut p.keyframes {

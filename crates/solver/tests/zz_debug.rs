@@ -1,0 +1,44 @@
+mod verify_common;
+use g3motion_solver::{SegmentData, solve_segment};
+use glam::DVec4;
+#[test]
+fn dbg() {
+    let d = SegmentData {
+        q: [
+            DVec4::new(-0.11996708949122753, -0.6499454176751096, -0.7225614748183714, -0.2026913086208466),
+            DVec4::new(-0.22045018408772735, 0.5574812121434048, -0.787322246062741, -0.14401421908106155),
+        ],
+        u: [
+            DVec4::new(-97.92013567149085, -94.89656059977149, 18.94503864248861, -90.02143162053225),
+            DVec4::new(0.006198228957627022, 0.009700061222880772, 0.007011878509734244, 0.001247303394291084),
+        ],
+        u2: [
+            DVec4::new(0.8968197075829517, 0.7923547415544305, -0.46790982030668266, -0.34574644547061206),
+            DVec4::new(0.7938417374171675, 0.8733557363874848, -0.45683941244693205, -0.24952283657034835),
+        ],
+        u3: [
+            DVec4::new(-0.027424794857308744, -0.21449392208257168, -0.21548971917889237, -0.14677222277832852),
+            DVec4::new(0.0, -0.8263896148576729, -0.5513524229320753, -0.09795167736004769),
+        ],
+    };
+    let a = solve_segment(&d).unwrap();
+    for c in &a.candidates {
+        let v = verify_common::verify_candidate(&d, c);
+        let e = verify_common::end_derivatives(&c.control_points);
+        let n = verify_common::derivative_noise(&c.control_points);
+        println!(
+            "u {} cond_res {:e} verify {:?}\n phi {:?}\n rec {:?}\n lam {:?}\n rec {:?}\n d3(1) {:?} |d3| {:e} noise {:?}\n B {:?}",
+            c.u,
+            c.conditions_residual,
+            v.residual,
+            c.phi,
+            v.phi,
+            c.lambda,
+            v.lambda,
+            e[1][3],
+            e[1][3].length(),
+            n,
+            c.control_points
+        );
+    }
+}
