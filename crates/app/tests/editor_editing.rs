@@ -11,23 +11,22 @@ use egui_kittest::kittest::Queryable;
 #[test]
 fn gamma_changes_a_segments_status() {
     let dir = tempfile::tempdir().unwrap();
-    // Example 4 with Algorithm 1 on: gamma = 230 is admissible everywhere, gamma = 1 is not.
-    let mut h = on_example(dir.path(), 3);
-    h.get_by_role_and_label(Role::CheckBox, "Algorithm 1").click();
-    h.run_steps(2);
+    // Example 2 (Algorithm 1 on): gamma = 230 (the paper's) is admissible everywhere; a gamma
+    // near zero puts U^[3] at the corner of every region, where the solutions degenerate.
+    let mut h = on_example(dir.path(), 1);
     assert!(h.state().project().algorithm1);
     h.get_by_role_and_label(Role::TextInput, "Gamma").set_text_value_accesskit("230");
     h.run_steps(3);
     assert_eq!(h.state().project().gamma, 230.0);
     assert!(h.state().document().segments.iter().all(|s| s.error.is_none()));
-    assert!(h.query_by_label("Segment 1: admissible").is_some());
-    h.get_by_role_and_label(Role::TextInput, "Gamma").set_text_value_accesskit("1");
+    assert!(h.query_by_label("Segment 2: admissible").is_some());
+    h.get_by_role_and_label(Role::TextInput, "Gamma").set_text_value_accesskit("1e-6");
     h.run_steps(3);
-    assert_eq!(h.state().project().gamma, 1.0);
-    let err = h.state().document().segments[0].error.clone().expect("segment 1 should fail with gamma = 1");
-    assert!(err.starts_with("segment 1:"), "{err}");
-    assert!(h.query_by_label("Segment 1: FAILS").is_some());
-    assert!(h.query_all_by_label_contains("segment 1: ").next().is_some());
+    assert_eq!(h.state().project().gamma, 1e-6);
+    let err = h.state().document().segments[1].error.clone().expect("segment 2 should fail with gamma = 1e-6");
+    assert!(err.starts_with("segment 2:") && err.contains("(21)"), "{err}");
+    assert!(h.query_by_label("Segment 2: FAILS").is_some());
+    assert!(h.query_all_by_label_contains("segment 2: ").next().is_some());
 }
 
 #[test]

@@ -43,7 +43,10 @@ fn curve_project(name: &str, gamma: f64, with_u3: bool) -> Project {
     }
 }
 
-fn table_project(name: &str, gamma: f64, algorithm1: bool, rows: &[([f64; 4], [f64; 4], Option<[f64; 4]>)]) -> Project {
+/// A row of Tables 1 and 2: `Q_i`, `U_i` and, in Table 1, `U_i^[2]`.
+type Row = ([f64; 4], [f64; 4], Option<[f64; 4]>);
+
+fn table_project(name: &str, gamma: f64, algorithm1: bool, rows: &[Row]) -> Project {
     let keyframes = rows
         .iter()
         .enumerate()
@@ -73,7 +76,7 @@ fn table_project(name: &str, gamma: f64, algorithm1: bool, rows: &[([f64; 4], [f
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir = Path::new("assets/examples");
     std::fs::create_dir_all(dir)?;
-    let table1: [([f64; 4], [f64; 4], Option<[f64; 4]>); 6] = [
+    let table1: [Row; 6] = [
         ([0.82045, 0.54697, 0.13674, 0.094782], [-1.5, 2.4, -0.26, -0.18], Some([-1.353, -13.485, 1.500, 0.039])),
         ([0.33602, 0.92828, 0.15154, 0.049157], [-0.45, 0.13, 0.21, -0.023], Some([1.139, -0.787, 0.492, 0.151])),
         ([0.19607, 0.92430, 0.32350, 0.050772], [-0.18, -0.14, 0.51, 0.023], Some([0.174, -0.654, 0.797, 0.065])),
@@ -81,7 +84,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ([0.0, 0.15760, 0.98498, 0.070594], [-0.19, -1.1, 0.18, -0.029], Some([0.289, 1.450, -1.552, -0.085])),
         ([-0.05841, -0.18604, 0.97933, 0.05368], [-0.06, -0.30, -0.058, -0.03], Some([0.155, 1.255, 0.148, 0.033])),
     ];
-    let table2: [([f64; 4], [f64; 4], Option<[f64; 4]>); 8] = [
+    let table2: [Row; 8] = [
         ([0.224851, 0.618311, 0.399232, 0.638551], [0.530909, -0.443629, 0.930039, -0.338856], None),
         ([0.333866, 0.495794, 0.586485, 0.546587], [0.348036, -0.507894, 0.57974, -0.373949], None),
         ([0.464081, 0.227317, 0.776956, 0.359577], [0.13301, -0.370011, 0.140488, -0.241315], None),

@@ -179,7 +179,7 @@ impl<P: Point, const N: usize> TwoSidedPower<P, N> {
         if t < 0.5 {
             power_derivative(&self.at0, k, t)
         } else {
-            power_derivative(&self.at1, k, 1.0 - t) * if k % 2 == 0 { 1.0 } else { -1.0 }
+            power_derivative(&self.at1, k, 1.0 - t) * if k.is_multiple_of(2) { 1.0 } else { -1.0 }
         }
     }
 }

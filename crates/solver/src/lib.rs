@@ -24,6 +24,12 @@
 //! closed form is evaluated in `f64` with error bounds and, where they cannot certify the result,
 //! again in double-double arithmetic: see [`segment`].
 
+// Numeric kernels index small fixed arrays by the paper's subscripts; loops over indices read
+// like the formulas they implement.
+#![allow(clippy::needless_range_loop)]
+// `!(x > 0.0)` is deliberate throughout: it is true for NaN, so invalid values fail the checks.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod algorithm1;
 pub mod bezier;
 pub mod bound;

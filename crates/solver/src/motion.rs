@@ -48,6 +48,8 @@ pub struct PoseVelocity {
 }
 
 /// The curves of one segment, in power form for evaluation.
+// The exact variant is the common one; boxing it would cost an indirection on every pose.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum SegmentCurve {
     /// The G^3 interpolant: `q` quartic, `w` of degree 7 (power coefficients).

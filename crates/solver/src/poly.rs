@@ -314,13 +314,11 @@ mod tests {
     fn from_roots(r: &[f64], lead: f64) -> [f64; 5] {
         let mut c = [0.0; 5];
         c[0] = lead;
-        let mut deg = 0;
-        for &x in r {
+        for (deg, &x) in r.iter().enumerate() {
             for k in (0..=deg).rev() {
                 c[k + 1] += c[k];
                 c[k] *= -x;
             }
-            deg += 1;
         }
         c
     }

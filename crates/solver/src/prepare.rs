@@ -213,7 +213,7 @@ impl Prepared {
             sources,
             u3_given: given_u3.iter().map(Option::is_some).collect(),
             algorithm1: None,
-            options: project.algorithm1.then(|| Algorithm1Options {
+            options: project.algorithm1.then_some(Algorithm1Options {
                 gamma: project.gamma,
                 last_knot_distance: project.last_knot_distance,
                 rule: match project.u3_rule {

@@ -232,8 +232,8 @@ pub enum SegmentFailure {
     },
     /// The only admissible roots give control points that cannot be computed reliably.
     #[error(
-        "the admissible root u = {u:.6e} of (21) gives control points whose two ends disagree by \
-         {residual:.1e} (relative) even in double-double: (16) is too ill-conditioned here"
+        "the admissible root u = {u:.6e} of (21) gives a numerically extreme solution: its control \
+         points meet (3) only to {residual:.1e} (relative), even computed in double-double"
     )]
     Unreliable {
         /// The root.
@@ -789,27 +789,6 @@ pub fn solve_segment(data: &SegmentData) -> Result<SegmentAnalysis, SegmentFailu
 #[doc(hidden)]
 pub fn solve_segment_in<T: Real>(data: &SegmentData) -> Result<SegmentAnalysis, SegmentFailure> {
     evaluate::<T>(data).map(|e| convert(e, if T::NAME == "f64" { Precision::F64 } else { Precision::DoubleDouble }))
-}
-
-/// Debug helper: coefficient values and bounds in precision `T`.
-#[doc(hidden)]
-pub fn debug_coefficients<T: Real>(data: &SegmentData) -> Option<([f64; 5], [f64; 5], [[f64; 4]; 2], [[f64; 4]; 2])> {
-    let d: [[Q<T>; 4]; 2] = [0, 1].map(|j| [arr(data.q[j]), arr(data.u[j]), arr(data.u2[j]), arr(data.u3[j])]);
-    let frame = Frame::<T>::new([d[0][0], d[1][0], d[0][1], d[1][1]]).ok()?;
-    let zero = T::from_f64(0.0);
-    let mut alpha = [[zero; 4]; 2];
-    let mut beta = alpha;
-    let mut ae = [[0.0; 4]; 2];
-    let mut be = ae;
-    for j in 0..2 {
-        (alpha[j], ae[j]) = frame.coords(&d[j][2]);
-        (beta[j], be[j]) = frame.coords(&d[j][3]);
-    }
-    let abs_a = [0, 1].map(|j| [0, 1, 2, 3].map(|i| Abs::input(alpha[j][i].to_f64(), ae[j][i])));
-    let abs_b = [0, 1].map(|j| [0, 1, 2, 3].map(|i| Abs::input(beta[j][i].to_f64(), be[j][i])));
-    let c = quartic_coefficients(&alpha, &beta).map(|x| x.to_f64());
-    let e = quartic_coefficients(&abs_a, &abs_b).map(|m| m.error::<T>(COEFF_DEPTH));
-    Some((c, e, ae, be))
 }
 
 #[cfg(test)]

@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)] // rows of the paper's tables, by index
 //! The paper's Examples 1–4 as g3motion solves them, beside what the paper claims.
 //!
 //! `cargo run --release -p g3motion-studies --bin paper-examples -- docs/` writes
