@@ -114,7 +114,8 @@ fn main() -> ExitCode {
         }
         Some(Command::Export { project, output, fps, tolerance, keyframes, trajectories, expected }) => {
             let rate = fps.map_or(commands::export::Rate::Tolerance(tolerance), commands::export::Rate::Fps);
-            commands::export::run(&project, &output, rate, keyframes, trajectories, expected.as_deref())
+            let extras = commands::export::Extras { keyframes, trajectories };
+            commands::export::run(&project, &output, rate, extras, expected.as_deref())
         }
         Some(Command::ExportCurves { project, output, points }) => commands::curves::run(&project, &output, &points),
     };

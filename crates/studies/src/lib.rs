@@ -2,6 +2,7 @@
 //! interpolants users would otherwise pick. Programs in `src/bin/`; this library holds what they
 //! share: reference interpolants, error measures and a log-log plot.
 
+pub mod compare;
 pub mod interpolants;
 pub mod plot;
 

@@ -4,6 +4,7 @@
 
 use super::document::Document;
 use super::examples::{EXAMPLES, START};
+use super::export::ExportPanel;
 use super::fields::FieldBuffers;
 use super::files::{self, DialogKind, PendingDialog, Recovery, RecoveryStore};
 use super::gizmo::{Gizmo, GizmoMode};
@@ -183,6 +184,7 @@ pub struct EditorApp {
     title: String,
     beta_drag: bool,
     show_frame_times: bool,
+    export: ExportPanel,
 }
 
 /// The project `File > New` creates: three poses turning about z while rising.
@@ -293,6 +295,7 @@ impl EditorApp {
             title: String::new(),
             beta_drag: false,
             show_frame_times: config.show_frame_times,
+            export: ExportPanel::default(),
         };
         app.doc.set_corner_trajectories(prefs.corner_trajectories);
         if config.screenshot.is_some() {
@@ -326,6 +329,10 @@ impl EditorApp {
     /// The playback state.
     pub fn playback(&self) -> &Playback {
         &self.playback
+    }
+    /// The File > Export window.
+    pub fn export_panel(&mut self) -> &mut ExportPanel {
+        &mut self.export
     }
     /// Whether the project differs from the file.
     pub fn is_dirty(&self) -> bool {
@@ -715,6 +722,9 @@ impl EditorApp {
         if take(sc(cmd, Key::N)) {
             self.request(PendingAction::New);
         }
+        if take(sc(cmd, Key::E)) {
+            self.export.show(self.path.as_deref());
+        }
         if take(sc(cmd, Key::Q)) {
             ctx.send_viewport_cmd(egui::ViewportCommand::Close);
         }
@@ -794,6 +804,10 @@ impl EditorApp {
                 }
                 if ui.add(egui::Button::new("Save As…").shortcut_text("Ctrl+Shift+S")).clicked() {
                     self.ask_path(DialogKind::SaveAs, None, Some(&ctx));
+                }
+                ui.separator();
+                if ui.add(egui::Button::new("Export glTF…").shortcut_text("Ctrl+E")).clicked() {
+                    self.export.show(self.path.as_deref());
                 }
                 ui.separator();
                 if ui.add(egui::Button::new("Quit").shortcut_text("Ctrl+Q")).clicked() {
@@ -1172,6 +1186,7 @@ impl EditorApp {
                             ("W / E", "move / rotate gizmo (Ctrl: snap)"),
                             ("Up / Down", "select previous / next keyframe"),
                             ("Delete", "delete keyframe"),
+                            ("Ctrl+E", "export glTF"),
                             ("Ctrl+Z", "undo"),
                             ("Ctrl+Shift+Z, Ctrl+Y", "redo"),
                             ("Ctrl+N / O / S", "new / open / save"),
@@ -1294,6 +1309,7 @@ impl eframe::App for EditorApp {
             rendered = self.viewport_ui(ui, frame);
         });
         self.dialogs(&ctx);
+        self.export.ui(&ctx, &self.doc.project);
         self.autosave();
         self.update_title(&ctx);
         self.screenshot_step(&ctx);

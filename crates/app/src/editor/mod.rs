@@ -18,6 +18,7 @@
 pub mod app;
 pub mod document;
 pub mod examples;
+pub mod export;
 pub mod fields;
 pub mod files;
 pub mod gizmo;

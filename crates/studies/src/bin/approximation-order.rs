@@ -12,7 +12,7 @@
 //!
 //! Beside it, on the same keyframes: the C^1 cubic Hermite quaternion spline with the same
 //! velocities, renormalised, and Shoemake's SQUAD. Also the G^3 spline built from orientations
-//! and velocities alone (U^[2], U^[3] estimated, Algorithm 1 where needed).
+//! and velocities alone (`U^[2]`, `U^[3]` estimated, Algorithm 1 where needed).
 //!
 //! `cargo run --release -p g3motion-studies --bin approximation-order -- docs/` writes
 //! `docs/approximation-order.md` and `docs/approximation-order.png`.

@@ -9,7 +9,7 @@ use g3motion_solver::{Motion, Project, Solution};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-/// Table 3 of the paper (U^[2], U^[3] it estimated for Example 4), as printed.
+/// Table 3 of the paper (`U^[2]`, `U^[3]` it estimated for Example 4), as printed.
 const TABLE3: [([f64; 4], [f64; 4]); 8] = [
     ([-266.86, 180.961, -468.308, 132.156], [-266.86, 180.961, -468.308, 132.156]),
     ([-46.933, 20.7791, -89.6946, 18.2155], [-46.933, 20.7791, -89.6946, 18.2155]),
@@ -73,6 +73,11 @@ fn main() -> Result<()> {
         let m = Motion::new(&p)?;
         let sol = Solution::new(&m, p.gamma);
         let _ = writeln!(md, "## Example {n}\n\n{}\n", claims[(n - 1) as usize]);
+        let _ = writeln!(
+            md,
+            "![Example {n}: keyframe cuboids, the cuboid centre's trajectory, the moving cuboid at mid-time](images/example{n}.png)\n\n\
+             (`g3motion render assets/examples/example{n}.json -o docs/images/example{n}.png --size 1000x640`.)\n"
+        );
         if let Some(a) = &sol.algorithm1 {
             if a.modifications.is_empty() {
                 let _ = writeln!(md, "Algorithm 1: (37) holds at every interior knot; no U^[2] modified.\n");

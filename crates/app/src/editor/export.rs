@@ -1,0 +1,171 @@
+//! File > Export: the glTF export of the command line (`commands::export::export_file`) on a
+//! worker thread, with a progress bar, cancel, and the result reported in the window.
+
+use crate::commands::export::{Extras, Rate, export_file, summary};
+use egui::{Color32, RichText};
+use g3motion_solver::{Motion, Project};
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc;
+
+enum Msg {
+    Progress(f64),
+    Done(Result<String, String>),
+}
+
+struct Job {
+    rx: mpsc::Receiver<Msg>,
+    cancel: Arc<AtomicBool>,
+    progress: f64,
+}
+
+/// The export window's state.
+pub struct ExportPanel {
+    /// Whether the window is shown.
+    pub open: bool,
+    /// The file to write (.glb or .gltf).
+    pub path: String,
+    /// Adaptive sampling (otherwise a fixed rate).
+    pub adaptive: bool,
+    /// Rotation tolerance of adaptive sampling, radians.
+    pub tolerance: f64,
+    /// Frames per second of fixed-rate sampling.
+    pub fps: f64,
+    /// Extra nodes.
+    pub extras: Extras,
+    job: Option<Job>,
+    /// The last result: a summary, or the error.
+    pub last: Option<Result<String, String>>,
+}
+
+impl Default for ExportPanel {
+    fn default() -> Self {
+        ExportPanel {
+            open: false,
+            path: "motion.glb".into(),
+            adaptive: true,
+            tolerance: 1e-4,
+            fps: 30.0,
+            extras: Extras { keyframes: true, trajectories: true },
+            job: None,
+            last: None,
+        }
+    }
+}
+
+impl ExportPanel {
+    /// Opens the window, proposing a file next to the project's.
+    pub fn show(&mut self, project_path: Option<&std::path::Path>) {
+        if let Some(p) = project_path {
+            self.path = p.with_extension("glb").display().to_string();
+        }
+        self.open = true;
+    }
+
+    /// Whether an export is running.
+    pub fn running(&self) -> bool {
+        self.job.is_some()
+    }
+
+    /// The progress of the running export in `[0, 1]`.
+    pub fn progress(&self) -> Option<f64> {
+        self.job.as_ref().map(|j| j.progress)
+    }
+
+    /// Starts exporting `project` (solved again on the worker, so the editor stays free).
+    pub fn start(&mut self, project: Project) {
+        let (tx, rx) = mpsc::channel();
+        let cancel = Arc::new(AtomicBool::new(false));
+        let stop = cancel.clone();
+        let out = PathBuf::from(self.path.trim());
+        let rate = if self.adaptive { Rate::Tolerance(self.tolerance) } else { Rate::Fps(self.fps) };
+        let extras = self.extras;
+        std::thread::spawn(move || {
+            let result = Motion::new(&project).map_err(|e| e.to_string()).and_then(|motion| {
+                let mut progress = |f: f64| {
+                    let _ = tx.send(Msg::Progress(f));
+                    !stop.load(Ordering::Relaxed)
+                };
+                export_file(&project, &motion, &out, rate, extras, None, &mut progress)
+                    .map(|st| summary(&out, &st, motion.all_admissible()))
+                    .map_err(|e| format!("{e:#}"))
+            });
+            let _ = tx.send(Msg::Done(result));
+        });
+        self.last = None;
+        self.job = Some(Job { rx, cancel, progress: 0.0 });
+    }
+
+    /// Collects what the worker reported.
+    pub fn poll(&mut self) {
+        let Some(job) = &mut self.job else { return };
+        while let Ok(m) = job.rx.try_recv() {
+            match m {
+                Msg::Progress(f) => job.progress = f,
+                Msg::Done(r) => {
+                    self.last = Some(r);
+                    self.job = None;
+                    return;
+                }
+            }
+        }
+    }
+
+    /// Asks the running export to stop.
+    pub fn cancel(&self) {
+        if let Some(j) = &self.job {
+            j.cancel.store(true, Ordering::Relaxed);
+        }
+    }
+
+    /// The window.
+    pub fn ui(&mut self, ctx: &egui::Context, project: &Project) {
+        self.poll();
+        if self.running() {
+            ctx.request_repaint();
+        }
+        if !self.open {
+            return;
+        }
+        let mut open = self.open;
+        egui::Window::new("Export glTF").open(&mut open).collapsible(false).resizable(false).show(ctx, |ui| {
+            ui.add_enabled_ui(!self.running(), |ui| {
+                ui.horizontal(|ui| {
+                    ui.label("File");
+                    ui.add(egui::TextEdit::singleline(&mut self.path).desired_width(360.0)).on_hover_text(".glb or .gltf");
+                });
+                ui.horizontal(|ui| {
+                    ui.radio_value(&mut self.adaptive, true, "Adaptive");
+                    ui.add_enabled(
+                        self.adaptive,
+                        egui::DragValue::new(&mut self.tolerance).range(1e-7..=1e-1).speed(1e-5).prefix("tolerance ").suffix(" rad"),
+                    );
+                    ui.radio_value(&mut self.adaptive, false, "Fixed rate");
+                    ui.add_enabled(!self.adaptive, egui::DragValue::new(&mut self.fps).range(1.0..=1000.0).suffix(" fps"));
+                });
+                ui.checkbox(&mut self.extras.keyframes, "Keyframe cuboids");
+                ui.checkbox(&mut self.extras.trajectories, "Centre trajectory (LINE_STRIP)");
+            });
+            ui.separator();
+            if let Some(p) = self.progress() {
+                ui.add(egui::ProgressBar::new(p as f32).show_percentage().text(format!("exporting… {:.0} %", 100.0 * p)));
+                if ui.button("Cancel").clicked() {
+                    self.cancel();
+                }
+            } else if ui.button("Export").clicked() {
+                self.start(project.clone());
+            }
+            match &self.last {
+                Some(Ok(s)) => {
+                    ui.label(RichText::new(s).color(Color32::from_rgb(20, 120, 40)));
+                }
+                Some(Err(e)) => {
+                    ui.label(RichText::new(e).color(Color32::from_rgb(200, 35, 35)));
+                }
+                None => {}
+            }
+        });
+        self.open = open;
+    }
+}
