@@ -3,8 +3,8 @@
 #   1. formatting and lints (cargo fmt --check, cargo clippy --all-targets -D warnings);
 #   2. all Rust tests and doc tests of the workspace (solver, renderer on lavapipe, glTF export,
 #      the command line, the editor through egui_kittest);
-#   3. the example projects and the extended-precision reference are regenerated and must equal
-#      the committed files;
+#   3. the example projects and the 50-digit mpmath reference are regenerated and must equal the
+#      committed files;
 #   4. every example exported to .glb and .gltf: the Khronos glTF-Validator (0 errors, 0 warnings)
 #      and three.js's GLTFLoader + AnimationMixer in headless Chromium against the exact motion;
 #   5. the editor in a real window under Xvfb: a screenshot is written and checked.
@@ -30,6 +30,11 @@ cargo run -q -p g3motion-solver --example write_paper_examples >/dev/null
 git diff --exit-code -- assets/examples
 
 bin="$root/target/debug/g3motion"
+step "the 50-digit mpmath reference of Examples 1-3 regenerates to the committed file"
+for n in 1 2 3; do "$bin" solve "assets/examples/example$n.json" > "$out/example$n.solution.json" || [ $? = 2 ]; done
+python3 tests/reference/examples_mpmath.py "$out/example1.solution.json" "$out/example2.solution.json" "$out/example3.solution.json" >/dev/null
+git diff --exit-code -- tests/reference/examples_reference.json
+
 step "glTF exports of every example: validator and three.js"
 for n in 1 2 3 4; do
   p="assets/examples/example$n.json"

@@ -195,14 +195,6 @@ impl Variant {
         }
         p
     }
-
-    fn label(self) -> &'static str {
-        match self {
-            Variant::Alg1 => "Algorithm 1 (bisector, timed)",
-            Variant::Repair => "default mode (repair)",
-            Variant::Exact => "exact U^[3]",
-        }
-    }
 }
 
 fn truth(t: f64) -> (DVec4, DVec3) {
@@ -767,7 +759,7 @@ fn verdict(r: f64, target: f64) -> &'static str {
 
 fn report(run: &Run) -> String {
     let mut md = String::new();
-    let Run { id, lim, sizes, .. } = *run;
+    let Run { id, lim, .. } = *run;
     line(&mut md, "# Benchmarks: g3motion against scipy and the `splines` crate\n");
     let _ = writeln!(
         md,
@@ -812,7 +804,6 @@ fn report(run: &Run) -> String {
          `results.json`), and rewrites this file and `docs/benchmarks-{build,eval,error}.png`. \
          `--quick` runs two small sizes for a smoke test; `--no-valgrind` skips the counts.",
     );
-    let _ = sizes;
     md
 }
 
@@ -859,21 +850,38 @@ fn summary(md: &mut String, run: &Run) {
         sci(e(2).rot),
         sci(s.err_rs),
     );
+    let solve_word = if rsb >= s.solve.median {
+        format!("{} faster than", ratio(rsb, s.solve.median))
+    } else {
+        format!("{} slower than", ratio(s.solve.median, rsb))
+    };
+    let met = [rsb / s.solve.median >= TARGET_SOLVE, rse / s.poses_uniform.median >= TARGET_EVAL];
+    let targets = match met {
+        [true, true] => "both issue targets are met",
+        [false, false] => "neither issue target is met",
+        [true, false] => "the solve target is met, the evaluation target is not",
+        [false, true] => "the evaluation target is met, the solve target is not",
+    };
+    let exact_orders: Vec<String> = orders(&run.fixed.iter().map(|r| r.g3[2].rot_adm).collect::<Vec<_>>())
+        .into_iter()
+        .skip(1)
+        .collect();
     let _ = writeln!(
         md,
-        "\nIn short: on this machine g3motion's evaluation is {}–{} faster than scipy's, but its full solve is \
-         {} RotationSpline's build; neither issue target is met (the [targets](#the-targets) section gives \
-         the breakdown and the reasons). Its accuracy depends on where `U^[3]` comes from: with exact \
-         third-order data it is the most accurate by orders of magnitude and converges with order about 8 on \
-         admissible segments; with `U^[3]` chosen by Algorithm 1's bisector rule — the data timed here — it is \
-         less accurate than Slerp.\n",
+        "\nIn short: g3motion's batch evaluation is {}–{} faster than RotationSpline's (equally spaced and \
+         random), its evaluation by time {}, and its full solve is {solve_word} RotationSpline's build: \
+         {targets} (the [targets](#the-targets) section gives the breakdown and the reasons). Its accuracy \
+         depends on where `U^[3]` comes from: with exact third-order data its error on admissible segments is \
+         {} against RotationSpline's {} (observed orders on the fixed interval below: {}); with `U^[3]` from \
+         Algorithm 1's bisector rule — the data timed here — it is {}, against Slerp's {}.\n",
         ratio(rse, s.poses_uniform.median),
         ratio(eval_of(rs_of(s), true), s.poses_random.median),
-        if rsb >= s.solve.median {
-            format!("only {} faster than", ratio(rsb, s.solve.median))
-        } else {
-            format!("{} slower than", ratio(s.solve.median, rsb))
-        },
+        ratio(rse, s.by_time_uniform.median),
+        sci(e(2).rot_adm),
+        sci(s.err_rs),
+        exact_orders.join(", "),
+        sci(e(0).rot),
+        sci(s.err_slerp),
     );
 }
 
@@ -1250,8 +1258,11 @@ fn physical(md: &mut String, run: &Run) {
         let _ = writeln!(
             md,
             "The compiled `MotionSegment::pose` of this binary (`objdump`, both the solved and the fallback \
-             variant, a static count): {}. The compiler pairs most operations into 2-wide SSE2 instructions.\n",
-            mix.iter().map(|(m, c)| format!("{c} `{m}`")).collect::<Vec<_>>().join(", ")
+             variant, a static count of the arithmetic instructions): {} — {} of them packed 2-wide (`pd`), {} \
+             scalar (`sd`).\n",
+            mix.iter().map(|(m, c)| format!("{c} `{m}`")).collect::<Vec<_>>().join(", "),
+            mix.iter().filter(|e| e.0.ends_with("pd")).map(|e| e.1).sum::<usize>(),
+            mix.iter().filter(|e| e.0.ends_with("sd")).map(|e| e.1).sum::<usize>(),
         );
     }
     if let Some(c) = run.counts {
@@ -1274,23 +1285,7 @@ fn physical(md: &mut String, run: &Run) {
     let Some(s) = at(1_000).or(run.sizes.first()) else { return };
     let tp = s.poses_uniform.median / run.evals as f64 * 1e9;
     let tr = s.poses_random.median / run.evals as f64 * 1e9;
-    let mut rows: Vec<(String, f64)> = Vec::new();
-    if let Some((gf, _)) = g(names::SSE2_MUL_ADD) {
-        rows.push((format!("{EVAL_ADD_MUL:.0} adds and multiplies at the 2-wide SSE2 peak ({gf:.2} GFLOP/s)"), EVAL_ADD_MUL / gf));
-    }
-    if let (Some((_, d)), Some((_, q))) = (g(names::SSE2_DIV), g(names::SCALAR_SQRT)) {
-        rows.push((
-            format!(
-                "{EVAL_DIV:.0} divisions as {:.0} 2-wide `divpd` ({d:.2} ns each) and a square root ({q:.2} ns)",
-                (EVAL_DIV / 2.0).ceil()
-            ),
-            (EVAL_DIV / 2.0).ceil() * d + EVAL_SQRT * q,
-        ));
-    }
-    rows.push((
-        format!("{pose_bytes:.0} B streamed (8 B read at {:.1} GB/s, the rest written at {:.1} GB/s)", lim.read_gbs, lim.write_gbs),
-        8.0 / lim.read_gbs + (pose_bytes - 8.0) / lim.write_gbs,
-    ));
+    let mut rows = eval_bounds(lim);
     let bound = rows.iter().map(|r| r.1).fold(0.0, f64::max);
     if let Some((gf, _)) = widest {
         rows.push((format!("for reference: all {flops:.0} flops at the widest FMA peak ({gf:.1} GFLOP/s)"), flops / gf));
@@ -1374,6 +1369,36 @@ fn physical(md: &mut String, run: &Run) {
     );
 }
 
+/// The lower bounds per pose (ns) of the baseline instruction set, by resource.
+fn eval_bounds(lim: &Limits) -> Vec<(String, f64)> {
+    let g = |n: &str| lim.get(n).map(|a| (a.gflops, a.ns_per_instruction));
+    let pose_bytes = (8 + std::mem::size_of::<Pose>()) as f64;
+    let mut rows: Vec<(String, f64)> = Vec::new();
+    if let Some((gf, _)) = g(names::SSE2_MUL_ADD) {
+        rows.push((
+            format!("{EVAL_ADD_MUL:.0} adds and multiplies at the 2-wide SSE2 peak ({gf:.2} GFLOP/s)"),
+            EVAL_ADD_MUL / gf,
+        ));
+    }
+    if let (Some((_, d)), Some((_, q))) = (g(names::SSE2_DIV), g(names::SCALAR_SQRT)) {
+        rows.push((
+            format!(
+                "{EVAL_DIV:.0} divisions as {:.0} 2-wide `divpd` ({d:.2} ns each) and a square root ({q:.2} ns)",
+                (EVAL_DIV / 2.0).ceil()
+            ),
+            (EVAL_DIV / 2.0).ceil() * d + EVAL_SQRT * q,
+        ));
+    }
+    rows.push((
+        format!(
+            "{pose_bytes:.0} B streamed (8 B read at {:.1} GB/s, the rest written at {:.1} GB/s)",
+            lim.read_gbs, lim.write_gbs
+        ),
+        8.0 / lim.read_gbs + (pose_bytes - 8.0) / lim.write_gbs,
+    ));
+    rows
+}
+
 fn targets(md: &mut String, run: &Run) {
     line(md, "## The targets\n");
     let Some(s) = run.sizes.iter().find(|s| s.keyframes == TARGET_SIZE) else {
@@ -1453,19 +1478,28 @@ fn targets(md: &mut String, run: &Run) {
     }
     if met < 4 {
         let per = eval_of(rs, false) / run.evals as f64;
+        let bound = eval_bounds(run.lim).into_iter().fold((String::new(), 0.0), |a, b| if b.1 > a.1 { b } else { a });
         let _ = writeln!(
             md,
             "\nWhy. {TARGET_EVAL:.0}× RotationSpline's {} per evaluation is {} per pose; g3motion's batch \
-             evaluation takes {} per pose. The physical-limit section puts the floor of this code at a few \
-             nanoseconds per pose (the divisions and the square root alone, the output stream alone), so the \
-             target is within a factor of a few of the hardware limit for a degree-8 rational pose that \
-             includes the translation, which scipy does not compute. By time, `pose_at_time` first inverts \
-             the segment's time map (a degree-7 polynomial evaluated by de Casteljau inside a safeguarded \
-             Newton iteration): {} per pose — the spline-parameter path is the fast one; a player that asks \
-             by time pays the inversion.\n",
+             evaluation takes {} per pose, and the largest lower bound of the physical-limit section for this \
+             code is {} per pose ({}). {} The pose includes the translation, which scipy does not compute. By \
+             time, `pose_at_time` first inverts the segment's time map (a degree-7 polynomial evaluated by de \
+             Casteljau inside a safeguarded Newton iteration): {} per pose — the spline-parameter path is the \
+             fast one; a player that asks by time pays the inversion.\n",
             dur(per),
             dur(per / TARGET_EVAL),
             dur(s.poses_uniform.median / run.evals as f64),
+            dur(bound.1 * 1e-9),
+            bound.0,
+            if per / TARGET_EVAL < bound.1 * 1e-9 {
+                "The target lies below that floor: no implementation of these operations on this instruction \
+                 set reaches it; a wider instruction set (AVX2/AVX-512, FMA) and fewer divisions (one reciprocal \
+                 of `|q|^2` and one of `|q|` instead of 7 divisions) would be needed."
+            } else {
+                "The target lies above that floor: it is a matter of latency (a pose is a dependent chain), which \
+                 interleaving several poses or SIMD across poses would hide."
+            },
             dur(s.by_time_uniform.median / run.evals as f64),
         );
     }
