@@ -228,19 +228,14 @@ impl<T: Real> Frame<T> {
 
 /// `b - m . x` by Dot2 (compensated: as if computed in twice the precision, then rounded), and a
 /// bound on its error: `u |res| + gamma_5^2 (|b| + |m| |x|)` (Ogita, Rump, Oishi, Prop. 5.5).
-/// `m` and `x` come split by [`crate::ddouble::split`], so every product is exact at 7 flops.
-fn residual(b: f64, m: &[(f64, f64); 4], x: &[f64; 4]) -> (f64, f64) {
-    let xs = x.map(crate::ddouble::split);
+/// `exact_neg_product(k)` returns `(h, e)` with `h + e = -(m_k x_k)` exactly.
+#[inline(always)]
+fn dot2_residual(b: f64, exact_neg_product: impl Fn(usize) -> (f64, f64)) -> (f64, f64) {
     let mut p = b;
     let mut s = 0.0;
     let mut mag = b.abs();
     for k in 0..4 {
-        let (mh, ml) = m[k];
-        let (xh, xl) = xs[k];
-        let a = mh + ml;
-        let h = -(a * x[k]);
-        // -(a x) = h + e exactly (Dekker's product with the halves given).
-        let e = -((((mh * xh + h) + mh * xl) + ml * xh) + ml * xl);
+        let (h, e) = exact_neg_product(k);
         let (np, q) = two_sum(p, h);
         p = np;
         s += q + e;
@@ -249,6 +244,17 @@ fn residual(b: f64, m: &[(f64, f64); 4], x: &[f64; 4]) -> (f64, f64) {
     let res = p + s;
     let g5 = gamma::<f64>(5);
     (res, f64::EPSILON * 0.5 * res.abs() + g5 * g5 * mag * 2.0)
+}
+
+/// [`dot2_residual`] with Dekker's exact product: `m` comes split by
+/// [`crate::ddouble::split`], `x` is split here (7 flops a product).
+fn residual(b: f64, m: &[(f64, f64); 4], x: &[f64; 4]) -> (f64, f64) {
+    let xs = x.map(crate::ddouble::split);
+    dot2_residual(b, |k| {
+        let ((mh, ml), (xh, xl)) = (m[k], xs[k]);
+        let h = -((mh + ml) * x[k]);
+        (h, -((((mh * xh + h) + mh * xl) + ml * xh) + ml * xl))
+    })
 }
 
 /// Whether the CPU has fused multiply-add (detected once; cached by the standard library).
@@ -264,29 +270,19 @@ fn has_fma() -> bool {
     }
 }
 
-/// [`residual`] with the exact products of a fused multiply-add: `e = fma(a, x, -a x)`.
+/// [`dot2_residual`] with the exact products of a fused multiply-add: `e = fma(-a, x, -h)`.
 ///
 /// # Safety
-/// The CPU must support FMA (on x86_64); without it `mul_add` would still be exact but slow, and
-/// the `target_feature` attribute makes the call undefined.
+/// The CPU must support FMA (on x86_64): the `target_feature` attribute makes the call
+/// undefined otherwise.
 #[cfg_attr(target_arch = "x86_64", target_feature(enable = "fma"))]
 #[allow(unsafe_code)]
 unsafe fn residual_fma(b: f64, m: &[(f64, f64); 4], x: &[f64; 4]) -> (f64, f64) {
-    let mut p = b;
-    let mut s = 0.0;
-    let mut mag = b.abs();
-    for k in 0..4 {
+    dot2_residual(b, |k| {
         let a = m[k].0 + m[k].1;
         let h = -(a * x[k]);
-        let e = (-a).mul_add(x[k], -h);
-        let (np, q) = two_sum(p, h);
-        p = np;
-        s += q + e;
-        mag += h.abs();
-    }
-    let res = p + s;
-    let g5 = gamma::<f64>(5);
-    (res, f64::EPSILON * 0.5 * res.abs() + g5 * g5 * mag * 2.0)
+        (h, (-a).mul_add(x[k], -h))
+    })
 }
 
 #[inline(always)]
@@ -323,6 +319,30 @@ mod tests {
             let s: f64 = (0..4).map(|c| cols[c][r] * x[c]).sum();
             assert!((s - b[r]).abs() < 1e-14);
             assert!(err[r] > 0.0 && err[r] < 1e-12);
+        }
+    }
+
+    #[test]
+    fn dekker_and_fma_residuals_are_identical() {
+        // Both compute the products exactly, so Dot2 must return the same bits.
+        let m = [[0.3, -1.7, 2.0e-3, 5.5], [1.0 / 3.0, 2.0 / 7.0, -1e8, 3e-9]];
+        let x = [[1.1, 0.7, -3.3, 2.0 / 3.0], [1e-8, 3.0, 1.0 / 9.0, -4.4e7]];
+        for (row, xs) in m.iter().zip(&x) {
+            let split = row.map(crate::ddouble::split);
+            let a = residual(0.25, &split, xs);
+            if has_fma() {
+                // SAFETY: FMA checked just above.
+                #[allow(unsafe_code)]
+                let b = unsafe { residual_fma(0.25, &split, xs) };
+                assert_eq!(a, b);
+            }
+            // And against a double-double evaluation.
+            let dd = |v: f64| crate::ddouble::DoubleDouble::from_f64(v);
+            let mut r = dd(0.25);
+            for k in 0..4 {
+                r -= crate::ddouble::DoubleDouble::product(row[k], xs[k]);
+            }
+            assert!((a.0 - r.to_f64()).abs() <= 1e-15 * r.to_f64().abs().max(1e-300));
         }
     }
 

@@ -362,6 +362,15 @@ pub struct TheoremChecks {
 }
 
 impl TheoremChecks {
+    /// The hypotheses of Theorem 2 that fail, by equation: `"(28)"`, `"(26)"`, `"(27)"`.
+    pub fn violated(&self) -> Vec<&'static str> {
+        [(self.condition_28, "(28)"), (self.inequality_26, "(26)"), (self.inequality_27, "(27)")]
+            .into_iter()
+            .filter(|(ok, _)| !ok)
+            .map(|(_, e)| e)
+            .collect()
+    }
+
     /// The checks from the segment's `alpha`, `beta` and whether it has a candidate.
     pub fn new(alpha: &[[f64; 4]; 2], beta: &[[f64; 4]; 2], has_candidate: bool) -> Self {
         let c28 = alpha[0][3] != 0.0 && alpha[1][2] != 0.0;

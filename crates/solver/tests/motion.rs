@@ -1,25 +1,14 @@
 //! The whole motion: (4) on every solved segment, point trajectories as exact rational Bézier
 //! curves, G^3 at the knots, motions from poses alone, time, and typed errors for bad poses.
 
+mod verify_common;
+
 use g3motion_solver::bezier;
 use g3motion_solver::quat::rotation_matrix;
 use g3motion_solver::trajectory::CurveGeometry;
 use g3motion_solver::{InputError, Keyframe, Motion, Project};
 use glam::{DQuat, DVec3, DVec4};
-
-/// A small deterministic generator (xorshift64*).
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-}
+use verify_common::Rng;
 
 fn example(name: &str) -> Project {
     let path = format!("{}/../../assets/examples/{name}", env!("CARGO_MANIFEST_DIR"));
@@ -113,7 +102,7 @@ fn check_centre_conditions(m: &Motion) -> (usize, f64) {
 
 #[test]
 fn condition_4_holds_on_every_solved_segment() {
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     let mut total = 0;
     let mut worst: f64 = 0.0;
     for k in 0..40 {
@@ -135,7 +124,7 @@ fn condition_4_holds_on_every_solved_segment() {
 
 #[test]
 fn trajectories_are_the_rational_bezier_curves_and_g3_at_knots() {
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     let mut worst_fit: f64 = 0.0;
     let mut worst = [0.0f64; 4];
     for k in 0..12 {
@@ -202,7 +191,7 @@ fn trajectories_are_the_rational_bezier_curves_and_g3_at_knots() {
 #[test]
 fn c0_jump_would_be_detected() {
     // The G^3 check above must be able to fail: a torsion computed on a perturbed curve differs.
-    let mut rng = Rng(3);
+    let mut rng = Rng::new(3);
     let m = Motion::new(&random_pose_project(&mut rng, 5)).unwrap();
     let ph = DVec3::new(0.5, 0.25, 0.125);
     let a = m.segments[0].trajectory(ph).unwrap();
@@ -215,7 +204,7 @@ fn c0_jump_would_be_detected() {
 
 #[test]
 fn motions_from_poses_alone_are_admissible() {
-    let mut rng = Rng(2024);
+    let mut rng = Rng::new(2024);
     let mut segs = 0;
     for k in 0..60 {
         let p = random_pose_project(&mut rng, 4 + k % 10);
@@ -251,7 +240,7 @@ fn bad_poses_give_typed_errors() {
 
 #[test]
 fn time_maps_keyframe_times_to_knots_and_is_monotone() {
-    let mut rng = Rng(5);
+    let mut rng = Rng::new(5);
     for _ in 0..10 {
         let p = random_pose_project(&mut rng, 7);
         let m = Motion::new(&p).unwrap();
@@ -278,7 +267,7 @@ fn time_maps_keyframe_times_to_knots_and_is_monotone() {
 fn three_keyframes_from_poses_alone_fail_assumption_6_with_a_typed_error() {
     // Velocities estimated from three orientations lie in span(Q_0, Q_1, Q_2): the frame (6) is
     // singular, whatever the orientations.
-    let mut rng = Rng(99);
+    let mut rng = Rng::new(99);
     let p = random_pose_project(&mut rng, 3);
     let m = Motion::new(&p).unwrap();
     for s in &m.spherical.segments {
@@ -307,7 +296,7 @@ fn repair_mode_keeps_the_motion_closer_to_the_truth_than_the_bisector_rule() {
     use g3motion_solver::prepare::U3Mode;
     let mut medians = Vec::new();
     for mode in [U3Mode::Bisector, U3Mode::Nearest, U3Mode::Repair] {
-        let mut rng = Rng(2024);
+        let mut rng = Rng::new(2024);
         let mut errors = Vec::new();
         let mut admissible = 0;
         let mut segments = 0;

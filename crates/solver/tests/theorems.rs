@@ -1,48 +1,35 @@
 //! Section 5: Theorem 2's regions guarantee admissibility; Algorithm 1 makes every segment
 //! satisfy Theorem 2; the order of its steps matters (our choice against the paper's listing).
 
+mod verify_common;
+
 use g3motion_solver::algorithm1::{Algorithm1Options, StepOrder, algorithm1_ordered};
 use g3motion_solver::frame::Frame;
 use g3motion_solver::regions::{Hats, TheoremChecks};
 use g3motion_solver::{SegmentData, solve_segment};
 use glam::DVec4;
-
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-    fn v4(&mut self, s: f64) -> DVec4 {
-        DVec4::new(self.range(-s, s), self.range(-s, s), self.range(-s, s), self.range(-s, s))
-    }
-}
+use verify_common::Rng;
 
 /// Random keyframes along a wandering path on the unit sphere of quaternions.
 fn random_keyframes(rng: &mut Rng, n: usize) -> (Vec<DVec4>, Vec<DVec4>, Vec<DVec4>) {
-    let mut q = vec![rng.v4(1.0).normalize()];
+    let mut q = vec![rng.vec4(1.0).normalize()];
     let mut u = Vec::new();
-    let mut dir = rng.v4(1.0);
+    let mut dir = rng.vec4(1.0);
     for i in 0..n {
-        dir = (dir + rng.v4(0.6)).normalize();
+        dir = (dir + rng.vec4(0.6)).normalize();
         let t = dir - q[i] * dir.dot(q[i]);
         u.push(t * rng.range(0.3, 0.8));
         if i + 1 < n {
-            q.push((q[i] + t * 0.35 + rng.v4(0.12)).normalize());
+            q.push((q[i] + t * 0.35 + rng.vec4(0.12)).normalize());
         }
     }
-    let u2 = (0..n).map(|_| rng.v4(1.0)).collect();
+    let u2 = (0..n).map(|_| rng.vec4(1.0)).collect();
     (q, u, u2)
 }
 
 #[test]
 fn random_beta_inside_the_regions_of_theorem_2_is_always_admissible() {
-    let mut rng = Rng(42);
+    let mut rng = Rng::new(42);
     let (mut tried, mut solved) = (0, 0);
     for _ in 0..4000 {
         if tried == 400 {
@@ -97,7 +84,7 @@ fn random_beta_inside_the_regions_of_theorem_2_is_always_admissible() {
 
 #[test]
 fn algorithm1_makes_theorem_2_hold_on_every_segment_and_the_listed_order_can_fail() {
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     let opts = Algorithm1Options::with_gamma(5.0);
     let (mut runs, mut modified, mut listed_broken, mut attempts) = (0, 0, 0, 0);
     while runs < 200 {

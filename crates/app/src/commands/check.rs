@@ -58,17 +58,8 @@ pub fn report(solution: &Solution) -> String {
         if let Some(t) = &s.theorems
             && !t.theorem_2
         {
-            let mut why = Vec::new();
-            if !t.condition_28 {
-                why.push("(28)");
-            }
-            if !t.inequality_26 {
-                why.push("(26)");
-            }
-            if !t.inequality_27 {
-                why.push("(27)");
-            }
-            let _ = writeln!(out, "  Theorem 2's sufficient conditions do not hold: {} violated", why.join(", "));
+            let _ =
+                writeln!(out, "  Theorem 2's sufficient conditions do not hold: {} violated", t.violated().join(", "));
         }
     }
     let bad = solution.segments.iter().filter(|s| s.status == Status::Error).count();

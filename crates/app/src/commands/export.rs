@@ -68,7 +68,8 @@ pub fn export_file(
     export.write(out).map_err(|e| anyhow!("{e}"))?;
     if let Some(exp) = expected {
         let doc = g3motion_gltf::expected_poses(&source, &export, &opts);
-        std::fs::write(exp, serde_json::to_string_pretty(&doc)?).map_err(|e| anyhow!("{}: cannot write: {e}", exp.display()))?;
+        std::fs::write(exp, serde_json::to_string_pretty(&doc)?)
+            .map_err(|e| anyhow!("{}: cannot write: {e}", exp.display()))?;
     }
     Ok(export.stats())
 }

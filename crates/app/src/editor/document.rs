@@ -115,18 +115,7 @@ impl Document {
             .segments
             .iter()
             .map(|s| {
-                let mut violated = Vec::new();
-                if let Some(t) = &s.theorems {
-                    if !t.condition_28 {
-                        violated.push("(28)");
-                    }
-                    if !t.inequality_26 {
-                        violated.push("(26)");
-                    }
-                    if !t.inequality_27 {
-                        violated.push("(27)");
-                    }
-                }
+                let violated = s.theorems.map(|t| t.violated()).unwrap_or_default();
                 SegmentStatus {
                     segment: s.segment,
                     error: s.error.clone(),

@@ -133,23 +133,33 @@ impl ExportPanel {
             ui.add_enabled_ui(!self.running(), |ui| {
                 ui.horizontal(|ui| {
                     ui.label("File");
-                    ui.add(egui::TextEdit::singleline(&mut self.path).desired_width(360.0)).on_hover_text(".glb or .gltf");
+                    ui.add(egui::TextEdit::singleline(&mut self.path).desired_width(360.0))
+                        .on_hover_text(".glb or .gltf");
                 });
                 ui.horizontal(|ui| {
                     ui.radio_value(&mut self.adaptive, true, "Adaptive");
                     ui.add_enabled(
                         self.adaptive,
-                        egui::DragValue::new(&mut self.tolerance).range(1e-7..=1e-1).speed(1e-5).prefix("tolerance ").suffix(" rad"),
+                        egui::DragValue::new(&mut self.tolerance)
+                            .range(1e-7..=1e-1)
+                            .speed(1e-5)
+                            .prefix("tolerance ")
+                            .suffix(" rad"),
                     );
                     ui.radio_value(&mut self.adaptive, false, "Fixed rate");
-                    ui.add_enabled(!self.adaptive, egui::DragValue::new(&mut self.fps).range(1.0..=1000.0).suffix(" fps"));
+                    ui.add_enabled(
+                        !self.adaptive,
+                        egui::DragValue::new(&mut self.fps).range(1.0..=1000.0).suffix(" fps"),
+                    );
                 });
                 ui.checkbox(&mut self.extras.keyframes, "Keyframe cuboids");
                 ui.checkbox(&mut self.extras.trajectories, "Centre trajectory (LINE_STRIP)");
             });
             ui.separator();
             if let Some(p) = self.progress() {
-                ui.add(egui::ProgressBar::new(p as f32).show_percentage().text(format!("exporting… {:.0} %", 100.0 * p)));
+                ui.add(
+                    egui::ProgressBar::new(p as f32).show_percentage().text(format!("exporting… {:.0} %", 100.0 * p)),
+                );
                 if ui.button("Cancel").clicked() {
                     self.cancel();
                 }

@@ -862,10 +862,8 @@ fn summary(md: &mut String, run: &Run) {
         [true, false] => "the solve target is met, the evaluation target is not",
         [false, true] => "the evaluation target is met, the solve target is not",
     };
-    let exact_orders: Vec<String> = orders(&run.fixed.iter().map(|r| r.g3[2].rot_adm).collect::<Vec<_>>())
-        .into_iter()
-        .skip(1)
-        .collect();
+    let exact_orders: Vec<String> =
+        orders(&run.fixed.iter().map(|r| r.g3[2].rot_adm).collect::<Vec<_>>()).into_iter().skip(1).collect();
     let _ = writeln!(
         md,
         "\nIn short: g3motion's batch evaluation is {}–{} faster than RotationSpline's (equally spaced and \
@@ -1145,7 +1143,8 @@ fn accuracy(md: &mut String, run: &Run) {
          interpolant of exact data.\n"
     );
     let fixed = run.fixed;
-    let g = |i: usize, adm: bool| fixed.iter().map(|r| if adm { r.g3[i].rot_adm } else { r.g3[i].rot }).collect::<Vec<_>>();
+    let g =
+        |i: usize, adm: bool| fixed.iter().map(|r| if adm { r.g3[i].rot_adm } else { r.g3[i].rot }).collect::<Vec<_>>();
     let gcols = [g(0, false), g(1, false), g(2, false), g(2, true)];
     let gords: Vec<Vec<String>> = gcols.iter().map(|c| orders(c)).collect();
     line(
@@ -1180,7 +1179,10 @@ fn accuracy(md: &mut String, run: &Run) {
         fixed.iter().map(|r| r.splines[1]).collect(),
     ];
     let oords: Vec<Vec<String>> = ocols.iter().map(|c| orders(c)).collect();
-    line(md, "| N | h | RotationSpline | order | Slerp | order | splines Catmull-Rom | order | splines Hermite | order |");
+    line(
+        md,
+        "| N | h | RotationSpline | order | Slerp | order | splines Catmull-Rom | order | splines Hermite | order |",
+    );
     line(md, "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for (i, r) in fixed.iter().enumerate() {
         let _ = writeln!(
@@ -1288,7 +1290,10 @@ fn physical(md: &mut String, run: &Run) {
     let mut rows = eval_bounds(lim);
     let bound = rows.iter().map(|r| r.1).fold(0.0, f64::max);
     if let Some((gf, _)) = widest {
-        rows.push((format!("for reference: all {flops:.0} flops at the widest FMA peak ({gf:.1} GFLOP/s)"), flops / gf));
+        rows.push((
+            format!("for reference: all {flops:.0} flops at the widest FMA peak ({gf:.1} GFLOP/s)"),
+            flops / gf,
+        ));
     }
     line(md, "| lower bound per pose (the units work in parallel: the largest counts) | ns |\n|---|---:|");
     for (name, ns) in &rows {
@@ -1359,8 +1364,8 @@ fn physical(md: &mut String, run: &Run) {
     }
     let _ = writeln!(
         md,
-        "The solve is bound by neither arithmetic nor memory: each segment is a long, branchy sequence of small \
-         dependent computations (a 4×4 frame solve with error bounds, the quartic's real roots and their \
+        "So neither the arithmetic peak nor memory bounds the solve; the amount of work does — each segment is \
+         a long, branchy sequence of small dependent computations (a 4×4 frame solve with error bounds, the quartic's real roots and their \
          certification, every candidate's control points from both ends and its residual checks, an adaptive \
          Gauss–Kronrod arc length per candidate for the root choice, then `w` and the time map), and {} of {} \
          segments are solved a second time in double-double.\n",
@@ -1474,7 +1479,8 @@ fn targets(md: &mut String, run: &Run) {
     );
     line(md, "| g3motion | RotationSpline | g3motion | ratio | target |\n|---|---:|---:|---:|---|");
     for (name, r, g) in rows {
-        let _ = writeln!(md, "| {name} | {} | {} | {} | {} |", dur(r), dur(g), ratio(r, g), verdict(r / g, TARGET_EVAL));
+        let _ =
+            writeln!(md, "| {name} | {} | {} | {} | {} |", dur(r), dur(g), ratio(r, g), verdict(r / g, TARGET_EVAL));
     }
     if met < 4 {
         let per = eval_of(rs, false) / run.evals as f64;
@@ -1584,8 +1590,11 @@ fn main() -> Result<()> {
     let id = machine::identity();
     let lim = machine::measure();
 
-    let (sizes, evals, fixed_n): (Vec<usize>, usize, Vec<usize>) =
-        if cfg.quick { (vec![10, 1_000], 100_000, vec![5, 10, 20, 40]) } else { (SIZES.to_vec(), EVALS, FIXED_N.to_vec()) };
+    let (sizes, evals, fixed_n): (Vec<usize>, usize, Vec<usize>) = if cfg.quick {
+        (vec![10, 1_000], 100_000, vec![5, 10, 20, 40])
+    } else {
+        (SIZES.to_vec(), EVALS, FIXED_N.to_vec())
+    };
     let units = unit_samples(evals);
     let mut results = Vec::new();
     for &k in &sizes {

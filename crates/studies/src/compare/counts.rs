@@ -60,7 +60,10 @@ pub fn lackey(exe: &Path, args: &[&str]) -> Result<Counts> {
         .context("running valgrind")?;
     let text = String::from_utf8_lossy(&out.stderr);
     if !out.status.success() {
-        return Err(anyhow!("valgrind {args:?} failed: {}", text.lines().rev().take(5).collect::<Vec<_>>().join(" | ")));
+        return Err(anyhow!(
+            "valgrind {args:?} failed: {}",
+            text.lines().rev().take(5).collect::<Vec<_>>().join(" | ")
+        ));
     }
     parse(&text)
 }
@@ -132,9 +135,11 @@ pub fn disassembly_mix(exe: &Path, symbol: &str) -> Option<Vec<(String, usize)>>
     let mut mix: Vec<(String, usize)> = Vec::new();
     for l in lines.take_while(|l| !l.trim().is_empty()) {
         let Some(m) = l.split('\t').nth(1).and_then(|x| x.split_whitespace().next()) else { continue };
-        let arith = ["add", "sub", "mul", "div", "sqrt", "vfmadd", "vfnmadd", "vfmsub", "vadd", "vsub", "vmul", "vdiv", "vsqrt"]
-            .iter()
-            .any(|p| m.starts_with(p));
+        let arith = [
+            "add", "sub", "mul", "div", "sqrt", "vfmadd", "vfnmadd", "vfmsub", "vadd", "vsub", "vmul", "vdiv", "vsqrt",
+        ]
+        .iter()
+        .any(|p| m.starts_with(p));
         if arith && (m.ends_with("sd") || m.ends_with("pd")) {
             match mix.iter_mut().find(|e| e.0 == m) {
                 Some(e) => e.1 += 1,

@@ -243,7 +243,13 @@ mod arch {
         };
         // A multiply and an add per step (2 flops, 2 instructions). SAFETY (every `unsafe` of the
         // SSE2 kernels): SSE2 is part of the x86_64 baseline.
-        push(out, names::SCALAR_MUL_ADD_LATENCY, 1.0, 2.0 * nf / 4.0, median_secs(|| unsafe { mul_add_sd_chain(n / 4) }));
+        push(
+            out,
+            names::SCALAR_MUL_ADD_LATENCY,
+            1.0,
+            2.0 * nf / 4.0,
+            median_secs(|| unsafe { mul_add_sd_chain(n / 4) }),
+        );
         push(out, names::SCALAR_MUL_ADD, 1.0, 2.0 * nf * c, median_secs(|| unsafe { mul_add_sd(n) }));
         push(out, names::SSE2_MUL_ADD, 2.0, 2.0 * nf * c, median_secs(|| unsafe { mul_add_pd(n) }));
         let nd = n / 10;

@@ -64,7 +64,8 @@ pub fn read_f64(path: &Path) -> Result<(Vec<usize>, Vec<f64>)> {
     if body.len() != 8 * n {
         bail!("{}: {} bytes of data for shape {shape:?}", path.display(), body.len());
     }
-    let data = body.chunks_exact(8).map(|c| f64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]])).collect();
+    let data =
+        body.chunks_exact(8).map(|c| f64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]])).collect();
     Ok((shape, data))
 }
 
