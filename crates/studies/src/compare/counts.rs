@@ -87,37 +87,20 @@ pub fn parse(text: &str) -> Result<Counts> {
             continue;
         }
         let cols: Vec<&str> = body.split_whitespace().collect();
-        if cols.len() == 4 {
-            if let (Some(l), Some(s), Some(a)) = (number(cols[1]), number(cols[2]), number(cols[3])) {
-                c.loads += l;
-                c.stores += s;
-                match cols[0] {
-                    "F64" => c.f64_ops = a,
-                    "V128" => c.v128_ops = a,
-                    "V256" => c.v256_ops = a,
-                    _ => {}
-                }
+        if cols.len() == 4
+            && let (Some(l), Some(s), Some(a)) = (number(cols[1]), number(cols[2]), number(cols[3]))
+        {
+            c.loads += l;
+            c.stores += s;
+            match cols[0] {
+                "F64" => c.f64_ops = a,
+                "V128" => c.v128_ops = a,
+                "V256" => c.v256_ops = a,
+                _ => {}
             }
         }
     }
     if found { Ok(c) } else { Err(anyhow!("no 'guest instrs' in valgrind's output")) }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn parses_a_summary() {
-        let text = "==1==   guest instrs:  129,480\n==1==    Type        Loads       Stores       AluOps\n\
-                    ==1==    I64        15,528        9,978      133,646\n==1==    F64            10            2        7\n\
-                    ==1==    V128          360          504        1,232\n";
-        let c = parse(text).unwrap();
-        assert_eq!(c.instructions, 129_480.0);
-        assert_eq!(c.f64_ops, 7.0);
-        assert_eq!(c.v128_ops, 1232.0);
-        assert_eq!(c.loads, 15_528.0 + 10.0 + 360.0);
-    }
 }
 
 /// The floating-point arithmetic instructions of the function `symbol` (demangled, as `objdump -C`
@@ -149,4 +132,21 @@ pub fn disassembly_mix(exe: &Path, symbol: &str) -> Option<Vec<(String, usize)>>
     }
     mix.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
     Some(mix)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_a_summary() {
+        let text = "==1==   guest instrs:  129,480\n==1==    Type        Loads       Stores       AluOps\n\
+                    ==1==    I64        15,528        9,978      133,646\n==1==    F64            10            2        7\n\
+                    ==1==    V128          360          504        1,232\n";
+        let c = parse(text).unwrap();
+        assert_eq!(c.instructions, 129_480.0);
+        assert_eq!(c.f64_ops, 7.0);
+        assert_eq!(c.v128_ops, 1232.0);
+        assert_eq!(c.loads, 15_528.0 + 10.0 + 360.0);
+    }
 }
