@@ -6,7 +6,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "$root/tests/env.sh"
 out="${1:?usage: $0 OUT.png}"
-bin="$root/target/debug/g3motion"
+bin="${CARGO_TARGET_DIR:-$root/target}/debug/g3motion"
 [ -x "$bin" ] || (cd "$root" && cargo build -q -p g3motion)
 display=":$((90 + RANDOM % 9))"
 Xvfb "$display" -screen 0 1600x1000x24 -nolisten tcp &

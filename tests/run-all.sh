@@ -12,7 +12,8 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 source tests/env.sh
-out="$root/target/ci-artifacts"
+target="${CARGO_TARGET_DIR:-$root/target}"
+out="$target/ci-artifacts"
 mkdir -p "$out"
 step() { printf '\n== %s\n' "$*"; }
 
@@ -29,7 +30,7 @@ step "regenerated examples equal the committed ones"
 cargo run -q -p g3motion-solver --example write_paper_examples >/dev/null
 git diff --exit-code -- assets/examples
 
-bin="$root/target/debug/g3motion"
+bin="$target/debug/g3motion"
 step "the 50-digit mpmath reference of Examples 1-3 regenerates to the committed file"
 for n in 1 2 3; do "$bin" solve "assets/examples/example$n.json" > "$out/example$n.solution.json" || [ $? = 2 ]; done
 python3 tests/reference/examples_mpmath.py "$out/example1.solution.json" "$out/example2.solution.json" "$out/example3.solution.json" >/dev/null
