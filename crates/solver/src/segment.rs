@@ -537,10 +537,10 @@ fn control_points<T: Real>(lam: &[[T; 4]; 2], phi: &[[T; 4]; 2], d: &[[Q<T>; 4];
 /// minimum `m` at `t0` (the curve nearly stops), the speed behaves like
 /// `sqrt(m + c (t - t0)^2)`, analytic only within `d = sqrt(m / c)` of the real axis: a fixed
 /// Gauss rule converges slowly there. The interval is therefore split at such minima and each
-/// piece next to one is stretched near the minimum at the scale `d` ([`sinh_piece`]; the idea of
+/// piece next to one is stretched near the minimum at the scale `d` (`sinh_piece`; the idea of
 /// the sinh transformation of Johnston and Elliott, *A sinh transformation for evaluating nearly
 /// singular boundary element integrals*, IJNME 62, 2005, with a cubic map). Every piece is then integrated by adaptive Gauss–Kronrod
-/// ([`integrate`]) to `1e-9` of the length (lengths only rank candidates, whose gaps are far
+/// (`integrate`) to `1e-9` of the length (lengths only rank candidates, whose gaps are far
 /// larger), which the smooth pieces reach in a few panels.
 pub fn quartic_length(b: &[DVec4; 5]) -> f64 {
     let d = [(b[1] - b[0]) * 4.0, (b[2] - b[1]) * 4.0, (b[3] - b[2]) * 4.0, (b[4] - b[3]) * 4.0];

@@ -25,7 +25,7 @@ use g3motion_solver::{Keyframe, Motion, Pose, Precision, Project, SegmentData, s
 use g3motion_studies::compare::alternatives::{Keys, Mode, SplinesQuat, scalar_first};
 use g3motion_studies::compare::counts::{self, Counts};
 use g3motion_studies::compare::machine::{self, Identity, Limits, names};
-use g3motion_studies::compare::timing::{Timing, Uniform, time, time_batched};
+use g3motion_studies::compare::timing::{Routine, Timing, Uniform, interleaved, routine, routine_batched, time};
 use g3motion_studies::compare::{npy, python};
 use g3motion_studies::plot::{Series, loglog};
 use g3motion_studies::rotation_angle;
@@ -59,19 +59,26 @@ const SEED: u64 = 0x6733_6d6f_7469_6f6e;
 const TARGET_SIZE: usize = 10_000;
 const TARGET_SOLVE: f64 = 30.0;
 const TARGET_EVAL: f64 = 70.0;
-/// Samples: Rust builds and `poses` batches (11; 5 at 100,000 keyframes), Rust evaluations by time
-/// and of `splines`, the other g3motion modes' solves, Python builds (7; 5 at 100,000) and Python
-/// evaluations.
-const REP: usize = 11;
-const REP_BIG: usize = 5;
-const REP_SLOW: usize = 5;
-const REP_MODES: usize = 3;
-const PY_BUILD: usize = 7;
-const PY_BUILD_BIG: usize = 5;
-const PY_EVAL: usize = 5;
+/// Each size is measured in [`ROUNDS`] rounds, scipy then Rust, so that a drift of the machine's
+/// speed affects both sides of a ratio alike. Samples per round: Rust builds ([`REP`]; [`REP_BIG`]
+/// at 100,000 keyframes) and `poses` batches ([`REP_POSES`]), Rust evaluations by time and of
+/// `splines` ([`REP_SLOW`]; [`REP_SLOW_BIG`]), Python builds ([`PY_BUILD`]; [`PY_BUILD_BIG`]) and
+/// evaluations ([`PY_EVAL`]; [`PY_EVAL_BIG`]). Once per size: the breakdown ([`REP_PARTS`]; [`REP_BIG`]) and the other g3motion
+/// modes, interleaved ([`REP_PARTS`]; [`REP_BIG`]).
+const ROUNDS: usize = 3;
+const REP: usize = 5;
+const REP_BIG: usize = 3;
+const REP_POSES: usize = 7;
+const REP_SLOW: usize = 3;
+const REP_SLOW_BIG: usize = 2;
+const REP_PARTS: usize = 7;
+const PY_BUILD: usize = 5;
+const PY_BUILD_BIG: usize = 3;
+const PY_EVAL: usize = 3;
+const PY_EVAL_BIG: usize = 2;
 /// Segments and poses of the counting runs under valgrind.
 const COUNT_SEGMENTS: usize = 2_000;
-const COUNT_POSES: usize = 200_000;
+const COUNT_POSES: usize = 50_000;
 
 /// Floating-point operations of one pose (`Motion::poses` -> `MotionSegment::pose`, exact
 /// segment), counted from the code: `locate` (floor, subtraction: 2), the quartic `DVec4` in
@@ -236,7 +243,7 @@ struct ScipyCase {
     slerp: Option<ScipyInterp>,
 }
 
-#[derive(Debug, Deserialize, Serialize)]
+#[derive(Clone, Debug, Deserialize, Serialize)]
 struct ScipyInterp {
     build: Timing,
     eval_uniform: Timing,
@@ -244,7 +251,7 @@ struct ScipyInterp {
 }
 
 /// One entry of the Python manifest.
-#[derive(Serialize)]
+#[derive(Clone, Serialize)]
 struct Case {
     name: String,
     keyframes: String,
@@ -252,7 +259,8 @@ struct Case {
     eval: Option<serde_json::Value>,
     build_repeats: usize,
     eval_repeats: usize,
-    accuracy_times: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    accuracy_times: Option<String>,
     accuracy_out: serde_json::Value,
 }
 
@@ -266,7 +274,7 @@ impl Case {
             eval: None,
             build_repeats: 0,
             eval_repeats: 0,
-            accuracy_times: format!("{name}-acc.npy"),
+            accuracy_times: Some(format!("{name}-acc.npy")),
             accuracy_out: serde_json::json!({
                 "rotation_spline": format!("{name}-acc-rs.npy"),
                 "slerp": format!("{name}-acc-slerp.npy"),
@@ -300,6 +308,8 @@ fn run_python(py: &Path, dir: &Path, name: &str, cases: &[Case]) -> Result<Scipy
 
 #[derive(Clone, Debug, Default, Serialize)]
 struct Breakdown {
+    /// `Motion::new`, measured alongside its parts.
+    total: Timing,
     validate: Timing,
     prepare: Timing,
     algorithm1: Timing,
@@ -328,26 +338,123 @@ struct G3Acc {
     dd: usize,
 }
 
+/// One round's measurements of one size.
+#[derive(Debug, Serialize)]
+struct Round {
+    scipy: ScipyCase,
+    solve: Timing,
+    poses_uniform: Timing,
+    poses_random: Timing,
+    by_time_uniform: Timing,
+    by_time_random: Timing,
+    splines: Vec<Alt>,
+}
+
 #[derive(Debug, Serialize)]
 struct SizeResult {
     keyframes: usize,
     segments: usize,
+    rounds: Vec<Round>,
+    /// The rounds combined (medians of the rounds' medians).
     solve: Timing,
-    breakdown: Breakdown,
-    /// `Motion::new` in the other modes (`Repair`, `Exact`).
-    mode_solves: Vec<Timing>,
     poses_uniform: Timing,
     poses_random: Timing,
     by_time_uniform: Timing,
     by_time_random: Timing,
     splines: Vec<Alt>,
     scipy: ScipyCase,
+    breakdown: Breakdown,
+    /// `Motion::new` in the other modes (`Repair`, `Exact`).
+    mode_solves: Vec<Timing>,
     acc_samples: usize,
     /// By [`VARIANTS`].
     g3: Vec<G3Acc>,
     err_rs: f64,
     err_slerp: f64,
     err_splines: Vec<f64>,
+}
+
+/// The cross-tool ratios of one size, each the median over the rounds of the round's ratio of
+/// medians (other tool / g3motion).
+struct Ratios {
+    rs_build: f64,
+    slerp_build: f64,
+    /// Indexed by `random as usize`.
+    rs_poses: [f64; 2],
+    rs_by_time: [f64; 2],
+    slerp_poses: [f64; 2],
+}
+
+impl SizeResult {
+    /// The median over the rounds of `num / den`, each round's medians.
+    fn ratio(&self, num: impl Fn(&Round) -> f64, den: impl Fn(&Round) -> f64) -> f64 {
+        let v: Vec<f64> = self.rounds.iter().map(|r| num(r) / den(r)).collect();
+        median(v)
+    }
+
+    fn ratios(&self) -> Ratios {
+        let rs = |r: &Round| r.scipy.rotation_spline.clone();
+        let sl = |r: &Round| r.scipy.slerp.clone();
+        let ev = |i: Option<ScipyInterp>, random: bool| eval_of(i.as_ref(), random);
+        let pick = |t: [&Timing; 2], random: bool| t[usize::from(random)].median;
+        let both = |f: &dyn Fn(bool) -> f64| [f(false), f(true)];
+        Ratios {
+            rs_build: self.ratio(|r| rs(r).map_or(f64::NAN, |x| x.build.median), |r| r.solve.median),
+            slerp_build: self.ratio(|r| sl(r).map_or(f64::NAN, |x| x.build.median), |r| r.solve.median),
+            rs_poses: both(&|b| self.ratio(|r| ev(rs(r), b), |r| pick([&r.poses_uniform, &r.poses_random], b))),
+            rs_by_time: both(&|b| self.ratio(|r| ev(rs(r), b), |r| pick([&r.by_time_uniform, &r.by_time_random], b))),
+            slerp_poses: both(&|b| self.ratio(|r| ev(sl(r), b), |r| pick([&r.poses_uniform, &r.poses_random], b))),
+        }
+    }
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    match n {
+        0 => f64::NAN,
+        _ if n % 2 == 1 => v[n / 2],
+        _ => 0.5 * (v[n / 2 - 1] + v[n / 2]),
+    }
+}
+
+/// Timings of several rounds as one: the median of their medians, the extremes of their samples.
+fn combine(v: &[Timing]) -> Timing {
+    Timing {
+        median: median(v.iter().map(|t| t.median).collect()),
+        min: v.iter().map(|t| t.min).fold(f64::INFINITY, f64::min),
+        max: v.iter().map(|t| t.max).fold(0.0, f64::max),
+        repeats: v.iter().map(|t| t.repeats).sum(),
+        inner: v.first().map_or(0, |t| t.inner),
+    }
+}
+
+fn combine_interp(v: &[&ScipyInterp]) -> ScipyInterp {
+    let c = |f: fn(&ScipyInterp) -> Timing| combine(&v.iter().map(|x| f(x)).collect::<Vec<_>>());
+    ScipyInterp { build: c(|x| x.build), eval_uniform: c(|x| x.eval_uniform), eval_random: c(|x| x.eval_random) }
+}
+
+fn combine_rounds(rounds: &[Round]) -> (ScipyCase, Vec<Alt>) {
+    let first = &rounds[0].scipy;
+    let interp = |f: fn(&ScipyCase) -> Option<&ScipyInterp>| {
+        let v: Vec<&ScipyInterp> = rounds.iter().filter_map(|r| f(&r.scipy)).collect();
+        (!v.is_empty()).then(|| combine_interp(&v))
+    };
+    let from_quat: Vec<Timing> = rounds.iter().filter_map(|r| r.scipy.from_quat).collect();
+    let scipy = ScipyCase {
+        name: first.name.clone(),
+        keyframes: first.keyframes,
+        from_quat: (!from_quat.is_empty()).then(|| combine(&from_quat)),
+        rotation_spline: interp(|c| c.rotation_spline.as_ref()),
+        slerp: interp(|c| c.slerp.as_ref()),
+    };
+    let alts = (0..rounds[0].splines.len())
+        .map(|i| {
+            let c = |f: fn(&Alt) -> Timing| combine(&rounds.iter().map(|r| f(&r.splines[i])).collect::<Vec<_>>());
+            Alt { build: c(|a| a.build), eval_uniform: c(|a| a.eval_uniform), eval_random: c(|a| a.eval_random) }
+        })
+        .collect();
+    (scipy, alts)
 }
 
 #[derive(Debug, Serialize)]
@@ -358,6 +465,9 @@ struct FixedRow {
     rs: f64,
     slerp: f64,
     splines: Vec<f64>,
+    /// Over `[t_1, t_{N-1}]` (the end segments left out): RotationSpline, Catmull-Rom.
+    rs_interior: f64,
+    cr_interior: f64,
 }
 
 fn max_angle(a: &[DVec4], times: &[f64]) -> f64 {
@@ -436,16 +546,49 @@ fn measure_size(
     let q3 = |r: usize| if quick { 3 } else { r };
     let r = q3(if big { REP_BIG } else { REP });
     case.build_repeats = q3(if big { PY_BUILD_BIG } else { PY_BUILD });
-    case.eval_repeats = q3(PY_EVAL);
-
-    eprintln!("[{k} keyframes] scipy");
-    let sc = run_python(py, dir, &name, std::slice::from_ref(&case))?;
-    let scipy = sc.cases.into_iter().next().ok_or_else(|| anyhow!("no scipy result"))?;
-
-    eprintln!("[{k} keyframes] g3motion solve");
+    case.eval_repeats = q3(if big { PY_EVAL_BIG } else { PY_EVAL });
+    let acc_case = case.clone();
     let p = &data.project;
     let m = Motion::new(p)?;
-    let solve = time(r, || Motion::new(black_box(p)));
+    let keys = data.keys();
+    let built = [Mode::CatmullRom, Mode::Hermite].map(|mode| (mode, SplinesQuat::build(&keys, mode)));
+    let mut out = vec![Pose::default(); evals];
+    let mut qout = vec![glam030::DQuat::IDENTITY; evals];
+    let by_time = |times: &[f64], out: &mut [Pose]| {
+        for (t, o) in times.iter().zip(out.iter_mut()) {
+            *o = m.pose_at_time(*t);
+        }
+    };
+    let (er, tr) = (q3(REP_POSES), q3(if big { REP_SLOW_BIG } else { REP_SLOW }));
+    let n_rounds = if quick { 1 } else { ROUNDS };
+    let mut rounds = Vec::new();
+    for round in 1..=n_rounds {
+        eprintln!("[{k} keyframes] round {round} of {n_rounds}: scipy");
+        let sc = run_python(py, dir, &name, std::slice::from_ref(&case))?;
+        // scipy's results at the accuracy times are written once.
+        case.accuracy_times = None;
+        let scipy = sc.cases.into_iter().next().ok_or_else(|| anyhow!("no scipy result"))?;
+        eprintln!("[{k} keyframes] round {round} of {n_rounds}: g3motion, splines");
+        rounds.push(Round {
+            scipy,
+            solve: time(r, || Motion::new(black_box(p))),
+            poses_uniform: time(er, || m.poses(black_box(&s_uni), &mut out)),
+            poses_random: time(er, || m.poses(black_box(&s_rnd), &mut out)),
+            by_time_uniform: time(tr, || by_time(black_box(&t_uni), &mut out)),
+            by_time_random: time(tr, || by_time(black_box(&t_rnd), &mut out)),
+            splines: built
+                .iter()
+                .map(|(mode, s)| Alt {
+                    build: time(r, || SplinesQuat::build(black_box(&keys), *mode)),
+                    eval_uniform: time(tr, || s.eval_many(black_box(&t_uni), &mut qout)),
+                    eval_random: time(tr, || s.eval_many(black_box(&t_rnd), &mut qout)),
+                })
+                .collect(),
+        });
+    }
+
+    eprintln!("[{k} keyframes] g3motion breakdown and modes");
+    let rp = q3(if big { REP_BIG } else { REP_PARTS });
     let prepared = Prepared::new(p)?;
     let choice = |l| p.root_choice(l);
     let spherical = SphericalSpline::solve(&prepared, choice);
@@ -459,78 +602,64 @@ fn measure_size(
         .collect();
     let f64_data: Vec<SegmentData> = seg_data.iter().filter(|x| !x.1).map(|x| x.0).collect();
     let dd_data: Vec<SegmentData> = seg_data.iter().filter(|x| x.1).map(|x| x.0).collect();
-    let breakdown = Breakdown {
-        validate: time(r, || p.validate()),
-        prepare: time(r, || Prepared::new(black_box(p))),
-        algorithm1: time_batched(
-            r,
+    let mut modes = vec![m.clone()];
+    let mut mode_projects = Vec::new();
+    for v in &VARIANTS[1..] {
+        let pv = v.project(n, H);
+        modes.push(Motion::new(&pv)?);
+        mode_projects.push(pv);
+    }
+    // All parts in turn, sample by sample, with `Motion::new` itself and the other modes.
+    let mut routines: Vec<Routine> = vec![
+        routine(|| Motion::new(black_box(p))),
+        routine(|| p.validate()),
+        routine(|| Prepared::new(black_box(p))),
+        routine_batched(
             || prepared.clone(),
             |mut d| {
                 d.apply_algorithm1(None);
                 d
             },
         ),
-        spherical: time(r, || SphericalSpline::solve(black_box(&prepared), choice)),
-        spherical_f64: time(r, || f64_data.iter().map(solve_segment).collect::<Vec<_>>()),
-        spherical_dd: if dd_data.is_empty() {
-            Timing::default()
-        } else {
-            time(r, || dd_data.iter().map(solve_segment).collect::<Vec<_>>())
-        },
-        assemble: time_batched(r, || (prepared.clone(), spherical.clone()), |(d, s)| Motion::from_parts(d, s)),
-    };
-    let mut modes = vec![m];
-    let mut mode_solves = Vec::new();
-    for v in &VARIANTS[1..] {
-        let pv = v.project(n, H);
-        modes.push(Motion::new(&pv)?);
-        mode_solves.push(time(q3(REP_MODES), || Motion::new(black_box(&pv))));
+        routine(|| SphericalSpline::solve(black_box(&prepared), choice)),
+        routine(|| f64_data.iter().map(solve_segment).collect::<Vec<_>>()),
+        routine(|| dd_data.iter().map(solve_segment).collect::<Vec<_>>()),
+        routine_batched(|| (prepared.clone(), spherical.clone()), |(d, s)| Motion::from_parts(d, s)),
+    ];
+    for pv in &mode_projects {
+        routines.push(routine(move || Motion::new(black_box(pv))));
     }
-    let m = &modes[0];
-
-    eprintln!("[{k} keyframes] g3motion evaluation");
-    let mut out = vec![Pose::default(); evals];
-    let er = q3(REP);
-    let poses_uniform = time(er, || m.poses(black_box(&s_uni), &mut out));
-    let poses_random = time(er, || m.poses(black_box(&s_rnd), &mut out));
-    let by_time = |times: &[f64], out: &mut [Pose]| {
-        for (t, o) in times.iter().zip(out.iter_mut()) {
-            *o = m.pose_at_time(*t);
-        }
+    let t = interleaved(rp, &mut routines);
+    drop(routines);
+    let breakdown = Breakdown {
+        total: t[0],
+        validate: t[1],
+        prepare: t[2],
+        algorithm1: t[3],
+        spherical: t[4],
+        spherical_f64: t[5],
+        spherical_dd: if dd_data.is_empty() { Timing::default() } else { t[6] },
+        assemble: t[7],
     };
-    let tr = q3(REP_SLOW);
-    let by_time_uniform = time(tr, || by_time(black_box(&t_uni), &mut out));
-    let by_time_random = time(tr, || by_time(black_box(&t_rnd), &mut out));
-
-    eprintln!("[{k} keyframes] splines");
-    let keys = data.keys();
-    let mut qout = vec![glam030::DQuat::IDENTITY; evals];
-    let splines = [Mode::CatmullRom, Mode::Hermite]
-        .iter()
-        .map(|&mode| {
-            let s = SplinesQuat::build(&keys, mode);
-            Alt {
-                build: time(r, || SplinesQuat::build(black_box(&keys), mode)),
-                eval_uniform: time(tr, || s.eval_many(black_box(&t_uni), &mut qout)),
-                eval_random: time(tr, || s.eval_many(black_box(&t_rnd), &mut qout)),
-            }
-        })
-        .collect();
+    let mode_solves = t[8..].to_vec();
 
     eprintln!("[{k} keyframes] accuracy");
-    let (rs_q, slerp_q) = case.results(dir)?;
+    let (rs_q, slerp_q) = acc_case.results(dir)?;
+    let c = |f: fn(&Round) -> Timing| combine(&rounds.iter().map(f).collect::<Vec<_>>());
+    let (scipy, splines) = combine_rounds(&rounds);
     Ok(SizeResult {
         keyframes: k,
         segments: n,
-        solve,
-        breakdown,
-        mode_solves,
-        poses_uniform,
-        poses_random,
-        by_time_uniform,
-        by_time_random,
+        solve: c(|r| r.solve),
+        poses_uniform: c(|r| r.poses_uniform),
+        poses_random: c(|r| r.poses_random),
+        by_time_uniform: c(|r| r.by_time_uniform),
+        by_time_random: c(|r| r.by_time_random),
         splines,
         scipy,
+        rounds,
+        breakdown,
+        mode_solves,
         acc_samples: acc_times.len(),
         g3: modes.iter().map(|m| g3_errors(m, &acc_times)).collect(),
         err_rs: max_angle(&rs_q, &acc_times),
@@ -561,13 +690,21 @@ fn measure_fixed(dir: &Path, py: &Path, ns: &[usize]) -> Result<(Vec<FixedRow>, 
             .map(|v| Ok(g3_errors(&Motion::new(&v.project(n, h))?, &times)))
             .collect::<Result<Vec<G3Acc>>>()?;
         let (rs, sl) = case.results(dir)?;
+        let inner = |t: f64| t >= h && t <= FIXED_T - h;
+        let keys = data.keys();
+        let cr = SplinesQuat::build(&keys, Mode::CatmullRom);
+        let (ti, rsi): (Vec<f64>, Vec<DVec4>) =
+            times.iter().zip(&rs).filter(|x| inner(*x.0)).map(|(t, q)| (*t, *q)).unzip();
+        let cri: Vec<DVec4> = ti.iter().map(|&t| scalar_first(cr.eval(t))).collect();
         rows.push(FixedRow {
             segments: n,
             h,
             g3,
             rs: max_angle(&rs, &times),
             slerp: max_angle(&sl, &times),
-            splines: splines_errors(&data.keys(), &times),
+            splines: splines_errors(&keys, &times),
+            rs_interior: max_angle(&rsi, &ti),
+            cr_interior: max_angle(&cri, &ti),
         });
     }
     Ok((rows, versions))
@@ -683,7 +820,16 @@ fn sig3(v: f64) -> String {
 }
 
 fn ratio(a: f64, b: f64) -> String {
-    if b > 0.0 && a > 0.0 { format!("{}×", sig3(a / b)) } else { "–".into() }
+    if b > 0.0 && a > 0.0 { fmt_ratio(a / b) } else { "–".into() }
+}
+
+fn fmt_ratio(r: f64) -> String {
+    if r.is_finite() && r > 0.0 { format!("{}×", sig3(r)) } else { "–".into() }
+}
+
+/// A size in KiB or MiB.
+fn kib(b: usize) -> String {
+    if b >= 1 << 20 && b.is_multiple_of(1 << 20) { format!("{} MiB", b >> 20) } else { format!("{} KiB", b >> 10) }
 }
 
 fn sci(v: f64) -> String {
@@ -720,6 +866,7 @@ struct Run<'a> {
     mix: Option<Vec<(String, usize)>>,
     versions: (&'a str, &'a str, &'a str),
     evals: usize,
+    rounds: usize,
     wall: f64,
     quick: bool,
 }
@@ -757,6 +904,10 @@ fn verdict(r: f64, target: f64) -> &'static str {
     if r >= target { "**met**" } else { "**missed**" }
 }
 
+fn verdict_plain(r: f64, target: f64) -> &'static str {
+    if r >= target { "met" } else { "missed" }
+}
+
 fn report(run: &Run) -> String {
     let mut md = String::new();
     let Run { id, lim, .. } = *run;
@@ -771,17 +922,21 @@ fn report(run: &Run) -> String {
     );
     let _ = writeln!(
         md,
-        "**Machine**: {}, {} logical cores{}, {} reported, {}; SIMD: {}. rustc: {}. Python {}, numpy {}, \
+        "**Code**: commit `{}`. **Machine**: {}, {} logical cores{}, {} reported, {}; SIMD: {}; caches {}. \
+         rustc: {}. \
+         Python {}, numpy {}, \
          scipy {} in a virtual environment the harness makes (`tests/bench-compare/requirements.txt`). \
          Everything runs on one thread (`OPENBLAS_NUM_THREADS=1` for Python). The machine is shared with \
          other builds: every figure is the **median** of repeated samples, and comparisons are **ratios** of \
          medians taken in the same run, minutes apart at most.\n",
+        command_output("git", &["-C", env!("CARGO_MANIFEST_DIR"), "describe", "--always", "--dirty"]),
         id.cpu_model,
         id.cores,
         if id.hypervisor { " (a virtual machine)" } else { "" },
         id.mhz.map_or("no clock".to_string(), |m| format!("{m:.0} MHz")),
         lim.clock_ghz.map_or("clock not measured".to_string(), |g| format!("{g:.2} GHz measured")),
         id.simd.join(", "),
+        id.caches.iter().map(|(n, b)| format!("{n} {}", kib(*b))).collect::<Vec<_>>().join(", "),
         command_output("rustc", &["--version"]),
         run.versions.0,
         run.versions.1,
@@ -811,6 +966,7 @@ fn summary(md: &mut String, run: &Run) {
     let Some(s) = run.sizes.iter().find(|s| s.keyframes == TARGET_SIZE) else { return };
     let rsb = rs_build(s);
     let rse = eval_of(rs_of(s), false);
+    let q = s.ratios();
     let e = |i: usize| s.g3[i];
     line(md, &format!("## Summary at {} keyframes\n", kf(TARGET_SIZE)));
     line(md, "| | g3motion | scipy RotationSpline | RotationSpline / g3motion | target |");
@@ -820,8 +976,8 @@ fn summary(md: &mut String, run: &Run) {
         "| build (g3motion: full solve) | {} | {} | {} | ≥ {TARGET_SOLVE:.0}×: {} |",
         dur(s.solve.median),
         dur(rsb),
-        ratio(rsb, s.solve.median),
-        verdict(rsb / s.solve.median, TARGET_SOLVE)
+        fmt_ratio(q.rs_build),
+        verdict(q.rs_build, TARGET_SOLVE)
     );
     let _ = writeln!(
         md,
@@ -829,8 +985,8 @@ fn summary(md: &mut String, run: &Run) {
         kf(run.evals),
         dur(s.poses_uniform.median),
         dur(rse),
-        ratio(rse, s.poses_uniform.median),
-        verdict(rse / s.poses_uniform.median, TARGET_EVAL)
+        fmt_ratio(q.rs_poses[0]),
+        verdict(q.rs_poses[0], TARGET_EVAL)
     );
     let _ = writeln!(
         md,
@@ -838,8 +994,8 @@ fn summary(md: &mut String, run: &Run) {
         kf(run.evals),
         dur(s.by_time_uniform.median),
         dur(rse),
-        ratio(rse, s.by_time_uniform.median),
-        verdict(rse / s.by_time_uniform.median, TARGET_EVAL)
+        fmt_ratio(q.rs_by_time[0]),
+        verdict(q.rs_by_time[0], TARGET_EVAL)
     );
     let _ = writeln!(
         md,
@@ -850,12 +1006,12 @@ fn summary(md: &mut String, run: &Run) {
         sci(e(2).rot),
         sci(s.err_rs),
     );
-    let solve_word = if rsb >= s.solve.median {
-        format!("{} faster than", ratio(rsb, s.solve.median))
+    let solve_word = if q.rs_build >= 1.0 {
+        format!("{} faster than", fmt_ratio(q.rs_build))
     } else {
-        format!("{} slower than", ratio(s.solve.median, rsb))
+        format!("{} slower than", fmt_ratio(1.0 / q.rs_build))
     };
-    let met = [rsb / s.solve.median >= TARGET_SOLVE, rse / s.poses_uniform.median >= TARGET_EVAL];
+    let met = [q.rs_build >= TARGET_SOLVE, q.rs_poses[0] >= TARGET_EVAL];
     let targets = match met {
         [true, true] => "both issue targets are met",
         [false, false] => "neither issue target is met",
@@ -866,21 +1022,44 @@ fn summary(md: &mut String, run: &Run) {
         orders(&run.fixed.iter().map(|r| r.g3[2].rot_adm).collect::<Vec<_>>()).into_iter().skip(1).collect();
     let _ = writeln!(
         md,
-        "\nIn short: g3motion's batch evaluation is {}–{} faster than RotationSpline's (equally spaced and \
-         random), its evaluation by time {}, and its full solve is {solve_word} RotationSpline's build: \
+        "\nIn short: g3motion's batch evaluation is {} (equally spaced) and {} (random) faster than \
+         RotationSpline's, its evaluation by time {}, and its full solve is {solve_word} RotationSpline's build: \
          {targets} (the [targets](#the-targets) section gives the breakdown and the reasons). Its accuracy \
          depends on where `U^[3]` comes from: with exact third-order data its error on admissible segments is \
          {} against RotationSpline's {} (observed orders on the fixed interval below: {}); with `U^[3]` from \
          Algorithm 1's bisector rule — the data timed here — it is {}, against Slerp's {}.\n",
-        ratio(rse, s.poses_uniform.median),
-        ratio(eval_of(rs_of(s), true), s.poses_random.median),
-        ratio(rse, s.by_time_uniform.median),
+        fmt_ratio(q.rs_poses[0]),
+        fmt_ratio(q.rs_poses[1]),
+        fmt_ratio(q.rs_by_time[0]),
         sci(e(2).rot_adm),
         sci(s.err_rs),
         exact_orders.join(", "),
         sci(e(0).rot),
         sci(s.err_slerp),
     );
+    let bound = eval_bounds(run.lim).iter().map(|b| b.2).fold(0.0, f64::max);
+    if let Some(small) = run.sizes.iter().find(|s| s.keyframes == 1_000) {
+        let tp = small.poses_uniform.median / run.evals as f64 * 1e9;
+        let _ = write!(
+            md,
+            "Against this machine's limits: the batch evaluation reaches {:.0}% of the limit of its instruction \
+             set ({bound:.1} ns per pose, the largest lower bound in [the physical limit](#the-physical-limit), \
+             against {tp:.1} ns measured at 1,000 keyframes)",
+            100.0 * bound / tp
+        );
+        match (run.counts, run.lim.clock_ghz) {
+            (Some(c), Some(gh)) => {
+                let ts = s.solve.median / s.segments as f64 * 1e9;
+                let _ = writeln!(
+                    md,
+                    "; the solve executes {:.0} instructions per segment, at {:.2} per cycle.\n",
+                    c.per_segment.instructions,
+                    c.per_segment.instructions / (ts * gh)
+                );
+            }
+            _ => md.push_str(".\n\n"),
+        }
+    }
 }
 
 fn method(md: &mut String, run: &Run) {
@@ -923,8 +1102,9 @@ fn method(md: &mut String, run: &Run) {
         "- **`splines` 5** with glam 0.30 (the newest glam it supports; `bevy_math`'s cubic curves were \
          not taken: their `f64` support comes with glam 0.33, a third glam): component-wise cubic \
          interpolation of the sign-aligned unit quaternions, renormalised after every evaluation. \
-         *Catmull-Rom*: orientations only, one linearly extrapolated phantom key at each end (`splines` \
-         leaves the end segments undefined otherwise). *Hermite*: `Interpolation::StrokeBezier` with inner \
+         *Catmull-Rom*: orientations only, one phantom key at each end (`splines` leaves the end segments \
+         undefined otherwise), extrapolated quadratically (`q_{-1} = 3 q_0 - 3 q_1 + q_2`). *Hermite*: \
+         `Interpolation::StrokeBezier` with inner \
          control points `q_i ± q'_i h / 3` from the given velocities. Build = making the keys and \
          `Spline::from_vec`; evaluation = `clamped_sample` and `normalize`, in a loop over the same times.",
     );
@@ -932,11 +1112,17 @@ fn method(md: &mut String, run: &Run) {
         md,
         "- **Timing**: Rust `std::time::Instant`, Python `time.perf_counter`, the same scheme on both sides: \
          one untimed warm-up call, then samples of at least 20 ms (fast routines are called repeatedly \
-         within a sample), results freed after the clock stops; the median sample is quoted. Samples: Rust \
-         builds and `poses` {REP} ({REP_BIG} at 100,000 keyframes), `pose_at_time` and `splines` \
-         evaluations {REP_SLOW}, the other g3motion modes {REP_MODES}; Python builds {PY_BUILD} \
-         ({PY_BUILD_BIG} at 100,000), evaluations {PY_EVAL}. **Ratios are the other tool's time over \
-         g3motion's**: above 1, g3motion is faster.\n"
+         within a sample), results freed after the clock stops. Each size is measured in {rounds} round{}, \
+         each running scipy and then the Rust side, so that a drift of the machine's speed reaches both \
+         sides of a ratio alike. Samples per round: Rust builds {REP} ({REP_BIG} at 100,000 keyframes), \
+         `poses` {REP_POSES}, `pose_at_time` and `splines` evaluations {REP_SLOW} ({REP_SLOW_BIG}); Python \
+         builds {PY_BUILD} ({PY_BUILD_BIG}), evaluations {PY_EVAL} ({PY_EVAL_BIG}). A time quoted is the median of the rounds' \
+         medians; **a ratio is the median of the rounds' ratios, the other tool's time over g3motion's** \
+         (above 1, g3motion is faster). The solve's breakdown and the other g3motion modes are measured once \
+         per size after the rounds, all parts in turn sample by sample together with `Motion::new` itself \
+         ({REP_PARTS} samples each; {REP_BIG} at 100,000 keyframes).\n",
+        if run.rounds == 1 { "" } else { "s" },
+        rounds = run.rounds,
     );
 }
 
@@ -951,15 +1137,16 @@ fn build(md: &mut String, run: &Run) {
     for s in sizes {
         let rs = rs_build(s);
         let sl = slerp_of(s).map_or(0.0, |x| x.build.median);
+        let q = s.ratios();
         let _ = writeln!(
             md,
             "| {} | {} | {} | {} | {} | {} | {} | {} | {} of {} | {} of {} |",
             kf(s.keyframes),
             dur(s.solve.median),
             dur(rs),
-            ratio(rs, s.solve.median),
+            fmt_ratio(q.rs_build),
             dur(sl),
-            ratio(sl, s.solve.median),
+            fmt_ratio(q.slerp_build),
             dur(s.splines[0].build.median),
             dur(s.splines[1].build.median),
             kf(s.g3[0].dd),
@@ -995,7 +1182,7 @@ fn build(md: &mut String, run: &Run) {
          `Prepared::apply_algorithm1` on a copy; `SphericalSpline::solve`, and `solve_segment` over the \
          `f64`-certified and over the double-double segments separately; `Motion::from_parts` (translation and \
          time maps) on copies made outside the clock. The parts overlap as stated, so they need not add up \
-         exactly to `Motion::new`.\n",
+         exactly to `Motion::new`, which is timed again here, alongside its parts.\n",
     );
     line(
         md,
@@ -1008,7 +1195,7 @@ fn build(md: &mut String, run: &Run) {
             md,
             "| {} | {} | {} | {} | {} | {} | {} | {} ({}) | {} | {} |",
             kf(s.keyframes),
-            dur(s.solve.median),
+            dur(b.total.median),
             dur(b.validate.median),
             dur(b.prepare.median),
             dur(b.algorithm1.median),
@@ -1017,13 +1204,17 @@ fn build(md: &mut String, run: &Run) {
             if s.g3[0].dd > 0 { dur(b.spherical_dd.median) } else { "–".into() },
             kf(s.g3[0].dd),
             dur(b.assemble.median),
-            dur(s.solve.median / s.segments as f64),
+            dur(b.total.median / s.segments as f64),
         );
     }
-    line(md, "\nThe same keyframes with `U^[3]` from elsewhere (`Motion::new`; the modes are described above):\n");
     line(
         md,
-        "| keyframes | Algorithm 1 (timed above) | double-double | default mode (repair) | double-double | admissible | exact U^[3] | double-double | admissible |",
+        "\nThe same keyframes with `U^[3]` from elsewhere (`Motion::new`, timed with the parts above; the modes \
+         are described above):\n",
+    );
+    line(
+        md,
+        "| keyframes | Algorithm 1 (the timed data) | double-double | default mode (repair) | double-double | admissible | exact U^[3] | double-double | admissible |",
     );
     line(md, "|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for s in sizes {
@@ -1031,7 +1222,7 @@ fn build(md: &mut String, run: &Run) {
             md,
             "| {} | {} | {} | {} | {} | {} of {} | {} | {} | {} of {} |",
             kf(s.keyframes),
-            dur(s.solve.median),
+            dur(s.breakdown.total.median),
             kf(s.g3[0].dd),
             dur(s.mode_solves[0].median),
             kf(s.g3[1].dd),
@@ -1062,6 +1253,7 @@ fn evaluation(md: &mut String, run: &Run) {
                 (s.poses_uniform.median, s.by_time_uniform.median)
             };
             let (rs, sl) = (eval_of(rs_of(s), random), eval_of(slerp_of(s), random));
+            let (q, i) = (s.ratios(), usize::from(random));
             let alt = |a: &Alt| if random { a.eval_random.median } else { a.eval_uniform.median };
             let _ = writeln!(
                 md,
@@ -1070,10 +1262,10 @@ fn evaluation(md: &mut String, run: &Run) {
                 dur(g),
                 dur(gt),
                 dur(rs),
-                ratio(rs, g),
-                ratio(rs, gt),
+                fmt_ratio(q.rs_poses[i]),
+                fmt_ratio(q.rs_by_time[i]),
                 dur(sl),
-                ratio(sl, g),
+                fmt_ratio(q.slerp_poses[i]),
                 dur(alt(&s.splines[0])),
                 dur(alt(&s.splines[1])),
             );
@@ -1114,7 +1306,12 @@ fn accuracy(md: &mut String, run: &Run) {
             sci(s.err_splines[1]),
         );
     }
-    line(md, "\ng3motion also interpolates the centre; its largest centre error (distance; the helix has radius 3):\n");
+    line(
+        md,
+        "\nAt fixed h the maxima may grow with the keyframe count: they are taken over a longer stretch of a \
+         motion that never repeats.\n",
+    );
+    line(md, "g3motion also interpolates the centre; its largest centre error (distance; the helix has radius 3):\n");
     line(md, "| keyframes | Algorithm 1 (timed) | default mode | exact U^[3], all | exact U^[3], adm. |");
     line(md, "|---:|---:|---:|---:|---:|");
     for s in run.sizes {
@@ -1171,34 +1368,31 @@ fn accuracy(md: &mut String, run: &Run) {
             r.g3[2].admissible,
         );
     }
-    line(md, "\nThe others on the same keyframes:\n");
+    line(
+        md,
+        "\nThe others on the same keyframes; *interior*: the first and the last segment left out (where \
+         RotationSpline's end conditions and Catmull-Rom's extrapolated end keys act):\n",
+    );
     let ocols = [
         fixed.iter().map(|r| r.rs).collect::<Vec<_>>(),
+        fixed.iter().map(|r| r.rs_interior).collect(),
         fixed.iter().map(|r| r.slerp).collect(),
         fixed.iter().map(|r| r.splines[0]).collect(),
+        fixed.iter().map(|r| r.cr_interior).collect(),
         fixed.iter().map(|r| r.splines[1]).collect(),
     ];
     let oords: Vec<Vec<String>> = ocols.iter().map(|c| orders(c)).collect();
     line(
         md,
-        "| N | h | RotationSpline | order | Slerp | order | splines Catmull-Rom | order | splines Hermite | order |",
+        "| N | h | RotationSpline | order | interior | order | Slerp | order | splines Catmull-Rom | order | interior | order | splines Hermite | order |",
     );
-    line(md, "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    line(md, "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for (i, r) in fixed.iter().enumerate() {
-        let _ = writeln!(
-            md,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-            r.segments,
-            r.h,
-            sci(ocols[0][i]),
-            oords[0][i],
-            sci(ocols[1][i]),
-            oords[1][i],
-            sci(ocols[2][i]),
-            oords[2][i],
-            sci(ocols[3][i]),
-            oords[3][i],
-        );
+        let _ = write!(md, "| {} | {} |", r.segments, r.h);
+        for (c, o) in ocols.iter().zip(&oords) {
+            let _ = write!(md, " {} | {} |", sci(c[i]), o[i]);
+        }
+        md.push('\n');
     }
     line(md, "\n![error against spacing](benchmarks-error.png)\n");
 }
@@ -1212,8 +1406,9 @@ fn physical(md: &mut String, run: &Run) {
     let _ = writeln!(
         md,
         "Microbenchmarks in the harness (`crates/studies/src/compare/machine.rs`: `std::arch` intrinsics, 12 \
-         independent chains unless *dependent*, median of {} runs; a multiply-add or an FMA counts 2 flops, \
-         a division or a square root 1). The clock is measured with a dependent chain of integer \
+         independent chains unless *dependent*, the fastest of {} runs — a peak is what the hardware can do, \
+         and other work on the machine only slows a run down; a multiply-add or an FMA counts 2 flops, a \
+         division or a square root 1). The clock is measured with a dependent chain of integer \
          multiplications (3 cycles each).\n",
         machine::REPEATS
     );
@@ -1288,27 +1483,29 @@ fn physical(md: &mut String, run: &Run) {
     let tp = s.poses_uniform.median / run.evals as f64 * 1e9;
     let tr = s.poses_random.median / run.evals as f64 * 1e9;
     let mut rows = eval_bounds(lim);
-    let bound = rows.iter().map(|r| r.1).fold(0.0, f64::max);
+    let bound = rows.iter().map(|r| r.2).fold(0.0, f64::max);
     if let Some((gf, _)) = widest {
         rows.push((
+            "reference",
             format!("for reference: all {flops:.0} flops at the widest FMA peak ({gf:.1} GFLOP/s)"),
             flops / gf,
         ));
     }
     line(md, "| lower bound per pose (the units work in parallel: the largest counts) | ns |\n|---|---:|");
-    for (name, ns) in &rows {
+    for (_, name, ns) in &rows {
         let _ = writeln!(md, "| {name} | {ns:.2} |");
     }
     let ach = flops / tp;
+    let fastest = s.poses_uniform.min / run.evals as f64 * 1e9;
     let big = run.sizes.last().filter(|b| b.keyframes > s.keyframes);
     let _ = writeln!(
         md,
-        "\nMeasured at {} keyframes: **{tp:.1} ns per pose** with equally spaced parameters, {tr:.1} ns \
-         random{}. That is **{ach:.2} GFLOP/s**, {:.0}% of the 2-wide SSE2 peak and {:.1}% of the widest FMA \
-         peak; against the largest bound of the baseline instruction set, {bound:.1} ns, g3motion's \
-         evaluation reaches **{:.0}% of the limit**. The rest is latency: a pose is a dependent chain (Horner's \
-         steps, then `|q|`, the square root and the divisions) that out-of-order execution overlaps only in \
-         part across poses.\n",
+        "\nMeasured at {} keyframes: **{tp:.1} ns per pose** with equally spaced parameters (the fastest sample \
+         {fastest:.1} ns), {tr:.1} ns random{}. That is **{ach:.2} GFLOP/s**, {:.0}% of the 2-wide SSE2 peak \
+         and {:.1}% of the widest FMA peak; against the largest bound of the baseline instruction set, \
+         {bound:.1} ns, g3motion's evaluation reaches **{:.0}% of the limit** ({:.0}% in the fastest sample). \
+         The rest is latency: a pose is a dependent chain (Horner's steps, then `|q|`, the square root and the \
+         divisions) that out-of-order execution overlaps only in part across poses.\n",
         kf(s.keyframes),
         big.map_or(String::new(), |b| format!(
             "; at {} keyframes random {:.1} ns, the segments ({} MB in all) no longer in cache",
@@ -1319,6 +1516,7 @@ fn physical(md: &mut String, run: &Run) {
         100.0 * ach / g(names::SSE2_MUL_ADD).map_or(f64::NAN, |x| x.0),
         100.0 * ach / widest.map_or(f64::NAN, |x| x.0),
         100.0 * bound / tp,
+        100.0 * bound / fastest,
     );
 
     line(md, "### Solve, per segment\n");
@@ -1375,18 +1573,20 @@ fn physical(md: &mut String, run: &Run) {
 }
 
 /// The lower bounds per pose (ns) of the baseline instruction set, by resource.
-fn eval_bounds(lim: &Limits) -> Vec<(String, f64)> {
+fn eval_bounds(lim: &Limits) -> Vec<(&'static str, String, f64)> {
     let g = |n: &str| lim.get(n).map(|a| (a.gflops, a.ns_per_instruction));
     let pose_bytes = (8 + std::mem::size_of::<Pose>()) as f64;
-    let mut rows: Vec<(String, f64)> = Vec::new();
+    let mut rows: Vec<(&'static str, String, f64)> = Vec::new();
     if let Some((gf, _)) = g(names::SSE2_MUL_ADD) {
         rows.push((
+            "the adds and multiplies",
             format!("{EVAL_ADD_MUL:.0} adds and multiplies at the 2-wide SSE2 peak ({gf:.2} GFLOP/s)"),
             EVAL_ADD_MUL / gf,
         ));
     }
     if let (Some((_, d)), Some((_, q))) = (g(names::SSE2_DIV), g(names::SCALAR_SQRT)) {
         rows.push((
+            "the divisions and the square root",
             format!(
                 "{EVAL_DIV:.0} divisions as {:.0} 2-wide `divpd` ({d:.2} ns each) and a square root ({q:.2} ns)",
                 (EVAL_DIV / 2.0).ceil()
@@ -1395,6 +1595,7 @@ fn eval_bounds(lim: &Limits) -> Vec<(String, f64)> {
         ));
     }
     rows.push((
+        "the output stream",
         format!(
             "{pose_bytes:.0} B streamed (8 B read at {:.1} GB/s, the rest written at {:.1} GB/s)",
             lim.read_gbs, lim.write_gbs
@@ -1411,23 +1612,25 @@ fn targets(md: &mut String, run: &Run) {
         return;
     };
     let rsb = rs_build(s);
-    let solve_ratio = rsb / s.solve.median;
+    let q = s.ratios();
+    let solve_ratio = q.rs_build;
     let b = &s.breakdown;
-    let pct = |x: f64| 100.0 * x / s.solve.median;
+    let pct = |x: f64| 100.0 * x / b.total.median;
     let _ = writeln!(
         md,
         "**The full solve ≥ {TARGET_SOLVE:.0}× faster than `RotationSpline`'s build at {} keyframes: {}.** \
          Measured: {} (g3motion {}, RotationSpline {}).\n",
         kf(TARGET_SIZE),
-        verdict(solve_ratio, TARGET_SOLVE),
-        ratio(rsb, s.solve.median),
+        verdict_plain(solve_ratio, TARGET_SOLVE),
+        fmt_ratio(solve_ratio),
         dur(s.solve.median),
         dur(rsb),
     );
     if solve_ratio < TARGET_SOLVE {
         let _ = writeln!(
             md,
-            "Why. The target allows {} per segment; g3motion spends {}. Of `Motion::new` ({}): `Prepared::new` \
+            "Why. The target allows {} per segment; g3motion spends {}. Of `Motion::new` ({} when timed \
+             alongside its parts): `Prepared::new` \
              {} ({:.0}%; Algorithm 1 alone {}, validation {}), the spherical solve {} ({:.0}%: the {} \
              `f64`-certified segments {}, the {} double-double segments {}), translation and time maps {} \
              ({:.0}%). The spherical solve alone is {} the whole budget. The two tools do different work: \
@@ -1440,7 +1643,7 @@ fn targets(md: &mut String, run: &Run) {
              gives. {}× would need about {} per segment: another algorithm, not a tuning of this one.\n",
             dur(rsb / TARGET_SOLVE / s.segments as f64),
             dur(s.solve.median / s.segments as f64),
-            dur(s.solve.median),
+            dur(b.total.median),
             dur(b.prepare.median),
             pct(b.prepare.median),
             dur(b.algorithm1.median),
@@ -1461,30 +1664,30 @@ fn targets(md: &mut String, run: &Run) {
     }
     let rs = rs_of(s);
     let rows = [
-        ("`poses`, equally spaced parameters", eval_of(rs, false), s.poses_uniform.median),
-        ("`poses`, random parameters", eval_of(rs, true), s.poses_random.median),
-        ("`pose_at_time`, equally spaced times", eval_of(rs, false), s.by_time_uniform.median),
-        ("`pose_at_time`, random times", eval_of(rs, true), s.by_time_random.median),
+        ("`poses`, equally spaced parameters", eval_of(rs, false), s.poses_uniform.median, q.rs_poses[0]),
+        ("`poses`, random parameters", eval_of(rs, true), s.poses_random.median, q.rs_poses[1]),
+        ("`pose_at_time`, equally spaced times", eval_of(rs, false), s.by_time_uniform.median, q.rs_by_time[0]),
+        ("`pose_at_time`, random times", eval_of(rs, true), s.by_time_random.median, q.rs_by_time[1]),
     ];
-    let met = rows.iter().filter(|r| r.1 / r.2 >= TARGET_EVAL).count();
+    let met = rows.iter().filter(|r| r.3 >= TARGET_EVAL).count();
     let _ = writeln!(
         md,
         "**Evaluation ≥ {TARGET_EVAL:.0}× faster than scipy's RotationSpline at {} keyframes: {}.**\n",
         kf(TARGET_SIZE),
         match met {
-            4 => "**met**".to_string(),
-            0 => "**missed**".to_string(),
-            k => format!("**met in {k} of the 4 ways measured, missed in the others**"),
+            4 => "met".to_string(),
+            0 => "missed".to_string(),
+            k => format!("met in {k} of the 4 ways measured, missed in the others"),
         }
     );
     line(md, "| g3motion | RotationSpline | g3motion | ratio | target |\n|---|---:|---:|---:|---|");
-    for (name, r, g) in rows {
-        let _ =
-            writeln!(md, "| {name} | {} | {} | {} | {} |", dur(r), dur(g), ratio(r, g), verdict(r / g, TARGET_EVAL));
+    for (name, r, g, x) in rows {
+        let _ = writeln!(md, "| {name} | {} | {} | {} | {} |", dur(r), dur(g), fmt_ratio(x), verdict(x, TARGET_EVAL));
     }
     if met < 4 {
         let per = eval_of(rs, false) / run.evals as f64;
-        let bound = eval_bounds(run.lim).into_iter().fold((String::new(), 0.0), |a, b| if b.1 > a.1 { b } else { a });
+        let bound =
+            eval_bounds(run.lim).into_iter().fold(("", String::new(), 0.0), |a, b| if b.2 > a.2 { b } else { a });
         let _ = writeln!(
             md,
             "\nWhy. {TARGET_EVAL:.0}× RotationSpline's {} per evaluation is {} per pose; g3motion's batch \
@@ -1496,9 +1699,9 @@ fn targets(md: &mut String, run: &Run) {
             dur(per),
             dur(per / TARGET_EVAL),
             dur(s.poses_uniform.median / run.evals as f64),
-            dur(bound.1 * 1e-9),
+            dur(bound.2 * 1e-9),
             bound.0,
-            if per / TARGET_EVAL < bound.1 * 1e-9 {
+            if per / TARGET_EVAL < bound.2 * 1e-9 {
                 "The target lies below that floor: no implementation of these operations on this instruction \
                  set reaches it; a wider instruction set (AVX2/AVX-512, FMA) and fewer divisions (one reciprocal \
                  of `|q|^2` and one of `|q|` instead of 7 divisions) would be needed."
@@ -1508,10 +1711,23 @@ fn targets(md: &mut String, run: &Run) {
             },
             dur(s.by_time_uniform.median / run.evals as f64),
         );
+        let seg_bytes = s.segments * std::mem::size_of::<MotionSegment>();
+        if let Some(l2) = run.id.l2_bytes().filter(|&l2| seg_bytes > l2) {
+            let _ = writeln!(
+                md,
+                "With random parameters the {} segments ({} MiB of `MotionSegment`s) no longer fit the L2 cache \
+                 ({}): each pose then waits for its segment's coefficients from farther away, {} per pose.\n",
+                kf(s.segments),
+                seg_bytes >> 20,
+                kib(l2),
+                dur(s.poses_random.median / run.evals as f64),
+            );
+        }
     }
 }
 
-fn plots(dir: &Path, sizes: &[SizeResult], fixed: &[FixedRow], evals: usize) -> Result<()> {
+fn plots(dir: &Path, sizes: &[SizeResult], fixed: &[FixedRow], evals: usize, lim: &Limits) -> Result<()> {
+    let floor = eval_bounds(lim).iter().map(|b| b.2).fold(0.0, f64::max) * 1e-9 * evals as f64;
     let red = RGBColor(200, 30, 60);
     let orange = RGBColor(240, 140, 40);
     let brown = RGBColor(150, 90, 40);
@@ -1547,6 +1763,7 @@ fn plots(dir: &Path, sizes: &[SizeResult], fixed: &[FixedRow], evals: usize) -> 
             series("scipy Slerp", green, pts(&|s| eval_of(slerp_of(s), false))),
             series("splines Catmull-Rom", purple, pts(&|s| s.splines[0].eval_uniform.median)),
             series("splines Hermite", grey, pts(&|s| s.splines[1].eval_uniform.median)),
+            series("physical limit of g3motion's poses (largest bound)", RGBColor(0, 0, 0), pts(&|_| floor)),
         ],
         (900, 600),
     )?;
@@ -1608,7 +1825,7 @@ fn main() -> Result<()> {
         None
     };
     let mix = counts::disassembly_mix(&std::env::current_exe()?, "g3motion_solver::motion::MotionSegment::pose");
-    plots(&cfg.out, &results, &fixed, evals)?;
+    plots(&cfg.out, &results, &fixed, evals, &lim)?;
     let run = Run {
         id: &id,
         lim: &lim,
@@ -1618,6 +1835,7 @@ fn main() -> Result<()> {
         mix,
         versions: (&versions[0], &versions[1], &versions[2]),
         evals,
+        rounds: if cfg.quick { 1 } else { ROUNDS },
         wall: started.elapsed().as_secs_f64(),
         quick: cfg.quick,
     };

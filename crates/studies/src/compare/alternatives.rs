@@ -8,8 +8,9 @@
 //!
 //! - **Catmull-Rom** (`Interpolation::CatmullRom`): orientations only, tangents from the
 //!   neighbouring keys. `splines` leaves the first and last segment undefined (it needs a key
-//!   before and after), so one phantom key is added at each end, extrapolated linearly
-//!   (`t_{-1} = 2 t_0 - t_1`, `q_{-1} = 2 q_0 - q_1`, likewise after the last key).
+//!   before and after), so one phantom key is added at each end, extrapolated quadratically
+//!   (`t_{-1} = 2 t_0 - t_1`, `q_{-1} = 3 q_0 - 3 q_1 + q_2`, likewise after the last key; linearly
+//!   when there are only two keys), which makes the end tangent a second-order difference.
 //! - **cubic Hermite with the given velocities** (`Interpolation::StrokeBezier`): the cubic Bézier
 //!   with inner control points `q_i + q'_i h_i / 3` and `q_{i+1} - q'_{i+1} h_i / 3`, `q'` the time
 //!   derivative of the unit quaternion from the data (the same data g3motion gets as `U_i`).
@@ -73,9 +74,18 @@ impl SplinesQuat {
         let mut v = Vec::with_capacity(n + 2);
         match mode {
             Mode::CatmullRom => {
-                v.push(Key::new(2.0 * t[0] - t[1], q[0] * 2.0 - q[1], Interpolation::CatmullRom));
+                let extrapolate = |a: DQuat, b: DQuat, c: Option<DQuat>| match c {
+                    Some(c) => a * 3.0 - b * 3.0 + c,
+                    None => a * 2.0 - b,
+                };
+                let (first, last) = if n >= 3 {
+                    (extrapolate(q[0], q[1], Some(q[2])), extrapolate(q[n - 1], q[n - 2], Some(q[n - 3])))
+                } else {
+                    (extrapolate(q[0], q[1], None), extrapolate(q[n - 1], q[n - 2], None))
+                };
+                v.push(Key::new(2.0 * t[0] - t[1], first, Interpolation::CatmullRom));
                 v.extend((0..n).map(|i| Key::new(t[i], q[i], Interpolation::CatmullRom)));
-                v.push(Key::new(2.0 * t[n - 1] - t[n - 2], q[n - 1] * 2.0 - q[n - 2], Interpolation::CatmullRom));
+                v.push(Key::new(2.0 * t[n - 1] - t[n - 2], last, Interpolation::CatmullRom));
             }
             Mode::Hermite => {
                 v.extend((0..n).map(|i| {

@@ -2,7 +2,8 @@
 //! (scalar and SIMD, dependent and independent chains, multiply-add and FMA), division and square
 //! root throughput, memory bandwidth (read, write, copy) and the latency of random loads.
 //!
-//! Each figure is the median of [`REPEATS`] runs. The kernels are written with `std::arch`
+//! Each figure is the fastest of [`REPEATS`] runs: a peak is what the hardware can do, and the
+//! other work on a shared machine only ever slows a run down. The kernels are written with `std::arch`
 //! intrinsics so that the compiler does exactly the operations counted (no auto-vectorisation
 //! of the "scalar" kernels, no folding); on other architectures only the memory figures are
 //! measured.
@@ -12,7 +13,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 /// Runs per figure.
-pub const REPEATS: usize = 5;
+pub const REPEATS: usize = 7;
 
 /// The machine as reported by the system.
 #[derive(Clone, Debug, Serialize)]
@@ -27,6 +28,40 @@ pub struct Identity {
     pub simd: Vec<&'static str>,
     /// Whether a hypervisor is reported.
     pub hypervisor: bool,
+    /// The caches of processor 0 as the system reports them: `(name, bytes)`, e.g. `("L2", 2 MiB)`.
+    pub caches: Vec<(String, usize)>,
+}
+
+impl Identity {
+    /// The size of the unified level-2 cache, if reported.
+    pub fn l2_bytes(&self) -> Option<usize> {
+        self.caches.iter().find(|c| c.0 == "L2").map(|c| c.1)
+    }
+}
+
+/// `/sys/devices/system/cpu/cpu0/cache/index*`: level, type and size.
+fn caches() -> Vec<(String, usize)> {
+    let mut out = Vec::new();
+    for i in 0..8 {
+        let dir = format!("/sys/devices/system/cpu/cpu0/cache/index{i}");
+        let read = |f: &str| std::fs::read_to_string(format!("{dir}/{f}")).map(|s| s.trim().to_string());
+        let (Ok(level), Ok(kind), Ok(size)) = (read("level"), read("type"), read("size")) else { break };
+        let bytes = match size.strip_suffix('K') {
+            Some(k) => k.parse::<usize>().map(|v| v << 10),
+            None => match size.strip_suffix('M') {
+                Some(m) => m.parse::<usize>().map(|v| v << 20),
+                None => size.parse::<usize>(),
+            },
+        };
+        let Ok(bytes) = bytes else { continue };
+        let suffix = match kind.as_str() {
+            "Data" => "d",
+            "Instruction" => "i",
+            _ => "",
+        };
+        out.push((format!("L{level}{suffix}"), bytes));
+    }
+    out
 }
 
 /// Reads `/proc/cpuinfo` and detects features.
@@ -45,6 +80,7 @@ pub fn identity() -> Identity {
         mhz: field("cpu MHz").and_then(|v| v.parse().ok()),
         simd: detected_simd(),
         hypervisor: flags.split_whitespace().any(|f| f == "hypervisor"),
+        caches: caches(),
     }
 }
 
@@ -112,8 +148,8 @@ impl Limits {
     }
 }
 
-/// Median seconds of `REPEATS` runs of `f` (after one warm-up run).
-fn median_secs<R>(mut f: impl FnMut() -> R) -> f64 {
+/// The fastest of `REPEATS` runs of `f` (after one warm-up run), seconds.
+fn fastest_secs<R>(mut f: impl FnMut() -> R) -> f64 {
     black_box(f());
     let mut v: Vec<f64> = (0..REPEATS)
         .map(|_| {
@@ -123,7 +159,7 @@ fn median_secs<R>(mut f: impl FnMut() -> R) -> f64 {
         })
         .collect();
     v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
+    v[0]
 }
 
 /// Names of the arithmetic kernels (the report refers to them).
@@ -167,7 +203,7 @@ fn bandwidth() -> (f64, f64, f64, usize) {
     let src: Vec<f64> = (0..n).map(|i| (i % 1000) as f64).collect();
     let mut dst = vec![0.0f64; n];
     let bytes = (8 * n) as f64;
-    let read = median_secs(|| {
+    let read = fastest_secs(|| {
         let mut acc = [0.0f64; 8];
         for c in src.chunks_exact(8) {
             for k in 0..8 {
@@ -177,12 +213,12 @@ fn bandwidth() -> (f64, f64, f64, usize) {
         acc.iter().sum::<f64>()
     });
     let mut x = 0.0;
-    let write = median_secs(|| {
+    let write = fastest_secs(|| {
         x += 1.0;
         dst.fill(black_box(x));
         dst[n / 2]
     });
-    let copy = median_secs(|| {
+    let copy = fastest_secs(|| {
         dst.copy_from_slice(black_box(&src));
         dst[n / 3]
     });
@@ -199,7 +235,7 @@ fn random_latency() -> (f64, usize) {
         next.swap(i, j);
     }
     let steps = 1usize << 22;
-    let secs = median_secs(|| {
+    let secs = fastest_secs(|| {
         let mut p = black_box(0u32);
         for _ in 0..steps {
             p = next[p as usize];
@@ -211,7 +247,7 @@ fn random_latency() -> (f64, usize) {
 
 #[cfg(target_arch = "x86_64")]
 mod arch {
-    use super::{Arith, median_secs, names};
+    use super::{Arith, fastest_secs, names};
     use std::arch::x86_64::*;
     use std::hint::black_box;
 
@@ -238,7 +274,7 @@ mod arch {
         // rename, several per cycle).
         let clock = {
             let iters = 3_000_000u64;
-            let s = median_secs(|| imul_chain(iters));
+            let s = fastest_secs(|| imul_chain(iters));
             Some(3.0 * 100.0 * iters as f64 / s / 1e9)
         };
         // A multiply and an add per step (2 flops, 2 instructions). SAFETY (every `unsafe` of the
@@ -248,31 +284,31 @@ mod arch {
             names::SCALAR_MUL_ADD_LATENCY,
             1.0,
             2.0 * nf / 4.0,
-            median_secs(|| unsafe { mul_add_sd_chain(n / 4) }),
+            fastest_secs(|| unsafe { mul_add_sd_chain(n / 4) }),
         );
-        push(out, names::SCALAR_MUL_ADD, 1.0, 2.0 * nf * c, median_secs(|| unsafe { mul_add_sd(n) }));
-        push(out, names::SSE2_MUL_ADD, 2.0, 2.0 * nf * c, median_secs(|| unsafe { mul_add_pd(n) }));
+        push(out, names::SCALAR_MUL_ADD, 1.0, 2.0 * nf * c, fastest_secs(|| unsafe { mul_add_sd(n) }));
+        push(out, names::SSE2_MUL_ADD, 2.0, 2.0 * nf * c, fastest_secs(|| unsafe { mul_add_pd(n) }));
         let nd = n / 10;
         let ndf = nd as f64;
-        push(out, names::SCALAR_DIV, 1.0, ndf * c, median_secs(|| unsafe { div_sd(nd) }));
-        push(out, names::SCALAR_DIV_LATENCY, 1.0, ndf, median_secs(|| unsafe { div_sd_chain(nd) }));
-        push(out, names::SSE2_DIV, 2.0, ndf * c, median_secs(|| unsafe { div_pd(nd) }));
-        push(out, names::SCALAR_SQRT, 1.0, ndf * c, median_secs(|| unsafe { sqrt_sd(nd) }));
+        push(out, names::SCALAR_DIV, 1.0, ndf * c, fastest_secs(|| unsafe { div_sd(nd) }));
+        push(out, names::SCALAR_DIV_LATENCY, 1.0, ndf, fastest_secs(|| unsafe { div_sd_chain(nd) }));
+        push(out, names::SSE2_DIV, 2.0, ndf * c, fastest_secs(|| unsafe { div_pd(nd) }));
+        push(out, names::SCALAR_SQRT, 1.0, ndf * c, fastest_secs(|| unsafe { sqrt_sd(nd) }));
         if is_x86_feature_detected!("fma") {
             // SAFETY: the CPU supports FMA (checked above).
-            push(out, names::SCALAR_FMA, 2.0, nf * c, median_secs(|| unsafe { fma_sd(n) }));
+            push(out, names::SCALAR_FMA, 2.0, nf * c, fastest_secs(|| unsafe { fma_sd(n) }));
         }
         if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
             // SAFETY: the CPU supports AVX2 and FMA (checked above).
-            push(out, names::AVX2_FMA, 8.0, nf * c, median_secs(|| unsafe { fma_256(n) }));
+            push(out, names::AVX2_FMA, 8.0, nf * c, fastest_secs(|| unsafe { fma_256(n) }));
         }
         if is_x86_feature_detected!("avx") {
             // SAFETY: the CPU supports AVX (checked above).
-            push(out, names::AVX_DIV, 4.0, ndf * c, median_secs(|| unsafe { div_256(nd) }));
+            push(out, names::AVX_DIV, 4.0, ndf * c, fastest_secs(|| unsafe { div_256(nd) }));
         }
         if is_x86_feature_detected!("avx512f") {
             // SAFETY: the CPU supports AVX-512F (checked above).
-            push(out, names::AVX512_FMA, 16.0, nf * c, median_secs(|| unsafe { fma_512(n) }));
+            push(out, names::AVX512_FMA, 16.0, nf * c, fastest_secs(|| unsafe { fma_512(n) }));
         }
         clock
     }

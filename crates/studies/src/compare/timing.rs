@@ -65,6 +65,62 @@ pub fn time_batched<S, R>(repeats: usize, mut setup: impl FnMut() -> S, mut f: i
     Timing::from_samples(samples, inner)
 }
 
+/// A routine for [`interleaved`]: called with a count `n`, it runs its work `n` times and returns
+/// the seconds that took (results kept until the clock has stopped).
+pub type Routine<'a> = Box<dyn FnMut(usize) -> f64 + 'a>;
+
+/// Makes a [`Routine`] of `f`.
+pub fn routine<'a, R: 'a>(mut f: impl FnMut() -> R + 'a) -> Routine<'a> {
+    Box::new(move |n| {
+        let mut kept = Vec::with_capacity(n);
+        let t0 = Instant::now();
+        for _ in 0..n {
+            kept.push(black_box(f()));
+        }
+        let dt = t0.elapsed().as_secs_f64();
+        drop(kept);
+        dt
+    })
+}
+
+/// Makes a [`Routine`] of `f` on inputs made by `setup` before the clock starts.
+pub fn routine_batched<'a, S: 'a, R: 'a>(
+    mut setup: impl FnMut() -> S + 'a,
+    mut f: impl FnMut(S) -> R + 'a,
+) -> Routine<'a> {
+    Box::new(move |n| {
+        let inputs: Vec<S> = (0..n).map(|_| setup()).collect();
+        let mut kept = Vec::with_capacity(n);
+        let t0 = Instant::now();
+        for input in inputs {
+            kept.push(black_box(f(black_box(input))));
+        }
+        let dt = t0.elapsed().as_secs_f64();
+        drop(kept);
+        dt
+    })
+}
+
+/// Times several routines in turn, one sample of each per repetition, so that all of them see the
+/// machine in the same state: after one warm-up call each, `repeats` rounds of one sample per
+/// routine (each sample lasting at least [`MIN_SAMPLE`]).
+pub fn interleaved(repeats: usize, routines: &mut [Routine]) -> Vec<Timing> {
+    let inner: Vec<usize> = routines
+        .iter_mut()
+        .map(|r| {
+            let first = r(1);
+            if first < MIN_SAMPLE { (MIN_SAMPLE / first.max(1e-9)) as usize + 1 } else { 1 }
+        })
+        .collect();
+    let mut samples = vec![Vec::with_capacity(repeats); routines.len()];
+    for _ in 0..repeats {
+        for (i, r) in routines.iter_mut().enumerate() {
+            samples[i].push(r(inner[i]) / inner[i] as f64);
+        }
+    }
+    samples.into_iter().zip(inner).map(|(s, n)| Timing::from_samples(s, n)).collect()
+}
+
 /// A reproducible stream of uniform numbers in `[0, 1)` (splitmix64).
 pub struct Uniform(u64);
 
@@ -97,6 +153,19 @@ mod tests {
     fn median_of_odd_and_even_counts() {
         assert_eq!(Timing::from_samples(vec![3.0, 1.0, 2.0], 1).median, 2.0);
         assert_eq!(Timing::from_samples(vec![4.0, 1.0, 2.0, 3.0], 1).median, 2.5);
+    }
+
+    #[test]
+    fn interleaved_times_every_routine() {
+        let mut calls = [0usize; 2];
+        {
+            let (a, b) = calls.split_at_mut(1);
+            let mut rs: Vec<Routine> = vec![routine(|| a[0] += 1), routine(|| b[0] += 1)];
+            let t = interleaved(3, &mut rs);
+            assert_eq!(t.len(), 2);
+            assert!(t.iter().all(|x| x.repeats == 3 && x.median >= 0.0));
+        }
+        assert!(calls.iter().all(|&c| c >= 4));
     }
 
     #[test]
