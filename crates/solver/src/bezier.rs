@@ -12,10 +12,30 @@ use core::ops::{Add, Mul, Sub};
 pub trait Point: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<f64, Output = Self> {}
 impl<T: Copy + Add<Output = T> + Sub<Output = T> + Mul<f64, Output = T>> Point for T {}
 
+/// Pascal's triangle up to degree 10 (the degrees used here: 4, 7, 8, 9).
+const PASCAL: [[f64; 11]; 11] = {
+    let mut t = [[0.0; 11]; 11];
+    let mut n = 0;
+    while n < 11 {
+        t[n][0] = 1.0;
+        let mut k = 1;
+        while k <= n {
+            t[n][k] = t[n - 1][k - 1] + if k < n { t[n - 1][k] } else { 0.0 };
+            k += 1;
+        }
+        n += 1;
+    }
+    t
+};
+
 /// `binom(n, k)` as `f64`, exact for the small degrees used here.
+#[inline]
 pub fn binomial(n: usize, k: usize) -> f64 {
     if k > n {
         return 0.0;
+    }
+    if n < 11 {
+        return PASCAL[n][k];
     }
     let k = k.min(n - k);
     let mut r = 1.0;
@@ -181,5 +201,17 @@ impl<P: Point, const N: usize> TwoSidedPower<P, N> {
         } else {
             power_derivative(&self.at1, k, 1.0 - t) * if k.is_multiple_of(2) { 1.0 } else { -1.0 }
         }
+    }
+}
+
+#[cfg(test)]
+mod pascal_tests {
+    #[test]
+    fn pascal_table_is_the_binomials() {
+        assert_eq!(super::binomial(8, 4), 70.0);
+        assert_eq!(super::binomial(7, 3), 35.0);
+        assert_eq!(super::binomial(10, 0), 1.0);
+        assert_eq!(super::binomial(4, 5), 0.0);
+        assert_eq!(super::binomial(12, 6), 924.0);
     }
 }
