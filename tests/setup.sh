@@ -9,7 +9,7 @@ sudo=""
 [ "$(id -u)" = 0 ] || sudo="sudo"
 
 packages=(mesa-vulkan-drivers libvulkan1 libegl1 libegl-mesa0 libgl1-mesa-dri
-  xvfb xauth x11-utils imagemagick x11-apps xdotool chromium nodejs npm python3-pip)
+  xvfb xauth x11-utils imagemagick x11-apps xdotool chromium nodejs npm python3-pip python3-venv)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -392,6 +392,11 @@ impl SizeResult {
         median(v)
     }
 
+    /// The rounds' ratios, as text.
+    fn round_ratios(&self, num: impl Fn(&Round) -> f64, den: impl Fn(&Round) -> f64) -> String {
+        self.rounds.iter().map(|r| fmt_ratio(num(r) / den(r))).collect::<Vec<_>>().join(", ")
+    }
+
     fn ratios(&self) -> Ratios {
         let rs = |r: &Round| r.scipy.rotation_spline.clone();
         let sl = |r: &Round| r.scipy.slerp.clone();
@@ -827,6 +832,22 @@ fn fmt_ratio(r: f64) -> String {
     if r.is_finite() && r > 0.0 { format!("{}×", sig3(r)) } else { "–".into() }
 }
 
+/// A non-negative count, rounded, with thousands separators.
+fn int(x: f64) -> String {
+    kf(x.max(0.0).round() as usize)
+}
+
+/// How fast g3motion is against another tool, from the ratio other / g3motion.
+fn speed(r: f64, other: &str) -> String {
+    if r >= 1.05 {
+        format!("{} faster than {other}", fmt_ratio(r))
+    } else if r <= 1.0 / 1.05 {
+        format!("{} slower than {other}", fmt_ratio(1.0 / r))
+    } else {
+        format!("about as fast as {other} (ratio {})", fmt_ratio(r))
+    }
+}
+
 /// A size in KiB or MiB.
 fn kib(b: usize) -> String {
     if b >= 1 << 20 && b.is_multiple_of(1 << 20) { format!("{} MiB", b >> 20) } else { format!("{} KiB", b >> 10) }
@@ -1006,11 +1027,12 @@ fn summary(md: &mut String, run: &Run) {
         sci(e(2).rot),
         sci(s.err_rs),
     );
-    let solve_word = if q.rs_build >= 1.0 {
-        format!("{} faster than", fmt_ratio(q.rs_build))
-    } else {
-        format!("{} slower than", fmt_ratio(1.0 / q.rs_build))
-    };
+    let _ = writeln!(
+        md,
+        "\nA ratio is the median of the {} rounds' ratios (see *Timing* below), so it need not equal the quotient \
+         of the two medians shown.",
+        run.rounds
+    );
     let met = [q.rs_build >= TARGET_SOLVE, q.rs_poses[0] >= TARGET_EVAL];
     let targets = match met {
         [true, true] => "both issue targets are met",
@@ -1023,14 +1045,14 @@ fn summary(md: &mut String, run: &Run) {
     let _ = writeln!(
         md,
         "\nIn short: g3motion's batch evaluation is {} (equally spaced) and {} (random) faster than \
-         RotationSpline's, its evaluation by time {}, and its full solve is {solve_word} RotationSpline's build: \
-         {targets} (the [targets](#the-targets) section gives the breakdown and the reasons). Its accuracy \
+         RotationSpline's; evaluated by time it is {}; its full solve is {}: {targets} (the [targets](#the-targets) section gives the breakdown and the reasons). Its accuracy \
          depends on where `U^[3]` comes from: with exact third-order data its error on admissible segments is \
          {} against RotationSpline's {} (observed orders on the fixed interval below: {}); with `U^[3]` from \
          Algorithm 1's bisector rule — the data timed here — it is {}, against Slerp's {}.\n",
         fmt_ratio(q.rs_poses[0]),
         fmt_ratio(q.rs_poses[1]),
-        fmt_ratio(q.rs_by_time[0]),
+        speed(q.rs_by_time[0], "RotationSpline"),
+        speed(q.rs_build, "RotationSpline's build"),
         sci(e(2).rot_adm),
         sci(s.err_rs),
         exact_orders.join(", "),
@@ -1052,8 +1074,8 @@ fn summary(md: &mut String, run: &Run) {
                 let ts = s.solve.median / s.segments as f64 * 1e9;
                 let _ = writeln!(
                     md,
-                    "; the solve executes {:.0} instructions per segment, at {:.2} per cycle.\n",
-                    c.per_segment.instructions,
+                    "; the solve executes {} instructions per segment, at {:.2} per cycle.\n",
+                    int(c.per_segment.instructions),
                     c.per_segment.instructions / (ts * gh)
                 );
             }
@@ -1466,16 +1488,16 @@ fn physical(md: &mut String, run: &Run) {
         let (p, t) = (c.per_pose, c.per_pose_by_time);
         let _ = writeln!(
             md,
-            "valgrind (`lackey`, {} random poses on 1,000 segments, the difference of two runs): **{:.0} \
-             instructions per pose**, {:.0} SSE IR operations (VEX models scalar SSE arithmetic as 128-bit \
-             operations, and counts moves and shuffles among them), {:.0} loads and {:.0} stores; by time \
-             (`pose_at_time`: the Newton iteration on the time map first) **{:.0} instructions per pose**.\n",
+            "valgrind (`lackey`, {} random poses on 1,000 segments, the difference of two runs): **{} \
+             instructions per pose**, {} SSE IR operations (VEX models scalar SSE arithmetic as 128-bit \
+             operations, and counts moves and shuffles among them), {} loads and {} stores; by time \
+             (`pose_at_time`: the Newton iteration on the time map first) **{} instructions per pose**.\n",
             kf(COUNT_POSES),
-            p.instructions,
-            (p.f64_ops + p.v128_ops + p.v256_ops).max(0.0),
-            p.loads,
-            p.stores,
-            t.instructions
+            int(p.instructions),
+            int(p.f64_ops + p.v128_ops + p.v256_ops),
+            int(p.loads),
+            int(p.stores),
+            int(t.instructions)
         );
     }
     let at = |k: usize| run.sizes.iter().find(|s| s.keyframes == k);
@@ -1544,12 +1566,13 @@ fn physical(md: &mut String, run: &Run) {
         let fp = (p.f64_ops + p.v128_ops + p.v256_ops).max(0.0);
         let _ = write!(
             md,
-            "valgrind (`lackey`, {} segments, the difference of two runs) counts **{:.0} instructions per \
-             segment** and {fp:.0} SSE/AVX IR operations — an upper bound on its flops, since moves, shuffles \
+            "valgrind (`lackey`, {} segments, the difference of two runs) counts **{} instructions per \
+             segment** and {} SSE/AVX IR operations — an upper bound on its flops, since moves, shuffles \
              and integer SIMD count too. At the 2-wide SSE2 peak those would take {:.0} ns ({:.1}% of the \
              measured time){}. ",
             kf(COUNT_SEGMENTS),
-            p.instructions,
+            int(p.instructions),
+            int(fp),
             g(names::SSE2_MUL_ADD).map_or(f64::NAN, |x| fp / x.0),
             g(names::SSE2_MUL_ADD).map_or(f64::NAN, |x| 100.0 * fp / x.0 / ts),
             lim.clock_ghz.map_or(String::new(), |gh| format!(
@@ -1619,10 +1642,12 @@ fn targets(md: &mut String, run: &Run) {
     let _ = writeln!(
         md,
         "**The full solve ≥ {TARGET_SOLVE:.0}× faster than `RotationSpline`'s build at {} keyframes: {}.** \
-         Measured: {} (g3motion {}, RotationSpline {}).\n",
+         Measured: {}, the median of the rounds' ratios {} (medians over the rounds: g3motion {}, \
+         RotationSpline {}).\n",
         kf(TARGET_SIZE),
         verdict_plain(solve_ratio, TARGET_SOLVE),
         fmt_ratio(solve_ratio),
+        s.round_ratios(|r| r.scipy.rotation_spline.as_ref().map_or(f64::NAN, |x| x.build.median), |r| r.solve.median),
         dur(s.solve.median),
         dur(rsb),
     );
@@ -1663,11 +1688,36 @@ fn targets(md: &mut String, run: &Run) {
         );
     }
     let rs = rs_of(s);
+    let rse = |random: bool| move |r: &Round| eval_of(r.scipy.rotation_spline.as_ref(), random);
     let rows = [
-        ("`poses`, equally spaced parameters", eval_of(rs, false), s.poses_uniform.median, q.rs_poses[0]),
-        ("`poses`, random parameters", eval_of(rs, true), s.poses_random.median, q.rs_poses[1]),
-        ("`pose_at_time`, equally spaced times", eval_of(rs, false), s.by_time_uniform.median, q.rs_by_time[0]),
-        ("`pose_at_time`, random times", eval_of(rs, true), s.by_time_random.median, q.rs_by_time[1]),
+        (
+            "`poses`, equally spaced parameters",
+            eval_of(rs, false),
+            s.poses_uniform.median,
+            q.rs_poses[0],
+            s.round_ratios(rse(false), |r| r.poses_uniform.median),
+        ),
+        (
+            "`poses`, random parameters",
+            eval_of(rs, true),
+            s.poses_random.median,
+            q.rs_poses[1],
+            s.round_ratios(rse(true), |r| r.poses_random.median),
+        ),
+        (
+            "`pose_at_time`, equally spaced times",
+            eval_of(rs, false),
+            s.by_time_uniform.median,
+            q.rs_by_time[0],
+            s.round_ratios(rse(false), |r| r.by_time_uniform.median),
+        ),
+        (
+            "`pose_at_time`, random times",
+            eval_of(rs, true),
+            s.by_time_random.median,
+            q.rs_by_time[1],
+            s.round_ratios(rse(true), |r| r.by_time_random.median),
+        ),
     ];
     let met = rows.iter().filter(|r| r.3 >= TARGET_EVAL).count();
     let _ = writeln!(
@@ -1680,9 +1730,19 @@ fn targets(md: &mut String, run: &Run) {
             k => format!("met in {k} of the 4 ways measured, missed in the others"),
         }
     );
-    line(md, "| g3motion | RotationSpline | g3motion | ratio | target |\n|---|---:|---:|---:|---|");
-    for (name, r, g, x) in rows {
-        let _ = writeln!(md, "| {name} | {} | {} | {} | {} |", dur(r), dur(g), fmt_ratio(x), verdict(x, TARGET_EVAL));
+    line(
+        md,
+        "| g3motion | RotationSpline | g3motion | ratio | the rounds' ratios | target |\n|---|---:|---:|---:|---:|---|",
+    );
+    for (name, r, g, x, rounds) in rows {
+        let _ = writeln!(
+            md,
+            "| {name} | {} | {} | {} | {rounds} | {} |",
+            dur(r),
+            dur(g),
+            fmt_ratio(x),
+            verdict(x, TARGET_EVAL)
+        );
     }
     if met < 4 {
         let per = eval_of(rs, false) / run.evals as f64;
