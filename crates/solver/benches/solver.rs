@@ -67,6 +67,12 @@ fn poses(c: &mut Criterion) {
     g.bench_function("batch-1e6-random", |b| b.iter(|| m.poses(black_box(&params), &mut out)));
     let sorted: Vec<f64> = (0..n).map(|i| 1000.0 * i as f64 / n as f64).collect();
     g.bench_function("batch-1e6-sorted", |b| b.iter(|| m.poses(black_box(&sorted), &mut out)));
+    let times: Vec<f64> = (0..n).map(|i| 499.5 * i as f64 / n as f64).collect();
+    g.bench_function("batch-by-time-1e6-sorted", |b| b.iter(|| m.poses_at_times(black_box(&times), &mut out)));
+    let small: Vec<f64> = (0..1000).map(|i| 1000.0 * ((i as f64 * 0.618_033_988_75) % 1.0)).collect();
+    let mut small_out = vec![Pose::default(); small.len()];
+    g.throughput(Throughput::Elements(small.len() as u64));
+    g.bench_function("batch-1e3-random-in-cache", |b| b.iter(|| m.poses(black_box(&small), &mut small_out)));
     g.throughput(Throughput::Elements(1));
     g.bench_function("single", |b| b.iter(|| m.pose(black_box(437.25))));
     g.bench_function("single-by-time", |b| b.iter(|| m.pose_at_time(black_box(218.6))));

@@ -257,6 +257,36 @@ impl Motion {
         (l - 1) as f64 + self.segments[l - 1].time_map.invert(s)
     }
 
+    /// Poses at many times (seconds) into `out`. Times in increasing order are served fastest
+    /// (the segment is searched from the previous one); any order is correct.
+    pub fn poses_at_times(&self, times: &[f64], out: &mut [Pose]) {
+        let p = &self.data.param;
+        let n = self.segments.len();
+        let mut l = 1;
+        for (time, o) in times.iter().zip(out.iter_mut()) {
+            let s = (time - self.time_offset) / self.time_scale;
+            if !(s > p[0]) {
+                *o = self.segments[0].pose(0.0);
+                continue;
+            }
+            if !(s < p[n]) {
+                *o = self.segments[n - 1].pose(1.0);
+                continue;
+            }
+            // Segment l: p[l-1] <= s < p[l]; a few steps from the previous one, else a search.
+            let mut steps = 0;
+            while steps < 4 && !(p[l - 1] <= s && s < p[l]) {
+                l = if s < p[l - 1] { l - 1 } else { l + 1 };
+                steps += 1;
+            }
+            if !(p[l - 1] <= s && s < p[l]) {
+                l = p.partition_point(|&x| x <= s).clamp(1, n);
+            }
+            let seg = &self.segments[l - 1];
+            *o = seg.pose(seg.time_map.invert(s));
+        }
+    }
+
     /// The time of spline parameter `s`.
     pub fn time_at_param(&self, s: f64) -> f64 {
         let (l, t) = locate(s, self.segments.len());

@@ -34,6 +34,16 @@ pub struct TimeMap {
     pub bezier: [f64; 8],
     /// Which rule produced it.
     pub kind: TimeMapKind,
+    /// Power coefficients of `sigma(t) - sigma(0)`, for inversion.
+    #[serde(skip)]
+    relative_power: [f64; 8],
+}
+
+impl TimeMap {
+    fn from_bezier(bezier: [f64; 8], kind: TimeMapKind) -> Self {
+        let rel: [f64; 8] = core::array::from_fn(|i| bezier[i] - bezier[0]);
+        TimeMap { bezier, kind, relative_power: crate::bezier::to_power(&rel) }
+    }
 }
 
 fn increasing(b: &[f64; 8]) -> bool {
@@ -76,7 +86,7 @@ impl TimeMap {
         w[5] = 2.0 * w[6] - w[7] + b2 / 42.0;
         w[4] = 3.0 * (w[5] - w[6]) + w[7] - b3 / 210.0;
         if w.iter().all(|x| x.is_finite()) && increasing(&w) {
-            return TimeMap { bezier: w, kind: TimeMapKind::C3 };
+            return TimeMap::from_bezier(w, TimeMapKind::C3);
         }
         let d = s1 - s0;
         let (mut m0, mut m1) = (a1 / d, b1 / d);
@@ -90,15 +100,15 @@ impl TimeMap {
         }
         let c = [s0, s0 + m0 * d / 3.0, s1 - m1 * d / 3.0, s1];
         let e = elevate_cubic(c);
-        if increasing(&e) { TimeMap { bezier: e, kind: TimeMapKind::C1 } } else { Self::linear(s0, s1) }
+        if increasing(&e) { TimeMap::from_bezier(e, TimeMapKind::C1) } else { Self::linear(s0, s1) }
     }
 
     /// The linear map.
     pub fn linear(s0: f64, s1: f64) -> Self {
-        TimeMap {
-            bezier: elevate_cubic([s0, s0 + (s1 - s0) / 3.0, s0 + 2.0 * (s1 - s0) / 3.0, s1]),
-            kind: TimeMapKind::Linear,
-        }
+        TimeMap::from_bezier(
+            elevate_cubic([s0, s0 + (s1 - s0) / 3.0, s0 + 2.0 * (s1 - s0) / 3.0, s1]),
+            TimeMapKind::Linear,
+        )
     }
 
     /// `(sigma(t), sigma'(t))` by de Casteljau.
@@ -114,7 +124,9 @@ impl TimeMap {
     }
 
     /// The `t` in `[0, 1]` with `sigma(t) = s` (clamped): Newton's method safeguarded by
-    /// bisection on the increasing map.
+    /// bisection on the increasing map, on `sigma - sigma(0)` so that the residual is resolved
+    /// relative to the segment's own length, not to the magnitude of the time; it stops when a step
+    /// or the residual reaches the rounding level (usually after three to five steps).
     pub fn invert(&self, s: f64) -> f64 {
         let (lo_s, hi_s) = (self.bezier[0], self.bezier[7]);
         if !(s > lo_s) {
@@ -123,20 +135,35 @@ impl TimeMap {
         if !(s < hi_s) {
             return 1.0;
         }
+        let target = s - lo_s;
+        let span = hi_s - lo_s;
+        let a = &self.relative_power;
+        let eval = |t: f64| {
+            let (mut v, mut d) = (a[7], 0.0);
+            for k in (0..7).rev() {
+                d = d * t + v;
+                v = v * t + a[k];
+            }
+            (v, d)
+        };
         let (mut lo, mut hi) = (0.0, 1.0);
-        let mut t = (s - lo_s) / (hi_s - lo_s);
+        let mut t = target / span;
         for _ in 0..60 {
-            let (v, d) = self.eval(t);
-            if v < s {
+            let (v, d) = eval(t);
+            let r = v - target;
+            if r.abs() <= 4.0 * f64::EPSILON * span {
+                return t;
+            }
+            if r < 0.0 {
                 lo = t;
             } else {
                 hi = t;
             }
-            let mut next = t - (v - s) / d;
+            let mut next = t - r / d;
             if !(next > lo && next < hi) {
                 next = 0.5 * (lo + hi);
             }
-            if (next - t).abs() <= 1e-15 {
+            if (next - t).abs() <= 4.0 * f64::EPSILON {
                 return next;
             }
             t = next;

@@ -318,3 +318,27 @@ fn repair_mode_keeps_the_motion_closer_to_the_truth_than_the_bisector_rule() {
     }
     assert!(medians[2] < medians[0] / 5.0, "{medians:?}");
 }
+
+#[test]
+fn batch_by_time_equals_single_poses_in_any_order() {
+    let mut rng = Rng::new(77);
+    let p = random_pose_project(&mut rng, 9);
+    let m = Motion::new(&p).unwrap();
+    let (t0, t1) = m.time_range();
+    let mut times: Vec<f64> = (0..=300).map(|i| t0 - 0.5 + (t1 - t0 + 1.0) * i as f64 / 300.0).collect();
+    for pass in 0..2 {
+        let mut out = vec![g3motion_solver::Pose::default(); times.len()];
+        m.poses_at_times(&times, &mut out);
+        for (t, pose) in times.iter().zip(&out) {
+            let single = m.pose_at_time(*t);
+            assert!(
+                single.rotation.dot(pose.rotation).abs() > 1.0 - 1e-15
+                    && (single.translation - pose.translation).length() < 1e-12 * (1.0 + single.translation.length()),
+                "pass {pass}, t {t}: {single:?} vs {pose:?} (range {t0} .. {t1})"
+            );
+        }
+        // Then in a scrambled order. (The single call goes through the global parameter, whose
+        // rounding moves the pose by an ulp or so of its magnitude.)
+        times.sort_by(|a, b| (a * 7.3).sin().total_cmp(&(b * 7.3).sin()));
+    }
+}

@@ -559,11 +559,9 @@ fn measure_size(
     let built = [Mode::CatmullRom, Mode::Hermite].map(|mode| (mode, SplinesQuat::build(&keys, mode)));
     let mut out = vec![Pose::default(); evals];
     let mut qout = vec![glam030::DQuat::IDENTITY; evals];
-    let by_time = |times: &[f64], out: &mut [Pose]| {
-        for (t, o) in times.iter().zip(out.iter_mut()) {
-            *o = m.pose_at_time(*t);
-        }
-    };
+    // Evaluation by time through the batch API (`poses_at_times`: the segment is searched from
+    // the previous one; each time map is inverted by safeguarded Newton).
+    let by_time = |times: &[f64], out: &mut [Pose]| m.poses_at_times(times, out);
     let (er, tr) = (q3(REP_POSES), q3(if big { REP_SLOW_BIG } else { REP_SLOW }));
     let n_rounds = if quick { 1 } else { ROUNDS };
     let mut rounds = Vec::new();
@@ -1011,7 +1009,7 @@ fn summary(md: &mut String, run: &Run) {
     );
     let _ = writeln!(
         md,
-        "| {} evaluations at the same times (g3motion: `pose_at_time`) | {} | {} | {} | ≥ {TARGET_EVAL:.0}×: {} |",
+        "| {} evaluations at the same times (g3motion: `poses_at_times`) | {} | {} | {} | ≥ {TARGET_EVAL:.0}×: {} |",
         kf(run.evals),
         dur(s.by_time_uniform.median),
         dur(rse),
@@ -1104,7 +1102,7 @@ fn method(md: &mut String, run: &Run) {
          segment's spherical solve (`f64` with error bounds, again in double-double where they cannot \
          certify it), the translational part `w` (degree 7), the time maps. *Evaluation* = \
          `motion.poses(&params, &mut out)`, {ev} poses (rotation *and* translation) at spline parameters \
-         `s` in `[0, N]`, equally spaced or uniformly random; and `motion.pose_at_time(t)` in a loop at the \
+         `s` in `[0, N]`, equally spaced or uniformly random; and `motion.poses_at_times(&times, &mut out)` (each time map inverted by safeguarded Newton) at the \
          same {ev} *times* the other tools get (it inverts the segment's time map, a degree-7 polynomial, by \
          safeguarded Newton). Two more modes of `U^[3]` are solved for comparison: the solver's default \
          (`U3Mode::Repair`: `U^[3]` estimated by local polynomials, Algorithm 1 only where a segment is not \
@@ -1137,7 +1135,7 @@ fn method(md: &mut String, run: &Run) {
          within a sample), results freed after the clock stops. Each size is measured in {rounds} round{}, \
          each running scipy and then the Rust side, so that a drift of the machine's speed reaches both \
          sides of a ratio alike. Samples per round: Rust builds {REP} ({REP_BIG} at 100,000 keyframes), \
-         `poses` {REP_POSES}, `pose_at_time` and `splines` evaluations {REP_SLOW} ({REP_SLOW_BIG}); Python \
+         `poses` {REP_POSES}, `poses_at_times` and `splines` evaluations {REP_SLOW} ({REP_SLOW_BIG}); Python \
          builds {PY_BUILD} ({PY_BUILD_BIG}), evaluations {PY_EVAL} ({PY_EVAL_BIG}). A time quoted is the median of the rounds' \
          medians; **a ratio is the median of the rounds' ratios, the other tool's time over g3motion's** \
          (above 1, g3motion is faster). The solve's breakdown and the other g3motion modes are measured once \
@@ -1265,7 +1263,7 @@ fn evaluation(md: &mut String, run: &Run) {
         let _ = writeln!(md, "**{label} parameters / times**\n");
         line(
             md,
-            "| keyframes | g3motion `poses` (s) | g3motion `pose_at_time` | RotationSpline | ratio to `poses` | ratio to `pose_at_time` | Slerp | ratio to `poses` | splines Catmull-Rom | splines Hermite |",
+            "| keyframes | g3motion `poses` (s) | g3motion `poses_at_times` | RotationSpline | ratio to `poses` | ratio to `poses_at_times` | Slerp | ratio to `poses` | splines Catmull-Rom | splines Hermite |",
         );
         line(md, "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
         for s in run.sizes {
@@ -1304,7 +1302,7 @@ fn accuracy(md: &mut String, run: &Run) {
         "The largest rotation angle (radians) between each interpolant and the exact motion over \
          {ACC_PER_SEGMENT} equally spaced *times* per segment (knots included), at equal keyframe counts, \
          h = {H}. g3motion is evaluated at those times through its time map (`param_at_time`, then `pose`, \
-         which is `pose_at_time`). *all*: every sample; *adm.*: the samples on segments with an admissible \
+         which is `poses_at_times`). *all*: every sample; *adm.*: the samples on segments with an admissible \
          G^3 solution only (the others are drawn by the solver's cubic fallback).\n"
     );
     line(
@@ -1491,7 +1489,7 @@ fn physical(md: &mut String, run: &Run) {
             "valgrind (`lackey`, {} random poses on 1,000 segments, the difference of two runs): **{} \
              instructions per pose**, {} SSE IR operations (VEX models scalar SSE arithmetic as 128-bit \
              operations, and counts moves and shuffles among them), {} loads and {} stores; by time \
-             (`pose_at_time`: the Newton iteration on the time map first) **{} instructions per pose**.\n",
+             (`poses_at_times`: the Newton iteration on the time map first) **{} instructions per pose**.\n",
             kf(COUNT_POSES),
             int(p.instructions),
             int(p.f64_ops + p.v128_ops + p.v256_ops),
@@ -1705,14 +1703,14 @@ fn targets(md: &mut String, run: &Run) {
             s.round_ratios(rse(true), |r| r.poses_random.median),
         ),
         (
-            "`pose_at_time`, equally spaced times",
+            "`poses_at_times`, equally spaced times",
             eval_of(rs, false),
             s.by_time_uniform.median,
             q.rs_by_time[0],
             s.round_ratios(rse(false), |r| r.by_time_uniform.median),
         ),
         (
-            "`pose_at_time`, random times",
+            "`poses_at_times`, random times",
             eval_of(rs, true),
             s.by_time_random.median,
             q.rs_by_time[1],
@@ -1753,7 +1751,7 @@ fn targets(md: &mut String, run: &Run) {
             "\nWhy. {TARGET_EVAL:.0}× RotationSpline's {} per evaluation is {} per pose; g3motion's batch \
              evaluation takes {} per pose, and the largest lower bound of the physical-limit section for this \
              code is {} per pose ({}). {} The pose includes the translation, which scipy does not compute. By \
-             time, `pose_at_time` first inverts the segment's time map (a degree-7 polynomial evaluated by de \
+             time, `poses_at_times` first inverts the segment's time map (a degree-7 polynomial evaluated by de \
              Casteljau inside a safeguarded Newton iteration): {} per pose — the spline-parameter path is the \
              fast one; a player that asks by time pays the inversion.\n",
             dur(per),
