@@ -96,9 +96,15 @@ impl MotionSegment {
     pub fn pose(&self, t: f64) -> Pose {
         match &self.curve {
             SegmentCurve::Exact { q, w } => {
+                // One division and one square root: the centre is w / r and the unit quaternion
+                // q / sqrt(r), with r = |q|^2.
                 let qv = q.eval(t);
-                let r = qv.length_squared();
-                Pose { rotation: to_dquat(qv), translation: w.eval(t) / r }
+                let inv = 1.0 / qv.length_squared();
+                let s = inv.sqrt();
+                Pose {
+                    rotation: DQuat::from_xyzw(qv.y * s, qv.z * s, qv.w * s, qv.x * s),
+                    translation: w.eval(t) * inv,
+                }
             }
             SegmentCurve::Fallback { q, c } => Pose { rotation: to_dquat(q.eval(t)), translation: c.eval(t) },
         }
