@@ -12,7 +12,7 @@ use g3motion_solver::examples::curve38;
 use g3motion_solver::project::Reference;
 use g3motion_solver::quat::to_dquat;
 use g3motion_solver::{Motion, Pose, Project};
-use glam::{DVec3, Quat, Vec3};
+use glam::{DVec3, Vec3};
 
 /// Colour of the trajectory over failing segments.
 pub const FAILING: [f32; 4] = [0.85, 0.05, 0.05, 1.0];
@@ -97,7 +97,6 @@ impl StaticScene {
         let mut poses = Vec::with_capacity(k + 1);
         if opts.trajectories {
             for seg in &motion.segments {
-                let l = seg.segment - 1;
                 poses.clear();
                 poses.extend((0..=k).map(|i| seg.pose(i as f64 / k as f64)));
                 let failing = seg.failure.is_some();
@@ -107,7 +106,6 @@ impl StaticScene {
                     line.dashed = failing;
                     scene.polylines.push(line);
                 }
-                let _ = l;
             }
         }
         if opts.reference && opts.trajectories && project.reference == Some(Reference::PaperCurve38) {
@@ -179,10 +177,4 @@ fn nice_spacing(x: f32) -> f32 {
     } else {
         10.0
     }
-}
-
-/// The glam `Quat` of a pose (for tests).
-#[allow(dead_code)]
-pub fn rotation_f32(p: &Pose) -> Quat {
-    p.rotation.as_quat()
 }

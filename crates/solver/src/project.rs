@@ -238,6 +238,12 @@ pub enum InputError {
         /// The keyframe.
         keyframe: usize,
     },
+    /// A setting that must be finite.
+    #[error("{field} must be finite")]
+    NonFiniteSetting {
+        /// The setting.
+        field: &'static str,
+    },
     /// A setting out of range.
     #[error("{field} = {value} must be positive and finite")]
     BadSetting {
@@ -302,9 +308,10 @@ impl Project {
                 return Err(InputError::BadSetting { field, value });
             }
         }
-        if let Some(i) = self.cuboid_offset.iter().position(|x| !x.is_finite()) {
-            let _ = i;
-            return Err(InputError::BadSetting { field: "cuboid_offset", value: f64::NAN });
+        if self.cuboid_offset.iter().chain(self.body_points.iter().flatten()).any(|x| !x.is_finite()) {
+            return Err(InputError::NonFiniteSetting {
+                field: if self.cuboid_offset.iter().any(|x| !x.is_finite()) { "cuboid_offset" } else { "body_points" },
+            });
         }
         for e in &self.cuboid_half_extents {
             if !(*e > 0.0 && e.is_finite()) {

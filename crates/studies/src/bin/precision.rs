@@ -20,7 +20,10 @@ fn count(name: &str, segs: &[SegmentData]) {
         // Admissible roots (u > 0, V(u) > 0): the solver's candidates and the roots it withholds
         // as extreme; naive: the same test on naive f64 roots.
         let nr = robust.as_ref().map(|a| a.candidates.len() + a.unreliable.len()).unwrap_or(0);
-        let nn = naive.as_ref().map(|a| a.roots.iter().zip(&a.root_v).filter(|(u, v)| **u > 0.0 && **v > 0.0).count()).unwrap_or(0);
+        let nn = naive
+            .as_ref()
+            .map(|a| a.roots.iter().zip(&a.root_v).filter(|(u, v)| **u > 0.0 && **v > 0.0).count())
+            .unwrap_or(0);
         if nr != nn {
             naive_wrong += 1;
         }
