@@ -61,7 +61,7 @@ pub struct Algorithm1Options {
 impl Algorithm1Options {
     /// The paper's procedure with the given `gamma`.
     pub fn with_gamma(gamma: f64) -> Self {
-        Self { gamma, last_knot_distance: 1.0, rule: U3Rule::Bisector, margin: 0.1 }
+        Self { gamma, last_knot_distance: 1.0, rule: U3Rule::Bisector, margin: 0.01 }
     }
 }
 

@@ -35,7 +35,7 @@ fn default_gamma() -> f64 {
     1.0
 }
 fn default_margin() -> f64 {
-    0.1
+    0.01
 }
 fn default_distance() -> f64 {
     1.0
