@@ -40,6 +40,7 @@ pub mod frame;
 pub mod json;
 pub mod motion;
 pub mod poly;
+pub mod pose_kernel;
 pub mod prepare;
 pub mod project;
 pub mod quat;

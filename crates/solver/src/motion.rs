@@ -11,6 +11,7 @@
 //! [`Motion::poses`] for many at once) or at a time in seconds ([`Motion::pose_at_time`]).
 
 use crate::bezier::{self, TwoSidedPower};
+use crate::pose_kernel::{PoseKernel, has_avx2_fma, locate_half};
 use crate::prepare::{Prepared, U3Mode};
 use crate::project::{InputError, Project};
 use crate::quat::{angular_velocity, to_dquat};
@@ -156,6 +157,9 @@ pub struct Motion {
     pub time_scale: f64,
     /// See `time_scale`.
     pub time_offset: f64,
+    /// `segments[l - 1]`'s curves in the SIMD layout, for solved segments (derived from
+    /// `segments` in [`Motion::from_parts`]).
+    kernels: Vec<Option<PoseKernel>>,
 }
 
 impl Motion {
@@ -206,7 +210,14 @@ impl Motion {
             };
             segments.push(ms);
         }
-        Motion { data, spherical, segments, time_scale, time_offset }
+        let kernels = segments
+            .iter()
+            .map(|s| match &s.curve {
+                SegmentCurve::Exact { q, w } => Some(PoseKernel::new(q, w)),
+                SegmentCurve::Fallback { .. } => None,
+            })
+            .collect();
+        Motion { data, spherical, segments, time_scale, time_offset, kernels }
     }
 
     /// The number of segments `N`.
@@ -220,19 +231,64 @@ impl Motion {
     }
 
     /// The pose at spline parameter `s` in `[0, N]` (clamped).
+    ///
+    /// On x86_64 CPUs with AVX2 and FMA the solved segments are evaluated by
+    /// [`PoseKernel::pose_fma`], elsewhere by [`MotionSegment::pose`]; both agree to rounding.
     #[inline]
     pub fn pose(&self, s: f64) -> Pose {
+        #[cfg(target_arch = "x86_64")]
+        if has_avx2_fma() {
+            // SAFETY: the CPU has AVX2 and FMA (checked at run time).
+            return unsafe { self.pose_fma(s) };
+        }
         let (l, t) = locate(s, self.segments.len());
         self.segments[l - 1].pose(t)
+    }
+
+    /// [`Motion::pose`] compiled for AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn pose_fma(&self, s: f64) -> Pose {
+        let mut p = Pose::default();
+        self.write_pose_fma(s, &mut p);
+        p
+    }
+
+    /// [`Motion::pose_fma`] into `out`: each arm stores its pose directly (a shared temporary
+    /// costs a copy, 10–20% of a batch).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn write_pose_fma(&self, s: f64, out: &mut Pose) {
+        let (i, side, x) = locate_half(s, self.segments.len());
+        match &self.kernels[i] {
+            Some(k) => *out = k.pose_fma_half(side, x),
+            None => *out = self.segments[i].pose(if side == 0 { x } else { 1.0 - x }),
+        }
     }
 
     /// Poses at many parameters into `out` (`out.len()` must equal `params.len()`; extra
     /// entries of the longer one are ignored).
     pub fn poses(&self, params: &[f64], out: &mut [Pose]) {
+        #[cfg(target_arch = "x86_64")]
+        if has_avx2_fma() {
+            // SAFETY: the CPU has AVX2 and FMA (checked at run time).
+            return unsafe { self.poses_fma(params, out) };
+        }
         let n = self.segments.len();
         for (s, o) in params.iter().zip(out.iter_mut()) {
             let (l, t) = locate(*s, n);
             *o = self.segments[l - 1].pose(t);
+        }
+    }
+
+    /// [`Motion::poses`] compiled for AVX2 and FMA (the kernel inlined into the loop).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn poses_fma(&self, params: &[f64], out: &mut [Pose]) {
+        for (s, o) in params.iter().zip(out.iter_mut()) {
+            self.write_pose_fma(*s, o);
         }
     }
 
@@ -260,23 +316,61 @@ impl Motion {
         }
         // The segment: p[l-1] <= s < p[l].
         let l = p.partition_point(|&x| x <= s).clamp(1, n);
-        (l - 1) as f64 + self.segments[l - 1].time_map.invert(s)
+        let map = &self.segments[l - 1].time_map;
+        #[cfg(target_arch = "x86_64")]
+        if has_avx2_fma() {
+            // SAFETY: the CPU has FMA (checked at run time).
+            return (l - 1) as f64 + unsafe { map.invert_fma(s) };
+        }
+        (l - 1) as f64 + map.invert(s)
     }
 
     /// Poses at many times (seconds) into `out`. Times in increasing order are served fastest
     /// (the segment is searched from the previous one); any order is correct.
     pub fn poses_at_times(&self, times: &[f64], out: &mut [Pose]) {
+        #[cfg(target_arch = "x86_64")]
+        if has_avx2_fma() {
+            // SAFETY: the CPU has AVX2 and FMA (checked at run time).
+            return unsafe { self.poses_at_times_fma(times, out) };
+        }
+        self.poses_at_times_with(times, out, |seg, s| seg.time_map.invert(s), |l, t| self.segments[l - 1].pose(t));
+    }
+
+    /// [`Motion::poses_at_times`] compiled for AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn poses_at_times_fma(&self, times: &[f64], out: &mut [Pose]) {
+        self.poses_at_times_with(
+            times,
+            out,
+            |seg, s| seg.time_map.invert_fma(s),
+            |l, t| match &self.kernels[l - 1] {
+                Some(k) => k.pose_fma(t),
+                None => self.segments[l - 1].pose(t),
+            },
+        );
+    }
+
+    /// The loop of [`Motion::poses_at_times`] with the inversion and pose evaluation given.
+    #[inline(always)]
+    fn poses_at_times_with(
+        &self,
+        times: &[f64],
+        out: &mut [Pose],
+        invert: impl Fn(&MotionSegment, f64) -> f64,
+        pose: impl Fn(usize, f64) -> Pose,
+    ) {
         let p = &self.data.param;
         let n = self.segments.len();
         let mut l = 1;
         for (time, o) in times.iter().zip(out.iter_mut()) {
             let s = (time - self.time_offset) / self.time_scale;
             if !(s > p[0]) {
-                *o = self.segments[0].pose(0.0);
+                *o = pose(1, 0.0);
                 continue;
             }
             if !(s < p[n]) {
-                *o = self.segments[n - 1].pose(1.0);
+                *o = pose(n, 1.0);
                 continue;
             }
             // Segment l: p[l-1] <= s < p[l]; a few steps from the previous one, else a search.
@@ -288,8 +382,7 @@ impl Motion {
             if !(p[l - 1] <= s && s < p[l]) {
                 l = p.partition_point(|&x| x <= s).clamp(1, n);
             }
-            let seg = &self.segments[l - 1];
-            *o = seg.pose(seg.time_map.invert(s));
+            *o = pose(l, invert(&self.segments[l - 1], s));
         }
     }
 

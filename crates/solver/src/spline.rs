@@ -82,10 +82,38 @@ impl SphericalSpline {
 }
 
 /// The segment `l` (1-based) and local parameter in `[0, 1]` of a global parameter in
-/// `[0, n]` (clamped).
+/// `[0, n]` (clamped; NaN is taken as 0).
 #[inline]
 pub fn locate(s: f64, n: usize) -> (usize, f64) {
-    let s = if s.is_nan() { 0.0 } else { s.clamp(0.0, n as f64) };
-    let l = (s.floor() as usize + 1).min(n).max(1);
-    (l, s - (l - 1) as f64)
+    // `as` saturates: NaN and negative values give 0, values past the end `usize::MAX`.
+    let i = (s as usize).min(n.saturating_sub(1));
+    // `max` returns the other operand for NaN, so NaN becomes 0 (`clamp` would keep NaN).
+    #[allow(clippy::manual_clamp)]
+    (i + 1, (s - i as f64).max(0.0).min(1.0))
+}
+
+#[cfg(test)]
+mod locate_tests {
+    use super::locate;
+
+    #[test]
+    fn locate_clamps_and_maps_nan_to_the_start() {
+        let n = 5;
+        let cases = [
+            (0.0, (1, 0.0)),
+            (0.25, (1, 0.25)),
+            (1.0, (2, 0.0)),
+            (4.5, (5, 0.5)),
+            (5.0, (5, 1.0)),
+            (7.0, (5, 1.0)),
+            (f64::INFINITY, (5, 1.0)),
+            (-2.0, (1, 0.0)),
+            (f64::NEG_INFINITY, (1, 0.0)),
+            (f64::NAN, (1, 0.0)),
+        ];
+        for (s, want) in cases {
+            assert_eq!(locate(s, n), want, "s = {s}");
+        }
+        assert_eq!(locate(0.5, 1), (1, 0.5));
+    }
 }

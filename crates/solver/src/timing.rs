@@ -34,15 +34,69 @@ pub struct TimeMap {
     pub bezier: [f64; 8],
     /// Which rule produced it.
     pub kind: TimeMapKind,
-    /// Power coefficients of `sigma(t) - sigma(0)`, for inversion.
+    /// What [`TimeMap::invert`] needs, derived from `bezier`.
     #[serde(skip)]
-    relative_power: [f64; 8],
+    inverse: Inverse,
+}
+
+/// The panels of the inversion table.
+const INVERSE_PANELS: usize = 8;
+
+/// The data of the inversion: power coefficients of `sigma(t) - sigma(0)` and of `sigma'`, and
+/// per panel `[t_i, t_{i+1}]`, `t_i = i / 8`: `sigma(t_i) - sigma(0)`, `1 / (sigma(t_{i+1}) -
+/// sigma(t_i))` and the power coefficients `c1, c2, c3` of the cubic Hermite interpolant of the
+/// inverse on the panel in normalised variables (`y` in `[0, 1]` to `(t - t_i) / h`), with
+/// the slopes `1 / sigma'` at its ends — linear where a slope is not usable.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+struct Inverse {
+    value: [f64; 8],
+    slope: [f64; 7],
+    panels: [[f64; 5]; INVERSE_PANELS],
+    /// `8 u sum |value_k|`: a bound of the rounding error of `sigma(t) - sigma(0)` evaluated from
+    /// `value` on `[0, 1]` (Estrin's scheme does three multiply-adds in a row per term, Higham
+    /// §5.1), and the residual at which the iteration stops.
+    tolerance: f64,
+}
+
+impl Inverse {
+    fn new(bezier: &[f64; 8]) -> Self {
+        let rel: [f64; 8] = core::array::from_fn(|i| bezier[i] - bezier[0]);
+        let value = crate::bezier::to_power(&rel);
+        let slope = core::array::from_fn(|k| (k + 1) as f64 * value[k + 1]);
+        let h = 1.0 / INVERSE_PANELS as f64;
+        let at = |i: usize| estrin_d1::<false>(&value, &slope, i as f64 * h);
+        let panels = core::array::from_fn(|i| {
+            let ((s0, v0), (s1, v1)) = (at(i), at(i + 1));
+            let ds = s1 - s0;
+            let (d0, d1) = (ds / (h * v0), ds / (h * v1));
+            let c = if d0 > 0.0 && d1 > 0.0 && d0.max(d1) < 8.0 {
+                [d0, 3.0 - 2.0 * d0 - d1, d0 + d1 - 2.0]
+            } else {
+                [1.0, 0.0, 0.0]
+            };
+            [s0, 1.0 / ds, c[0], c[1], c[2]]
+        });
+        let tolerance = 8.0 * f64::EPSILON * value.iter().map(|v| v.abs()).sum::<f64>();
+        Inverse { value, slope, panels, tolerance }
+    }
+}
+
+/// `(p(t), p'(t))` from the power coefficients of `p` and of `p'`, by Estrin's scheme (a
+/// critical path of three multiply-adds for each; fused where `FMA`, which only code compiled
+/// with the `fma` target feature may ask for: elsewhere `mul_add` is a slow library call).
+#[inline(always)]
+fn estrin_d1<const FMA: bool>(a: &[f64; 8], d: &[f64; 7], t: f64) -> (f64, f64) {
+    let m = |x: f64, y: f64, z: f64| if FMA { x.mul_add(y, z) } else { x * y + z };
+    let t2 = t * t;
+    let t4 = t2 * t2;
+    let v = m(m(m(a[7], t, a[6]), t2, m(a[5], t, a[4])), t4, m(m(a[3], t, a[2]), t2, m(a[1], t, a[0])));
+    let dv = m(m(d[6], t2, m(d[5], t, d[4])), t4, m(m(d[3], t, d[2]), t2, m(d[1], t, d[0])));
+    (v, dv)
 }
 
 impl TimeMap {
     fn from_bezier(bezier: [f64; 8], kind: TimeMapKind) -> Self {
-        let rel: [f64; 8] = core::array::from_fn(|i| bezier[i] - bezier[0]);
-        TimeMap { bezier, kind, relative_power: crate::bezier::to_power(&rel) }
+        TimeMap { bezier, kind, inverse: Inverse::new(&bezier) }
     }
 }
 
@@ -126,33 +180,54 @@ impl TimeMap {
     /// The `t` in `[0, 1]` with `sigma(t) = s` (clamped): Newton's method safeguarded by
     /// bisection on the increasing map, on `sigma - sigma(0)` so that the residual is resolved
     /// relative to the segment's own length, not to the magnitude of the time; it stops when a step
-    /// or the residual reaches the rounding level (usually after three to five steps).
+    /// or the residual reaches the rounding level (of the evaluation: `8 u sum |a_k|` for the
+    /// power coefficients `a_k`). A table of `sigma` and `sigma'` at `t = i / 8`
+    /// gives the bracket (the panel holding `s`) and the first guess (the cubic Hermite
+    /// interpolant of the inverse on that panel), close enough that one to three steps reach
+    /// the rounding level (the test `time_map_inversion_steps` counts them).
     pub fn invert(&self, s: f64) -> f64 {
+        self.invert_with::<false>(s).0
+    }
+
+    /// [`TimeMap::invert`] compiled with fused multiply-adds (x86_64 CPUs with FMA).
+    ///
+    /// # Safety
+    /// The CPU must support FMA (`std::arch::is_x86_feature_detected!("fma")`).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma")]
+    pub fn invert_fma(&self, s: f64) -> f64 {
+        self.invert_with::<true>(s).0
+    }
+
+    /// [`TimeMap::invert`] and the number of Newton steps it took.
+    pub fn invert_counting(&self, s: f64) -> (f64, usize) {
+        self.invert_with::<false>(s)
+    }
+
+    #[inline(always)]
+    fn invert_with<const FMA: bool>(&self, s: f64) -> (f64, usize) {
         let (lo_s, hi_s) = (self.bezier[0], self.bezier[7]);
         if !(s > lo_s) {
-            return 0.0;
+            return (0.0, 0);
         }
         if !(s < hi_s) {
-            return 1.0;
+            return (1.0, 0);
         }
         let target = s - lo_s;
-        let span = hi_s - lo_s;
-        let a = &self.relative_power;
-        let eval = |t: f64| {
-            let (mut v, mut d) = (a[7], 0.0);
-            for k in (0..7).rev() {
-                d = d * t + v;
-                v = v * t + a[k];
-            }
-            (v, d)
-        };
-        let (mut lo, mut hi) = (0.0, 1.0);
-        let mut t = target / span;
-        for _ in 0..60 {
-            let (v, d) = eval(t);
+        let inv = &self.inverse;
+        // The panel [t_i, t_{i+1}] holding the target brackets the root (the map increases);
+        // the Hermite interpolant of the inverse on it is the first guess.
+        let i = (1..INVERSE_PANELS).filter(|&k| target >= inv.panels[k][0]).count();
+        let [s0, inv_ds, c1, c2, c3] = inv.panels[i];
+        let h = 1.0 / INVERSE_PANELS as f64;
+        let (mut lo, mut hi) = (i as f64 * h, (i + 1) as f64 * h);
+        let y = ((target - s0) * inv_ds).clamp(0.0, 1.0);
+        let mut t = (lo + h * (y * (c1 + y * (c2 + y * c3)))).clamp(lo, hi);
+        for step in 0..60 {
+            let (v, d) = estrin_d1::<FMA>(&inv.value, &inv.slope, t);
             let r = v - target;
-            if r.abs() <= 4.0 * f64::EPSILON * span {
-                return t;
+            if r.abs() <= inv.tolerance {
+                return (t, step);
             }
             if r < 0.0 {
                 lo = t;
@@ -164,11 +239,11 @@ impl TimeMap {
                 next = 0.5 * (lo + hi);
             }
             if (next - t).abs() <= 4.0 * f64::EPSILON {
-                return next;
+                return (next, step + 1);
             }
             t = next;
         }
-        t
+        (t, 60)
     }
 }
 

@@ -342,3 +342,66 @@ fn batch_by_time_equals_single_poses_in_any_order() {
         times.sort_by(|a, b| (a * 7.3).sin().total_cmp(&(b * 7.3).sin()));
     }
 }
+
+/// The dispatched pose path (SIMD kernel where the CPU has AVX2 and FMA) agrees with the
+/// portable scalar evaluation of every segment, single and batched.
+#[test]
+fn pose_kernel_agrees_with_the_scalar_path() {
+    for k in 1..=4 {
+        let m = verify_common::example_motion(k);
+        let n = m.segment_count();
+        let params: Vec<f64> = (0..=64 * n).map(|i| i as f64 / 64.0).collect();
+        let mut out = vec![g3motion_solver::Pose::default(); params.len()];
+        m.poses(&params, &mut out);
+        for (s, batch) in params.iter().zip(&out) {
+            let l = ((*s as usize) + 1).min(n);
+            let t = s - (l - 1) as f64;
+            let scalar = m.segments[l - 1].pose(t);
+            for p in [*batch, m.pose(*s)] {
+                let dq = (p.rotation - scalar.rotation).length();
+                let dc = (p.translation - scalar.translation).length();
+                assert!(
+                    dq <= 1e-14 && dc <= 1e-13 * (1.0 + scalar.translation.length()),
+                    "example {k}, s = {s}: {p:?} vs {scalar:?}"
+                );
+            }
+        }
+    }
+}
+
+/// Inverting the time maps of the examples and of a smooth motion: the result is the inverse
+/// to rounding, and the Newton iteration from the Hermite first guess is short.
+#[test]
+fn time_map_inversion_steps() {
+    let mut motions: Vec<(String, Motion)> =
+        (1..=4).map(|k| (format!("example {k}"), verify_common::example_motion(k))).collect();
+    let smooth = g3motion_solver::examples::smooth_motion_project(200, 0.5, 50.0);
+    motions.push(("smooth motion, 200 keyframes".into(), Motion::new(&smooth).unwrap()));
+    for (name, m) in &motions {
+        let (mut total, mut worst, mut count) = (0usize, 0usize, 0usize);
+        let mut hist = [0usize; 8];
+        for seg in &m.segments {
+            let tm = &seg.time_map;
+            for i in 1..200 {
+                let t = i as f64 / 200.0;
+                let (s, _) = tm.eval(t);
+                let (back, steps) = tm.invert_counting(s);
+                let (s_back, d) = tm.eval(back);
+                assert!(
+                    (s_back - s).abs()
+                        <= 8.0 * f64::EPSILON * (tm.bezier[7] - tm.bezier[0]).abs().max(s.abs()) + 1e-300
+                        || (back - t).abs() <= 1e-12 * (1.0 + 1.0 / d.abs()),
+                    "{name}, segment {}: t {t} -> s {s} -> {back}",
+                    seg.segment
+                );
+                total += steps;
+                worst = worst.max(steps);
+                count += 1;
+                hist[steps.min(7)] += 1;
+            }
+        }
+        let mean = total as f64 / count as f64;
+        println!("{name}: Newton steps mean {mean:.2}, worst {worst}, histogram (0..=7+) {hist:?}");
+        assert!(worst <= 10, "{name}: {worst} steps");
+    }
+}

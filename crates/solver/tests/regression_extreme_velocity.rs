@@ -1,8 +1,10 @@
+//! A regression case found by the property tests.
 mod verify_common;
 use g3motion_solver::{SegmentData, solve_segment};
 use glam::DVec4;
+/// A segment found by the property tests, with velocities of very different sizes.
 #[test]
-fn dbg() {
+fn segment_with_extreme_velocity_ratio_reports_only_verified_candidates() {
     let d = SegmentData {
         q: [
             DVec4::new(-0.11996708949122753, -0.6499454176751096, -0.7225614748183714, -0.2026913086208466),
@@ -21,24 +23,18 @@ fn dbg() {
             DVec4::new(0.0, -0.8263896148576729, -0.5513524229320753, -0.09795167736004769),
         ],
     };
-    let a = solve_segment(&d).unwrap();
-    for c in &a.candidates {
-        let v = verify_common::verify_candidate(&d, c);
-        let e = verify_common::end_derivatives(&c.control_points);
-        let n = verify_common::derivative_noise(&c.control_points);
-        println!(
-            "u {} cond_res {:e} verify {:?}\n phi {:?}\n rec {:?}\n lam {:?}\n rec {:?}\n d3(1) {:?} |d3| {:e} noise {:?}\n B {:?}",
-            c.u,
-            c.conditions_residual,
-            v.residual,
-            c.phi,
-            v.phi,
-            c.lambda,
-            v.lambda,
-            e[1][3],
-            e[1][3].length(),
-            n,
-            c.control_points
-        );
+    // |U_0| / |U_1| is about 1.6e4: the candidates' control points are large and the
+    // derivatives at t = 1 carry much rounding. Whatever the solver reports must verify from
+    // the control points alone (and it may withhold a candidate, but never report a wrong one).
+    match solve_segment(&d) {
+        Ok(a) => {
+            for c in &a.candidates {
+                let v = verify_common::verify_candidate(&d, c);
+                if let Err(why) = v.check(c) {
+                    panic!("candidate u = {} does not verify: {why}", c.u);
+                }
+            }
+        }
+        Err(e) => println!("typed error (acceptable): {e}"),
     }
 }
