@@ -23,6 +23,7 @@ fn main() {
     sorted_times.sort_by(f64::total_cmp);
     let (mut fast, mut scalar, mut by_time, mut by_sorted_time) =
         (f64::INFINITY, f64::INFINITY, f64::INFINITY, f64::INFINITY);
+    let mut single = f64::INFINITY;
     for _ in 0..15 {
         let t = Instant::now();
         for _ in 0..reps {
@@ -41,6 +42,14 @@ fn main() {
         scalar = scalar.min(t.elapsed().as_nanos() as f64 / per);
         let t = Instant::now();
         for _ in 0..reps {
+            for (s, o) in black_box(&params).iter().zip(out.iter_mut()) {
+                *o = m.pose(*s);
+            }
+            black_box(&out);
+        }
+        single = single.min(t.elapsed().as_nanos() as f64 / per);
+        let t = Instant::now();
+        for _ in 0..reps {
             m.poses_at_times(black_box(&times), &mut out);
             black_box(&out);
         }
@@ -54,7 +63,7 @@ fn main() {
     }
     println!(
         "fastest of 15 rounds: poses {fast:.2} ns/pose, scalar loop {scalar:.2} ns/pose (ratio {:.2}), \
-         poses_at_times: random times {by_time:.2} ns/pose, sorted {by_sorted_time:.2} ns/pose",
+         pose() in a loop {single:.2} ns/pose, poses_at_times: random times {by_time:.2} ns/pose, sorted {by_sorted_time:.2} ns/pose",
         scalar / fast
     );
 }

@@ -250,13 +250,15 @@ impl Motion {
     #[target_feature(enable = "avx2,fma")]
     #[inline]
     fn pose_fma(&self, s: f64) -> Pose {
-        let mut p = Pose::default();
-        self.write_pose_fma(s, &mut p);
-        p
+        let (i, side, x) = locate_half(s, self.segments.len());
+        match &self.kernels[i] {
+            Some(k) => k.pose_fma_half(side, x),
+            None => self.segments[i].pose(if side == 0 { x } else { 1.0 - x }),
+        }
     }
 
-    /// [`Motion::pose_fma`] into `out`: each arm stores its pose directly (a shared temporary
-    /// costs a copy, 10–20% of a batch).
+    /// [`Motion::pose_fma`] into `out`: each arm stores its pose directly (in a loop, a shared
+    /// temporary costs a copy, 10–20% of a batch).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     #[inline]
@@ -314,8 +316,7 @@ impl Motion {
         if !(s < p[n]) {
             return n as f64;
         }
-        // The segment: p[l-1] <= s < p[l].
-        let l = p.partition_point(|&x| x <= s).clamp(1, n);
+        let l = self.segment_of(s, 1);
         let map = &self.segments[l - 1].time_map;
         #[cfg(target_arch = "x86_64")]
         if has_avx2_fma() {
@@ -373,17 +374,38 @@ impl Motion {
                 *o = pose(n, 1.0);
                 continue;
             }
-            // Segment l: p[l-1] <= s < p[l]; a few steps from the previous one, else a search.
-            let mut steps = 0;
-            while steps < 4 && !(p[l - 1] <= s && s < p[l]) {
-                l = if s < p[l - 1] { l - 1 } else { l + 1 };
-                steps += 1;
-            }
-            if !(p[l - 1] <= s && s < p[l]) {
-                l = p.partition_point(|&x| x <= s).clamp(1, n);
-            }
+            l = self.segment_of(s, l);
             *o = pose(l, invert(&self.segments[l - 1], s));
         }
+    }
+
+    /// The segment `l` with `p[l-1] <= s < p[l]` for a data parameter `s` strictly inside
+    /// `(p[0], p[N])`: a few steps from `hint` (the previous answer, for times in order), then
+    /// a few from the guess of equally spaced keyframes, then a binary search.
+    #[inline]
+    fn segment_of(&self, s: f64, hint: usize) -> usize {
+        let p = &self.data.param;
+        let n = self.segments.len();
+        let inside = |l: usize| p[l - 1] <= s && s < p[l];
+        let walk = |mut l: usize| {
+            for _ in 0..4 {
+                if inside(l) {
+                    break;
+                }
+                l = if s < p[l - 1] { l - 1 } else { l + 1 };
+            }
+            l
+        };
+        let l = walk(hint.clamp(1, n));
+        if inside(l) {
+            return l;
+        }
+        let guess = ((s - p[0]) / (p[n] - p[0]) * n as f64) as usize + 1;
+        let l = walk(guess.clamp(1, n));
+        if inside(l) {
+            return l;
+        }
+        p.partition_point(|&x| x <= s).clamp(1, n)
     }
 
     /// The time of spline parameter `s`.

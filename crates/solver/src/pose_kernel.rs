@@ -52,6 +52,7 @@ impl PoseKernel {
     /// with those features is `unsafe` for that reason.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
+    #[inline]
     pub fn pose_fma(&self, t: f64) -> Pose {
         // Branch-free (random parameters would mispredict a branch half of the time).
         self.pose_fma_half(usize::from(t >= 0.5), t.min(1.0 - t))
@@ -65,6 +66,7 @@ impl PoseKernel {
     /// value panics).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
+    #[inline]
     pub fn pose_fma_half(&self, side: usize, x: f64) -> Pose {
         use std::arch::x86_64::*;
         let (q, w) = (&self.q[side], &self.w[side]);

@@ -195,6 +195,7 @@ impl TimeMap {
     /// The CPU must support FMA (`std::arch::is_x86_feature_detected!("fma")`).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "fma")]
+    #[inline]
     pub fn invert_fma(&self, s: f64) -> f64 {
         self.invert_with::<true>(s).0
     }
