@@ -18,6 +18,7 @@
 use anyhow::{Context, Result, anyhow, bail};
 use g3motion_solver::examples::{smooth_motion_project, smooth_motion_raw};
 use g3motion_solver::motion::MotionSegment;
+use g3motion_solver::pose_kernel::PoseKernel;
 use g3motion_solver::prepare::{Prepared, U3Mode};
 use g3motion_solver::quat::{angular_velocity, from_dquat};
 use g3motion_solver::spline::{SphericalSegment, SphericalSpline, locate};
@@ -80,18 +81,23 @@ const PY_EVAL_BIG: usize = 2;
 const COUNT_SEGMENTS: usize = 2_000;
 const COUNT_POSES: usize = 50_000;
 
-/// Floating-point operations of one pose (`Motion::poses` -> `MotionSegment::pose`, exact
-/// segment), counted from the code: `locate` (floor, subtraction: 2), the quartic `DVec4` in
-/// two-sided power form (`1 - t` and 4 Horner steps of 4 multiplies + 4 adds: 33), `|q|^2` (7), the
-/// degree-7 `DVec3` (`1 - t` and 7 steps of 3 + 3: 43), `w / r` (3 divisions), `to_dquat` (`|q|`:
-/// 7 + a square root, `q / |q|`: 4 divisions).
-const EVAL_ADD_MUL: f64 = 92.0;
-/// Of those adds and multiplies, the ones left if the compiler computes `|q|^2` once.
-const EVAL_ADD_MUL_CSE: f64 = 85.0;
-const EVAL_DIV: f64 = 7.0;
+/// Floating-point operations of one pose on a solved segment as `Motion::poses` evaluates it on
+/// a CPU with AVX2 and FMA (`Motion::poses_fma`, `pose_kernel.rs`), counted from the code:
+/// `locate_half` (`2 s`, `s - i`, `t - side`: 3), `x^2`, `x^4` (2), the quartic `q` by Estrin's
+/// scheme (4 FMAs on 4 lanes: 32), the degree-7 `w` likewise (7 FMAs on 3 useful lanes: 42),
+/// `|q|^2` (7), `sqrt(r) / r` (1), `q sqrt(r) / r` (4), `w / r` (3).
+const EVAL_ADD_MUL: f64 = 94.0;
+/// Packed 4-wide instructions among them: 11 FMAs, the multiplies of `|q|^2`, of `q` and of `w`.
+const EVAL_PACKED: f64 = 14.0;
+/// Scalar adds and multiplies among them (`locate_half`, `x^2`, `x^4`, the horizontal sum of
+/// `|q|^2`: 1 packed 2-wide add and 1 scalar, counted as 2 here, `sqrt(r) / r`).
+const EVAL_SCALAR: f64 = 8.0;
+const EVAL_DIV: f64 = 1.0;
 const EVAL_SQRT: f64 = 1.0;
-/// Coefficient bytes one pose reads: half of each two-sided power form (5 `DVec4` + 8 `DVec3`).
-const EVAL_COEFF_BYTES: f64 = (5 * 32 + 8 * 24) as f64;
+/// Coefficient bytes one pose reads: half of each two-sided power form (5 + 8 lanes of 4 `f64`).
+const EVAL_COEFF_BYTES: f64 = ((5 + 8) * 32) as f64;
+/// The symbol whose instructions are counted: the batch evaluation with the kernel inlined.
+const EVAL_SYMBOL: &str = "g3motion_solver::motion::Motion::poses_fma";
 
 struct Config {
     out: PathBuf,
@@ -881,7 +887,7 @@ struct Run<'a> {
     sizes: &'a [SizeResult],
     fixed: &'a [FixedRow],
     counts: Option<OpCounts>,
-    /// The floating-point instructions of the compiled `MotionSegment::pose`.
+    /// The floating-point instructions of the compiled batch evaluation ([`EVAL_SYMBOL`]).
     mix: Option<Vec<(String, usize)>>,
     versions: (&'a str, &'a str, &'a str),
     evals: usize,
@@ -1450,33 +1456,38 @@ fn physical(md: &mut String, run: &Run) {
     );
     line(
         md,
-        "The release build targets the x86-64 baseline (no `-C target-cpu`): SSE2, no FMA, no AVX. Its \
-         arithmetic ceiling is the 2-wide SSE2 multiply-add row; the machine's is the widest FMA row.\n",
+        "The release build targets the x86-64 baseline (no `-C target-cpu`): SSE2, no FMA, no AVX. The pose \
+         evaluation and the time-map inversion detect AVX2 and FMA at run time and then run code compiled for \
+         them (`pose_kernel.rs`, `timing.rs`): their ceiling is the 4-wide FMA row. The solve runs baseline \
+         code (FMA only in the residuals of its frame refinement): its ceiling is the 2-wide SSE2 row; the \
+         machine's is the widest FMA row.\n",
     );
 
     line(md, "### Evaluation, per pose\n");
     let flops = EVAL_ADD_MUL + EVAL_DIV + EVAL_SQRT;
     let pose_bytes = (8 + std::mem::size_of::<Pose>()) as f64;
+    let seg_bytes = std::mem::size_of::<MotionSegment>() + std::mem::size_of::<Option<PoseKernel>>();
     let _ = writeln!(
         md,
-        "`MotionSegment::pose` on a solved segment (`motion.rs`, `bezier.rs`, `quat.rs`): `locate` (a floor, \
-         a subtraction), the quartic `q` in two-sided power form (`1 - t` on the right half, 4 Horner steps \
-         on a `DVec4`: 16 multiplies, 16 adds), `r = |q|^2` (4 + 3), the degree-7 `w` (`1 - t`, 7 Horner steps \
-         on a `DVec3`: 21 + 21), `w / r` (3 divisions: glam divides each component), `to_dquat` (`|q|`: 7 \
-         and a square root; `q / |q|`: 4 divisions). In all **{EVAL_ADD_MUL:.0} adds and multiplies \
-         ({EVAL_ADD_MUL_CSE:.0} if the compiler computes `|q|^2` once), {EVAL_DIV:.0} divisions and \
-         {EVAL_SQRT:.0} square root: {flops:.0} flops per pose**. Bytes: the parameter read and the `Pose` \
-         written, {pose_bytes:.0} B streamed; and {EVAL_COEFF_BYTES:.0} B of coefficients (half of each \
-         two-sided form) from the segment, from cache when consecutive parameters fall in one segment, from \
-         memory when they are random over a large motion (a `MotionSegment` is {} B).\n",
-        std::mem::size_of::<MotionSegment>()
+        "`Motion::poses` on a solved segment, on a CPU with AVX2 and FMA (`Motion::poses_fma`: `motion.rs`, \
+         `pose_kernel.rs`): `locate_half` (one conversion of `2 s` gives the segment and the half, `x = |t - \
+         side|` in `[0, 1/2]`), the quartic `q` by Estrin's scheme with its four components in one 256-bit \
+         register (`x^2`, `x^4`, 4 FMAs), the degree-7 `w` likewise (7 FMAs, 3 useful lanes), `r = |q|^2` (a \
+         packed multiply and a horizontal sum), `1 / r` and `sqrt(r)` side by side, then `q sqrt(r) / r` and \
+         `w / r`. In all **{EVAL_ADD_MUL:.0} adds and multiplies ({EVAL_PACKED:.0} packed 4-wide instructions \
+         and {EVAL_SCALAR:.0} scalar), {EVAL_DIV:.0} division and {EVAL_SQRT:.0} square root: {flops:.0} flops \
+         per pose**. Bytes: the parameter read and the `Pose` written, {pose_bytes:.0} B streamed; and \
+         {EVAL_COEFF_BYTES:.0} B of coefficients (half of each two-sided form) from the segment, from cache when \
+         consecutive parameters fall in one segment, from memory when they are random over a large motion (a \
+         segment is {seg_bytes} B: the `MotionSegment` and its `PoseKernel`). Without AVX2 and FMA, \
+         `MotionSegment::pose` evaluates the same power forms by Horner's rule in `glam`'s scalar types.\n"
     );
     if let Some(mix) = &run.mix {
         let _ = writeln!(
             md,
-            "The compiled `MotionSegment::pose` of this binary (`objdump`, both the solved and the fallback \
-             variant, a static count of the arithmetic instructions): {} — {} of them packed 2-wide (`pd`), {} \
-             scalar (`sd`).\n",
+            "The compiled `{EVAL_SYMBOL}` of this binary (`objdump`, a static count of the arithmetic \
+             instructions of the loop with the kernel inlined; the fallback segments' `MotionSegment::pose` is a \
+             call): {} — {} of them packed (`pd`, 2- or 4-wide), {} scalar (`sd`).\n",
             mix.iter().map(|(m, c)| format!("{c} `{m}`")).collect::<Vec<_>>().join(", "),
             mix.iter().filter(|e| e.0.ends_with("pd")).map(|e| e.1).sum::<usize>(),
             mix.iter().filter(|e| e.0.ends_with("sd")).map(|e| e.1).sum::<usize>(),
@@ -1521,19 +1532,20 @@ fn physical(md: &mut String, run: &Run) {
     let _ = writeln!(
         md,
         "\nMeasured at {} keyframes: **{tp:.1} ns per pose** with equally spaced parameters (the fastest sample \
-         {fastest:.1} ns), {tr:.1} ns random{}. That is **{ach:.2} GFLOP/s**, {:.0}% of the 2-wide SSE2 peak \
-         and {:.1}% of the widest FMA peak; against the largest bound of the baseline instruction set, \
-         {bound:.1} ns, g3motion's evaluation reaches **{:.0}% of the limit** ({:.0}% in the fastest sample). \
-         The rest is latency: a pose is a dependent chain (Horner's steps, then `|q|`, the square root and the \
-         divisions) that out-of-order execution overlaps only in part across poses.\n",
+         {fastest:.1} ns), {tr:.1} ns random{}. That is **{ach:.2} GFLOP/s**, {:.0}% of the 4-wide FMA peak \
+         and {:.1}% of the widest FMA peak; against the largest of the bounds above, {bound:.1} ns, g3motion's \
+         evaluation reaches **{:.0}% of the limit** ({:.0}% in the fastest sample). The rest is latency: a \
+         pose is a dependent chain (the segment's index from `s`, the coefficients' loads, three levels of \
+         FMAs, `|q|^2`, the division and the square root) that out-of-order execution overlaps only in part \
+         across poses.\n",
         kf(s.keyframes),
         big.map_or(String::new(), |b| format!(
             "; at {} keyframes random {:.1} ns, the segments ({} MB in all) no longer in cache",
             kf(b.keyframes),
             b.poses_random.median / run.evals as f64 * 1e9,
-            (b.segments * std::mem::size_of::<MotionSegment>()) >> 20,
+            (b.segments * seg_bytes) >> 20,
         )),
-        100.0 * ach / g(names::SSE2_MUL_ADD).map_or(f64::NAN, |x| x.0),
+        100.0 * ach / g(names::AVX2_FMA).map_or(f64::NAN, |x| x.0),
         100.0 * ach / widest.map_or(f64::NAN, |x| x.0),
         100.0 * bound / tp,
         100.0 * bound / fastest,
@@ -1598,21 +1610,21 @@ fn eval_bounds(lim: &Limits) -> Vec<(&'static str, String, f64)> {
     let g = |n: &str| lim.get(n).map(|a| (a.gflops, a.ns_per_instruction));
     let pose_bytes = (8 + std::mem::size_of::<Pose>()) as f64;
     let mut rows: Vec<(&'static str, String, f64)> = Vec::new();
-    if let Some((gf, _)) = g(names::SSE2_MUL_ADD) {
+    if let (Some((_, p)), Some((_, c))) = (g(names::AVX2_FMA), g(names::SCALAR_FMA)) {
         rows.push((
             "the adds and multiplies",
-            format!("{EVAL_ADD_MUL:.0} adds and multiplies at the 2-wide SSE2 peak ({gf:.2} GFLOP/s)"),
-            EVAL_ADD_MUL / gf,
+            format!(
+                "{EVAL_PACKED:.0} packed 4-wide instructions at the AVX2 FMA rate ({p:.3} ns each) and \
+                 {EVAL_SCALAR:.0} scalar at the scalar FMA rate ({c:.3} ns)"
+            ),
+            EVAL_PACKED * p + EVAL_SCALAR * c,
         ));
     }
-    if let (Some((_, d)), Some((_, q))) = (g(names::SSE2_DIV), g(names::SCALAR_SQRT)) {
+    if let (Some((_, d)), Some((_, q))) = (g(names::SCALAR_DIV), g(names::SCALAR_SQRT)) {
         rows.push((
-            "the divisions and the square root",
-            format!(
-                "{EVAL_DIV:.0} divisions as {:.0} 2-wide `divpd` ({d:.2} ns each) and a square root ({q:.2} ns)",
-                (EVAL_DIV / 2.0).ceil()
-            ),
-            (EVAL_DIV / 2.0).ceil() * d + EVAL_SQRT * q,
+            "the division and the square root",
+            format!("{EVAL_DIV:.0} scalar division ({d:.2} ns) and {EVAL_SQRT:.0} square root ({q:.2} ns)"),
+            EVAL_DIV * d + EVAL_SQRT * q,
         ));
     }
     rows.push((
@@ -1751,29 +1763,32 @@ fn targets(md: &mut String, run: &Run) {
             "\nWhy. {TARGET_EVAL:.0}× RotationSpline's {} per evaluation is {} per pose; g3motion's batch \
              evaluation takes {} per pose, and the largest lower bound of the physical-limit section for this \
              code is {} per pose ({}). {} The pose includes the translation, which scipy does not compute. By \
-             time, `poses_at_times` first inverts the segment's time map (a degree-7 polynomial evaluated by de \
-             Casteljau inside a safeguarded Newton iteration): {} per pose — the spline-parameter path is the \
-             fast one; a player that asks by time pays the inversion.\n",
+             time, `poses_at_times` first inverts the segment's time map (a degree-7 polynomial: a table of 8 \
+             panels gives a bracket and a Hermite first guess, then one to three safeguarded Newton steps): {} \
+             per pose — the spline-parameter path is the fast one; a player that asks by time pays the \
+             inversion.\n",
             dur(per),
             dur(per / TARGET_EVAL),
             dur(s.poses_uniform.median / run.evals as f64),
             dur(bound.2 * 1e-9),
             bound.0,
             if per / TARGET_EVAL < bound.2 * 1e-9 {
-                "The target lies below that floor: no implementation of these operations on this instruction \
-                 set reaches it; a wider instruction set (AVX2/AVX-512, FMA) and fewer divisions (one reciprocal \
-                 of `|q|^2` and one of `|q|` instead of 7 divisions) would be needed."
+                "The target lies below that floor: no implementation of these operations reaches it on this \
+                 machine; a smaller `Pose` (`f32` output, or rotation without translation as scipy computes) \
+                 would be needed."
             } else {
-                "The target lies above that floor: it is a matter of latency (a pose is a dependent chain), which \
-                 interleaving several poses or SIMD across poses would hide."
+                "The target lies above that floor: what remains is latency (a pose is a dependent chain from `s` \
+                 to the segment's coefficients, the FMAs, the division and the square root), which only \
+                 evaluating several poses in the lanes of one register (a structure-of-arrays kernel) would \
+                 hide further."
             },
             dur(s.by_time_uniform.median / run.evals as f64),
         );
-        let seg_bytes = s.segments * std::mem::size_of::<MotionSegment>();
+        let seg_bytes = s.segments * (std::mem::size_of::<MotionSegment>() + std::mem::size_of::<Option<PoseKernel>>());
         if let Some(l2) = run.id.l2_bytes().filter(|&l2| seg_bytes > l2) {
             let _ = writeln!(
                 md,
-                "With random parameters the {} segments ({} MiB of `MotionSegment`s) no longer fit the L2 cache \
+                "With random parameters the {} segments ({} MiB of `MotionSegment`s and kernels) no longer fit the L2 cache \
                  ({}): each pose then waits for its segment's coefficients from farther away, {} per pose.\n",
                 kf(s.segments),
                 seg_bytes >> 20,
@@ -1882,7 +1897,7 @@ fn main() -> Result<()> {
         eprintln!("[valgrind] skipped");
         None
     };
-    let mix = counts::disassembly_mix(&std::env::current_exe()?, "g3motion_solver::motion::MotionSegment::pose");
+    let mix = counts::disassembly_mix(&std::env::current_exe()?, EVAL_SYMBOL);
     plots(&cfg.out, &results, &fixed, evals, &lim)?;
     let run = Run {
         id: &id,
