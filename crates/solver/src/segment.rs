@@ -116,8 +116,6 @@ pub struct Candidate {
     pub lambda: [[f64; 3]; 2],
     /// The control quaternions `B_0 .. B_4` (Bernstein basis of degree 4 on `[0, 1]`).
     pub control_points: [DVec4; 5],
-    /// The arc length of `q` in R^4 over `[0, 1]`, the paper's criterion for choosing a root.
-    pub length: f64,
     /// `max_i |B_i(left) - B_i(right)| / max_i |B_i|` over the inner control points computed
     /// from (9)–(11) and from (12)–(14).
     pub residual: f64,
@@ -125,6 +123,15 @@ pub struct Candidate {
     /// relative to the size of its terms, with the solver's `lambda`, `phi` and with those
     /// recovered from the control points by least squares (the larger).
     pub conditions_residual: f64,
+}
+
+impl Candidate {
+    /// The arc length of `q` in R^4 over `[0, 1]`, the paper's criterion for choosing a root
+    /// ([`quartic_length`], to `1e-9` relative). Computed on each call, about a microsecond: the
+    /// solve needs it only where a segment has two or more admissible candidates.
+    pub fn length(&self) -> f64 {
+        quartic_length(&self.control_points)
+    }
 }
 
 /// How to choose among the admissible candidates of a segment.
@@ -270,8 +277,10 @@ impl SegmentAnalysis {
         }
         let n = self.candidates.len();
         match choice {
+            RootChoice::MinimalLength if n == 1 => Ok(0),
             RootChoice::MinimalLength => {
-                Ok((0..n).min_by(|&a, &b| self.candidates[a].length.total_cmp(&self.candidates[b].length)).unwrap_or(0))
+                let lengths: ArrayVec<f64, 4> = self.candidates.iter().map(Candidate::length).collect();
+                Ok((0..n).min_by(|&a, &b| lengths[a].total_cmp(&lengths[b])).unwrap_or(0))
             }
             RootChoice::Index(k) if k < n => Ok(k),
             RootChoice::Index(k) => Err(SegmentFailure::ChoiceOutOfRange { index: k, count: n }),
@@ -805,7 +814,6 @@ fn evaluate<T: Real>(data: &SegmentData) -> Result<Evaluation<T>, SegmentFailure
             phi: get(&phi),
             lambda: get(&lam),
             control_points: b,
-            length: quartic_length(&b),
             residual,
             conditions_residual: conditions,
         });

@@ -81,8 +81,8 @@ pub struct SegmentOut {
     pub quaternion_control_points: Option<[[f64; 4]; 5]>,
     /// `W_0..W_7` of `w` (degree 7).
     pub translation_control_points: Option<[[f64; 3]; 8]>,
-    /// All admissible candidates, increasing in `u`.
-    pub candidates: Vec<Candidate>,
+    /// All admissible candidates, increasing in `u`, each with its length.
+    pub candidates: Vec<CandidateReport>,
     /// The index of the chosen candidate.
     pub chosen: Option<usize>,
     /// `alpha[j][i]` of (7).
@@ -104,6 +104,16 @@ pub struct SegmentOut {
 }
 
 /// What Algorithm 1 did.
+/// An admissible candidate as reported: its fields and its length (the paper's criterion).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct CandidateReport {
+    /// The candidate.
+    #[serde(flatten)]
+    pub candidate: Candidate,
+    /// [`Candidate::length`].
+    pub length: f64,
+}
+
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Algorithm1Out {
     /// Whether it ran.
@@ -188,7 +198,11 @@ impl Solution {
                     lambda: cand.map(|c| c.lambda),
                     quaternion_control_points: cand.map(|c| c.control_points.map(arr4)),
                     translation_control_points: m.w_bezier.map(|w| w.map(arr3)),
-                    candidates: a.map(|a| a.candidates.to_vec()).unwrap_or_default(),
+                    candidates: a
+                        .map(|a| {
+                            a.candidates.iter().map(|&c| CandidateReport { length: c.length(), candidate: c }).collect()
+                        })
+                        .unwrap_or_default(),
                     chosen: s.chosen.as_ref().ok().copied(),
                     alpha: a.map(|a| a.alpha),
                     beta: a.map(|a| a.beta),

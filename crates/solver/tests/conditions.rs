@@ -154,12 +154,12 @@ fn candidate_lengths_and_minimal_length_choice() {
                 unconverged += 1;
             }
             lengths += 1;
-            let e = rel_diff(c.length, l2);
+            let e = rel_diff(c.length(), l2);
             if converged {
                 max_err = max_err.max(e);
             }
             if converged && e > 1e-8 {
-                bad_length.push(format!("{label}, u = {:e}: length {} vs {l2} (rel. error {e:.1e})", c.u, c.length));
+                bad_length.push(format!("{label}, u = {:e}: length {} vs {l2} (rel. error {e:.1e})", c.u, c.length()));
             }
             acc.push(l2);
         }
@@ -174,7 +174,7 @@ fn candidate_lengths_and_minimal_length_choice() {
             bad_choice.push(format!(
                 "{label}: chose candidate {chosen} (u = {:e}), reported lengths {:?}, accurate lengths {acc:?}",
                 a.candidates[chosen].u,
-                a.candidates.iter().map(|c| c.length).collect::<Vec<_>>()
+                a.candidates.iter().map(|c| c.length()).collect::<Vec<_>>()
             ));
         }
     }

@@ -118,19 +118,19 @@ fn candidate_lengths_match_the_mpmath_reference() {
             assert_eq!(a.candidates.len(), ref_lengths.len(), "example {} segment {l}", k + 1);
             for (i, (c, lr)) in a.candidates.iter().zip(&ref_lengths).enumerate() {
                 compared += 1;
-                let e = rel_diff(c.length, *lr);
+                let e = rel_diff(c.length(), *lr);
                 max_err = max_err.max(e);
                 println!(
                     "example {} segment {l} candidate {i}: length {:.12} reference {lr:.12} rel. error {e:.1e}",
                     k + 1,
-                    c.length
+                    c.length()
                 );
                 if e > TOL {
                     failures.push(format!(
                         "example {} segment {l} candidate {i} (u = {:e}): length {} vs reference {lr}",
                         k + 1,
                         c.u,
-                        c.length
+                        c.length()
                     ));
                 }
             }

@@ -120,7 +120,7 @@ impl Document {
                     segment: s.segment,
                     error: s.error.clone(),
                     theorem2_violated: violated,
-                    candidates: s.candidates.iter().map(|c| (c.u, c.length)).collect(),
+                    candidates: s.candidates.iter().map(|c| (c.candidate.u, c.length)).collect(),
                     chosen: s.chosen,
                 }
             })

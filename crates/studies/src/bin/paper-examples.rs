@@ -37,7 +37,7 @@ fn segment_table(md: &mut String, sol: &Solution) {
     let _ = writeln!(md, "|---|---|---|---|---|---|---|---|");
     for s in &sol.segments {
         let roots: Vec<String> = s.roots.iter().map(|r| format!("{r:.9}")).collect();
-        let adm: Vec<String> = s.candidates.iter().map(|c| format!("{:.9}", c.u)).collect();
+        let adm: Vec<String> = s.candidates.iter().map(|c| format!("{:.9}", c.candidate.u)).collect();
         let _ = writeln!(
             md,
             "| {} | {} | {} | {} | {} | {} | {} | {} |",
