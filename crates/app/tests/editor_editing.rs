@@ -25,8 +25,15 @@ fn gamma_changes_a_segments_status() {
     assert_eq!(h.state().project().gamma, 1e-6);
     let err = h.state().document().segments[1].error.clone().expect("segment 2 should fail with gamma = 1e-6");
     assert!(err.starts_with("segment 2:") && err.contains("(21)"), "{err}");
-    assert!(h.query_by_label("Segment 2: FAILS").is_some());
+    // The badge names the failing condition of the paper, which the full text explains.
+    let cond = h.state().document().segments[1].condition.expect("a failing segment has a condition");
+    assert!(err.contains(cond), "{cond} not in {err}");
+    assert!(h.query_by_label(&format!("Segment 2: FAILS — {cond}")).is_some());
     assert!(h.query_all_by_label_contains("segment 2: ").next().is_some());
+    // The status bar lists every failing segment with its condition ("segments 2 (3), 4 (21) fail").
+    let bar = h.state().document().failing_summary();
+    assert!(bar.split(", ").any(|item| item == format!("2 {cond}")), "{bar}");
+    assert!(h.query_all_by_label_contains(&bar).next().is_some(), "status bar shows {bar}");
 }
 
 #[test]
@@ -35,7 +42,7 @@ fn algorithm1_repairs_example1_segment3() {
     let mut h = on_example(dir.path(), 0);
     let err = h.state().document().segments[2].error.clone().expect("segment 3 of Example 1 fails");
     assert!(err.contains("(21)"), "{err}");
-    assert!(h.query_by_label("Segment 3: FAILS").is_some());
+    assert!(h.query_by_label("Segment 3: FAILS — (21)").is_some());
     h.get_by_role_and_label(Role::CheckBox, "Algorithm 1").click();
     h.run_steps(3);
     assert!(h.state().project().algorithm1);
@@ -129,8 +136,8 @@ fn pinning_copies_the_estimate_and_unpinning_clears() {
     h.get_by_role_and_label(Role::CheckBox, "U^[3]").click();
     h.run_steps(2);
     let pinned = h.state().project().keyframes[2].u3.expect("pinned");
-    let scale = h.state().document().quaternion_scale(2);
-    assert!((glam::DVec4::from_array(pinned) - interpolated * scale).length() < 1e-12);
+    let want = h.state().document().motion.data.to_project_scale(2, interpolated);
+    assert!((glam::DVec4::from_array(pinned) - want).length() < 1e-12);
     // The motion is unchanged by pinning the value it already used.
     assert_eq!(h.state().document().motion.data.u3[2], interpolated);
     h.get_by_role_and_label(Role::CheckBox, "U^[3]").click();

@@ -242,9 +242,12 @@ pub fn algorithm1_ordered(
     let mut u3 = hints.map_or_else(|| vec![DVec4::ZERO; n1], <[DVec4]>::to_vec);
     let mut modifications = Vec::new();
 
-    // Places U^[3] of knot i, expressed in the frame of segment l, whose coordinates `plane` are
-    // those of the region's plane; `dist` is the bisector rule's distance.
-    let place = |region: KnotRegion, i: usize, l: usize, plane: [usize; 2], dist: f64, u3: &mut [DVec4]| {
+    // Places U^[3] of the region's knot i, expressed in the frame of segment l whose coordinates
+    // `plane` are those of the region's plane (`KnotKind::plane`); `dist` is the bisector rule's
+    // distance.
+    let place = |region: KnotRegion, dist: f64, u3: &mut [DVec4]| {
+        let i = region.knot;
+        let (l, plane) = region.kind.plane(i);
         let basis = [q[l - 1], q[l], u[l - 1], u[l]];
         let mut coords = [0.0; 4];
         let p = if !active(i) {
@@ -274,7 +277,7 @@ pub fn algorithm1_ordered(
     };
     let first = |u2: &[DVec4], u3: &mut [DVec4]| {
         // Lines 1–3 (the bisector rule: beta^1_{0,0} = beta^1_{0,2} = 0).
-        place(regions::first_knot(&frames.alpha(1, u2), [0.0, 0.0]), 0, 1, [1, 3], opts.gamma, u3)
+        place(regions::first_knot(&frames.alpha(1, u2), [0.0, 0.0]), opts.gamma, u3)
     };
     let mut first_region = None;
     if order == StepOrder::AsListed {
@@ -320,10 +323,10 @@ pub fn algorithm1_ordered(
         check28(l + 1, &an)?;
         let c = KnotTransfer::new(&frames.frames[l - 1], q[l + 1], u[l + 1]);
         let region = regions::interior_knot(l, &al, &an, &c, [0.0, 0.0]);
-        result_regions.push(place(region, l, l + 1, [1, 3], opts.gamma, &mut u3)?);
+        result_regions.push(place(region, opts.gamma, &mut u3)?);
     }
     // Lines 12–14 (the bisector rule: beta^N_{1,1} = beta^N_{1,3} = 0).
     let region = regions::last_knot(n, &frames.alpha(n, &u2), [0.0, 0.0]);
-    result_regions.push(place(region, n, n, [0, 2], opts.last_knot_distance, &mut u3)?);
+    result_regions.push(place(region, opts.last_knot_distance, &mut u3)?);
     Ok(Algorithm1Result { u2, u3, modifications, regions: result_regions })
 }

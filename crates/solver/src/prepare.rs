@@ -121,6 +121,14 @@ fn v3(a: [f64; 3]) -> DVec3 {
 }
 
 impl Prepared {
+    /// Keyframe `i`'s quaternion datum `v` (of `q`, `U`, `U^[2]` or `U^[3]`, as interpolated:
+    /// normalised and sign-aligned) in the project's scale and sign, the inverse of steps 1–2:
+    /// `v |Q_i| (-1 if flipped)`. What the project must hold to reproduce `v` when pinned.
+    pub fn to_project_scale(&self, i: usize, v: DVec4) -> DVec4 {
+        let sign = if self.flipped[i] { -1.0 } else { 1.0 };
+        v * (self.input_norm[i] * sign)
+    }
+
     /// Runs the pipeline of the module documentation.
     ///
     /// # Errors

@@ -83,6 +83,20 @@ pub enum KnotKind {
     Last,
 }
 
+impl KnotKind {
+    /// The plane of knot `k` of this kind: the segment `l` whose frame `(Q_{l-1}, Q_l, U_{l-1},
+    /// U_l)` of (6) gives the coordinates of `U_k^[3]`, and which two of its four coordinates are
+    /// the plane's axes — `(beta^1_{0,1}, beta^1_{0,3})` at the first knot, `(beta^{k+1}_{0,1},
+    /// beta^{k+1}_{0,3})` at an interior one, `(beta^N_{1,0}, beta^N_{1,2})` at the last.
+    pub fn plane(self, k: usize) -> (usize, [usize; 2]) {
+        match self {
+            KnotKind::First => (1, [1, 3]),
+            KnotKind::Interior => (k + 1, [1, 3]),
+            KnotKind::Last => (k, [0, 2]),
+        }
+    }
+}
+
 /// The admissible region of Theorem 2 at one knot (Fig. 1).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct KnotRegion {
@@ -162,6 +176,20 @@ impl KnotRegion {
             }
         }
         best.map(|(p, _)| p)
+    }
+
+    /// The `U^[3]` at this knot (in the scale of the prepared data `q`, `u`) whose plane
+    /// coordinates are `point`, its other two coordinates those of `u3`: the inverse of
+    /// [`KnotRegion::current`]. `None` where the frame (6) is singular.
+    pub fn u3_for(&self, point: [f64; 2], q: &[DVec4], u: &[DVec4], u3: DVec4) -> Option<DVec4> {
+        let (l, idx) = self.kind.plane(self.knot);
+        let cols = [q[l - 1], q[l], u[l - 1], u[l]];
+        let frame = Frame::<f64>::new(cols.map(|v| v.to_array())).ok()?;
+        let mut b = frame.coords(&u3.to_array()).0;
+        b[idx[0]] = point[0];
+        b[idx[1]] = point[1];
+        let v: DVec4 = cols.iter().zip(b).map(|(c, x)| *c * x).sum();
+        v.is_finite().then_some(v)
     }
 
     /// The point of Algorithm 1 at distance `gamma` from the vertex along the direction.

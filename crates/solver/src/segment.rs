@@ -258,6 +258,24 @@ pub enum SegmentFailure {
     },
 }
 
+impl SegmentFailure {
+    /// The paper's condition that fails, as a short label for badges: `"(6)"` (the frame),
+    /// `"(28)"`, `"(20)"` (the denominator of `V`), `"(21)"` (no real root), `"(19)"` (no root
+    /// with `u > 0`, `V(u) > 0`), `"(3)"` (the only roots meet the conditions only approximately),
+    /// or `"root choice"`.
+    pub fn condition(&self) -> &'static str {
+        match self {
+            SegmentFailure::DependentFrame { .. } => "(6)",
+            SegmentFailure::Alpha03Vanishes { .. } | SegmentFailure::Alpha12Vanishes { .. } => "(28)",
+            SegmentFailure::VanishingDenominator { .. } => "(20)",
+            SegmentFailure::NoRealRoot { .. } => "(21)",
+            SegmentFailure::NoAdmissibleRoot { .. } => "(19)",
+            SegmentFailure::Unreliable { .. } => "(3)",
+            SegmentFailure::ChoiceOutOfRange { .. } => "root choice",
+        }
+    }
+}
+
 impl SegmentAnalysis {
     /// The index of the candidate `choice` selects.
     ///

@@ -8,7 +8,7 @@ use crate::frame::Frame;
 use crate::motion::Motion;
 use crate::prepare::Sources;
 use crate::regions::KnotTransfer;
-use crate::regions::{KnotRegion, TheoremChecks, first_knot, interior_knot, last_knot};
+use crate::regions::{KnotKind, KnotRegion, TheoremChecks, first_knot, interior_knot, last_knot};
 use crate::segment::{Candidate, Precision, SegmentAnalysis, SegmentFailure};
 use crate::timing::TimeMapKind;
 use serde::Serialize;
@@ -245,15 +245,18 @@ pub fn knot_regions(motion: &Motion) -> Vec<KnotRegion> {
     let Some(frames) = frames else { return Vec::new() };
     let coords = |l: usize, x: glam::DVec4| frames[l - 1].coords(&x.to_array()).0;
     let alpha = |l: usize| [coords(l, d.u2[l - 1]), coords(l, d.u2[l])];
+    // The coordinates of U_k^[3] in knot k's plane.
+    let current = |kind: KnotKind, k: usize| {
+        let (l, [i, j]) = kind.plane(k);
+        let b = coords(l, d.u3[k]);
+        [b[i], b[j]]
+    };
     let mut out = Vec::with_capacity(n + 1);
-    let b1 = coords(1, d.u3[0]);
-    out.push(first_knot(&alpha(1), [b1[1], b1[3]]));
+    out.push(first_knot(&alpha(1), current(KnotKind::First, 0)));
     for l in 1..n {
         let c = KnotTransfer::new(&frames[l - 1], d.q[l + 1], d.u[l + 1]);
-        let b = coords(l + 1, d.u3[l]);
-        out.push(interior_knot(l, &alpha(l), &alpha(l + 1), &c, [b[1], b[3]]));
+        out.push(interior_knot(l, &alpha(l), &alpha(l + 1), &c, current(KnotKind::Interior, l)));
     }
-    let bn = coords(n, d.u3[n]);
-    out.push(last_knot(n, &alpha(n), [bn[0], bn[2]]));
+    out.push(last_knot(n, &alpha(n), current(KnotKind::Last, n)));
     out
 }

@@ -128,3 +128,32 @@ fn algorithm1_makes_theorem_2_hold_on_every_segment_and_the_listed_order_can_fai
     assert!(modified > 20);
     assert!(listed_broken > 0, "no case found where the listed order matters");
 }
+
+/// `KnotRegion::u3_for` inverts `KnotRegion::current`: at every knot of the examples, the `U^[3]`
+/// made from a point of the plane has that point as its coordinates, and the data's own point
+/// gives back the data's `U^[3]`.
+#[test]
+fn u3_for_inverts_the_plane_coordinates_at_every_knot() {
+    for k in 1..=4 {
+        let m = verify_common::example_motion(k);
+        let d = &m.data;
+        let regions = g3motion_solver::solution::knot_regions(&m);
+        assert_eq!(regions.len(), d.len(), "example {k}");
+        for r in &regions {
+            let i = r.knot;
+            let same = r.u3_for(r.current, &d.q, &d.u, d.u3[i]).expect("frame");
+            assert!((same - d.u3[i]).length() <= 1e-12 * (1.0 + d.u3[i].length()), "example {k}, knot {i}");
+            let p = [r.current[0] + 3.5, r.current[1] - 7.25];
+            let moved = r.u3_for(p, &d.q, &d.u, d.u3[i]).expect("frame");
+            let mut d2 = d.clone();
+            d2.u3[i] = moved;
+            let m2 = g3motion_solver::Motion::from_parts(
+                d2.clone(),
+                g3motion_solver::spline::SphericalSpline::solve(&d2, |_| Default::default()),
+            );
+            let r2 = g3motion_solver::solution::knot_regions(&m2).into_iter().find(|x| x.knot == i).expect("region");
+            let err = (r2.current[0] - p[0]).hypot(r2.current[1] - p[1]);
+            assert!(err <= 1e-9 * (1.0 + p[0].hypot(p[1])), "example {k}, knot {i}: {:?} vs {p:?}", r2.current);
+        }
+    }
+}

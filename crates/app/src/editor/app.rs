@@ -879,7 +879,9 @@ impl EditorApp {
             if f == 0 {
                 ui.label(RichText::new("all segments admissible").color(Color32::from_rgb(30, 140, 60)));
             } else {
-                ui.label(RichText::new(format!("{f} segment(s) fail")).color(Color32::from_rgb(200, 35, 35)));
+                let which = self.doc.failing_summary();
+                let text = if f == 1 { format!("segment {which} fails") } else { format!("segments {which} fail") };
+                ui.label(RichText::new(text).color(Color32::from_rgb(200, 35, 35)));
             }
             ui.separator();
             if let Some((m, err)) = &self.message {

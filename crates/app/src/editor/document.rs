@@ -18,6 +18,10 @@ pub struct SegmentStatus {
     pub segment: usize,
     /// The failure text (`segment l: ...`) when there is no admissible interpolant.
     pub error: Option<String>,
+    /// The paper's condition that fails (`"(21)"`, ...: [`SegmentFailure::condition`]).
+    ///
+    /// [`SegmentFailure::condition`]: g3motion_solver::SegmentFailure::condition
+    pub condition: Option<&'static str>,
     /// Theorem 2's sufficient conditions that do not hold, e.g. `["(26)", "(27)"]`.
     pub theorem2_violated: Vec<&'static str>,
     /// Admissible candidates `(u, length)` in increasing `u`.
@@ -119,6 +123,7 @@ impl Document {
                 SegmentStatus {
                     segment: s.segment,
                     error: s.error.clone(),
+                    condition: s.failure.as_ref().map(|f| f.condition()),
                     theorem2_violated: violated,
                     candidates: s.candidates.iter().map(|c| (c.candidate.u, c.length)).collect(),
                     chosen: s.chosen,
@@ -142,17 +147,20 @@ impl Document {
         self.project.keyframes.len()
     }
 
+    /// The failing segments' numbers and conditions, e.g. "3 (21), 5 (19)".
+    pub fn failing_summary(&self) -> String {
+        let items: Vec<String> = self
+            .segments
+            .iter()
+            .filter(|s| s.error.is_some())
+            .map(|s| format!("{} {}", s.segment, s.condition.unwrap_or("")).trim_end().to_string())
+            .collect();
+        items.join(", ")
+    }
+
     /// The number of failing segments.
     pub fn failing_count(&self) -> usize {
         self.segments.iter().filter(|s| s.error.is_some()).count()
-    }
-
-    /// The factor that maps the interpolated (normalised, sign-aligned) quaternion data of
-    /// keyframe `i` back to the project's scale: `project = data * factor`.
-    pub fn quaternion_scale(&self, i: usize) -> f64 {
-        let d = &self.motion.data;
-        let sign = if d.flipped[i] { -1.0 } else { 1.0 };
-        d.input_norm[i] * sign
     }
 
     /// The Theorem 2 region at knot `k`.

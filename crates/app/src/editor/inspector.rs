@@ -210,11 +210,10 @@ impl Field {
     /// The value interpolated, in the project's scale.
     fn current(self, doc: &Document, i: usize) -> Vec<f64> {
         let d = &doc.motion.data;
-        let s = doc.quaternion_scale(i);
         match self {
-            Field::U => (d.u[i] * s).to_array().to_vec(),
-            Field::U2 => (d.u2[i] * s).to_array().to_vec(),
-            Field::U3 => (d.u3[i] * s).to_array().to_vec(),
+            Field::U => d.to_project_scale(i, d.u[i]).to_array().to_vec(),
+            Field::U2 => d.to_project_scale(i, d.u2[i]).to_array().to_vec(),
+            Field::U3 => d.to_project_scale(i, d.u3[i]).to_array().to_vec(),
             Field::F => d.f[i].to_array().to_vec(),
             Field::F2 => d.f2[i].to_array().to_vec(),
             Field::F3 => d.f3[i].to_array().to_vec(),
@@ -412,7 +411,8 @@ fn segments(ui: &mut Ui, doc: &Document) -> Edit {
                 ui.label(RichText::new(format!("Segment {l}: admissible")).color(GOOD));
             }
             Some(e) => {
-                ui.label(RichText::new(format!("Segment {l}: FAILS")).color(BAD).strong());
+                let cond = s.condition.map_or(String::new(), |c| format!(" — {c}"));
+                ui.label(RichText::new(format!("Segment {l}: FAILS{cond}")).color(BAD).strong());
                 ui.label(RichText::new(e).color(BAD).small());
             }
         }

@@ -16,9 +16,7 @@ use egui::{Color32, RichText, Ui};
 use egui_plot::{
     Line, LineStyle, MarkerShape, Plot, PlotBounds, PlotPoint, PlotPoints, PlotTransform, Points, Polygon,
 };
-use g3motion_solver::frame::Frame;
 use g3motion_solver::regions::{HalfPlane, KnotKind, KnotRegion};
-use glam::DVec4;
 
 /// Colour of the admissible region.
 const REGION_FILL: Color32 = Color32::from_rgba_premultiplied(40, 140, 60, 46);
@@ -47,29 +45,12 @@ pub struct BetaDrag {
     pub ended: bool,
 }
 
-/// The indices of the two plane coordinates among the four frame coordinates, and the
-/// segment whose frame the plane lives in, for knot `k` of `n + 1` keyframes.
-fn plane_of(kind: KnotKind, k: usize) -> (usize, [usize; 2]) {
-    match kind {
-        KnotKind::First => (1, [1, 3]),
-        KnotKind::Interior => (k + 1, [1, 3]),
-        KnotKind::Last => (k, [0, 2]),
-    }
-}
-
 /// `U^[3]` at knot `k` (in the project's scale and sign) whose plane coordinates are `point`,
 /// the two other coordinates those of the current `U^[3]`.
 pub fn u3_for_point(doc: &Document, k: usize, point: [f64; 2]) -> Option<[f64; 4]> {
-    let region = doc.region(k)?;
     let d = &doc.motion.data;
-    let (l, idx) = plane_of(region.kind, k);
-    let cols = [d.q[l - 1], d.q[l], d.u[l - 1], d.u[l]];
-    let frame = Frame::<f64>::new(cols.map(|v| v.to_array())).ok()?;
-    let mut b = frame.coords(&d.u3[k].to_array()).0;
-    b[idx[0]] = point[0];
-    b[idx[1]] = point[1];
-    let u3: DVec4 = cols.iter().zip(b).map(|(c, x)| *c * x).sum();
-    let raw = u3 * doc.quaternion_scale(k);
+    let u3 = doc.region(k)?.u3_for(point, &d.q, &d.u, d.u3[k])?;
+    let raw = d.to_project_scale(k, u3);
     raw.is_finite().then(|| raw.to_array())
 }
 
