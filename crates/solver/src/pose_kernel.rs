@@ -109,8 +109,13 @@ impl PoseKernel {
 /// that the coefficients' addresses are known a few cycles after `s` is.
 #[inline]
 pub fn locate_half(s: f64, n: usize) -> (usize, usize, f64) {
-    // `as` saturates: NaN and negative values give 0, values past the end `usize::MAX`.
-    let k = ((2.0 * s) as usize).min(2 * n.max(1) - 1);
+    let top = (2 * n.max(1) - 1) as f64;
+    // NaN becomes 0 (`max` returns the other operand for NaN), then `y` lies in `[0, 2n - 1]`.
+    #[allow(clippy::manual_clamp)]
+    let y = (2.0 * s).max(0.0).min(top);
+    // SAFETY: `y` is finite and in `[0, 2n - 1]`, so its integer part fits an `i64`; this saves
+    // the saturation fix-ups of `as`.
+    let k = unsafe { y.to_int_unchecked::<i64>() } as usize;
     let (i, side) = (k >> 1, k & 1);
     // `max` returns the other operand for NaN, so NaN becomes 0 (`clamp` would keep NaN).
     #[allow(clippy::manual_clamp)]
