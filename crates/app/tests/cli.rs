@@ -96,7 +96,7 @@ fn check_names_the_failing_condition() {
     let out = run(&["check", example(1).to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(text.contains("segment 3: FAILS") && text.contains("no real root"), "{text}");
+    assert!(text.contains("segment 3: FAILS (21): the quartic (21) has no real root"), "{text}");
     assert!(text.contains("segment 1: admissible"), "{text}");
     let out = run(&["check", example(2).to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(0));

@@ -52,7 +52,12 @@ pub fn report(solution: &Solution) -> String {
                 );
             }
             Status::Error => {
-                let _ = writeln!(out, "segment {}: FAILS: {}", s.segment, s.error.as_deref().unwrap_or("unknown"));
+                // The condition that fails as a badge, then the failure in words (without the
+                // "segment l:" prefix the solution's error text carries).
+                let _ = match &s.failure {
+                    Some(f) => writeln!(out, "segment {}: FAILS {}: {f}", s.segment, f.condition()),
+                    None => writeln!(out, "segment {}: FAILS: {}", s.segment, s.error.as_deref().unwrap_or("unknown")),
+                };
             }
         }
         if let Some(t) = &s.theorems
