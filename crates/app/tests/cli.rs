@@ -186,3 +186,20 @@ fn export_curves_writes_weights_and_control_points() {
     assert_eq!(bad.status.code(), Some(2)); // clap's usage error
     assert!(String::from_utf8_lossy(&bad.stderr).contains("not finite"));
 }
+
+#[test]
+fn check_warns_where_the_quaternion_norm_dips() {
+    // Example 4's first segment (with the estimated data) is admissible, but its quartic nearly
+    // passes through zero just after t = 0: the rotation swings round within a thousandth of the
+    // segment.
+    let out = run(&["check", example(4).to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    let seg1 = text.split("segment 2:").next().unwrap_or("");
+    assert!(seg1.contains("segment 1: admissible") && seg1.contains("warning: |q|^2 dips to"), "{text}");
+    // The paper's Examples 2 and 3 dip no lower than 0.02: no warning.
+    for k in [2, 3] {
+        let out = run(&["check", example(k).to_str().unwrap()]);
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(!text.contains("warning: |q|^2"), "example {k}: {text}");
+    }
+}

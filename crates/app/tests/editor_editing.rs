@@ -211,3 +211,15 @@ fn beta_point_through_the_api_and_root_choice() {
     let r2 = h.state().document().region(n).unwrap();
     assert_eq!(r2.violated(r2.current), vec!["(26)"]);
 }
+
+#[test]
+fn a_near_pole_is_flagged_in_the_segment_list() {
+    // Example 4's first segment is admissible but its quaternion nearly vanishes near t = 0.
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = on_example(dir.path(), 3);
+    h.run_steps(2);
+    let (_, r) = h.state().document().segments[0].norm_minimum.expect("segment 1 is solved");
+    assert!(r < 1e-2, "{r}");
+    assert!(h.query_all_by_label_contains("Segment 1: |q|² dips to").next().is_some());
+    assert!(h.query_all_by_label_contains("Segment 2: |q|² dips to").next().is_none());
+}

@@ -138,6 +138,48 @@ impl MotionSegment {
         }
     }
 
+    /// The smallest `r = |q|^2` of a solved segment on `[0, 1]`, and where: `(t, r)`; `None`
+    /// for a fallback (whose quaternion is renormalised and whose centre is not divided by `r`).
+    ///
+    /// The centre `c = w / r` of (4) and every point trajectory carry the factor `1 / r`: where
+    /// `r` dips far below the ends' 1, the rational motion nears a pole — the centre rushes away
+    /// and back, the rotation turns fast. Algorithm 1's bisector rule makes such dips on smooth
+    /// data (down to `1e-8` on the benchmark motions). `r` is a polynomial of degree 8; its
+    /// minimum is the smallest of 65 equally spaced samples, refined by golden-section search on
+    /// the two intervals beside it to `1e-9` in `t` (a dip narrower than the sample spacing
+    /// can be missed: this is a diagnostic, not a certificate).
+    pub fn norm_minimum(&self) -> Option<(f64, f64)> {
+        let SegmentCurve::Exact { q, .. } = &self.curve else { return None };
+        let r = |t: f64| q.eval(t).length_squared();
+        const SAMPLES: usize = 64;
+        let (mut best_t, mut best) = (0.0, r(0.0));
+        for i in 1..=SAMPLES {
+            let t = i as f64 / SAMPLES as f64;
+            let v = r(t);
+            if v < best {
+                (best_t, best) = (t, v);
+            }
+        }
+        let h = 1.0 / SAMPLES as f64;
+        let (mut a, mut b) = ((best_t - h).max(0.0), (best_t + h).min(1.0));
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        let (mut x1, mut x2) = (b - g * (b - a), a + g * (b - a));
+        let (mut f1, mut f2) = (r(x1), r(x2));
+        while b - a > 1e-9 {
+            if f1 < f2 {
+                (b, x2, f2) = (x2, x1, f1);
+                x1 = b - g * (b - a);
+                f1 = r(x1);
+            } else {
+                (a, x1, f1) = (x1, x2, f2);
+                x2 = a + g * (b - a);
+                f2 = r(x2);
+            }
+        }
+        let (t, v) = if f1 < f2 { (x1, f1) } else { (x2, f2) };
+        Some(if v < best { (t, v) } else { (best_t, best) })
+    }
+
     /// The exact trajectory of body point `p_hat` over this segment (solved segments only).
     pub fn trajectory(&self, p_hat: DVec3) -> Option<RationalBezier8> {
         self.w_bezier.map(|w| RationalBezier8::body_point(&self.q_bezier, &w, p_hat))

@@ -81,6 +81,9 @@ pub struct SegmentOut {
     pub quaternion_control_points: Option<[[f64; 4]; 5]>,
     /// `W_0..W_7` of `w` (degree 7).
     pub translation_control_points: Option<[[f64; 3]; 8]>,
+    /// The smallest `|q(t)|^2` on `[0, 1]` and where (`MotionSegment::norm_minimum`): the centre
+    /// and the point trajectories are amplified by its inverse there.
+    pub norm_minimum: Option<NormMinimum>,
     /// All admissible candidates, increasing in `u`, each with its length.
     pub candidates: Vec<CandidateReport>,
     /// The index of the chosen candidate.
@@ -104,6 +107,19 @@ pub struct SegmentOut {
 }
 
 /// What Algorithm 1 did.
+/// Where `|q|^2` is smallest on a segment.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct NormMinimum {
+    /// The local parameter in `[0, 1]`.
+    pub t: f64,
+    /// `|q(t)|^2` (1 at both ends).
+    pub value: f64,
+}
+
+/// Below this smallest `|q|^2` on a segment, reports warn that the motion nears a pole (the
+/// centre and the point trajectories amplified more than 100 times).
+pub const NORM_WARNING: f64 = 1e-2;
+
 /// An admissible candidate as reported: its fields and its length (the paper's criterion).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct CandidateReport {
@@ -198,6 +214,7 @@ impl Solution {
                     lambda: cand.map(|c| c.lambda),
                     quaternion_control_points: cand.map(|c| c.control_points.map(arr4)),
                     translation_control_points: m.w_bezier.map(|w| w.map(arr3)),
+                    norm_minimum: m.norm_minimum().map(|(t, value)| NormMinimum { t, value }),
                     candidates: a
                         .map(|a| {
                             a.candidates.iter().map(|&c| CandidateReport { length: c.length(), candidate: c }).collect()

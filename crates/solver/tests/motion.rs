@@ -405,3 +405,30 @@ fn time_map_inversion_steps() {
         assert!(worst <= 10, "{name}: {worst} steps");
     }
 }
+
+/// `MotionSegment::norm_minimum` finds the smallest `|q|^2` of every solved segment of the
+/// examples, checked against 20,000 samples of de Casteljau's algorithm per segment.
+#[test]
+fn norm_minimum_matches_dense_sampling() {
+    for k in 1..=4 {
+        let m = verify_common::example_motion(k);
+        for seg in &m.segments {
+            let Some((t, r)) = seg.norm_minimum() else {
+                assert!(seg.is_fallback());
+                continue;
+            };
+            let (mut st, mut sr) = (0.0, f64::INFINITY);
+            for i in 0..=20_000 {
+                let u = i as f64 / 20_000.0;
+                let v = bezier::eval(&seg.q_bezier, u).length_squared();
+                if v < sr {
+                    (st, sr) = (u, v);
+                }
+            }
+            println!("example {k} segment {}: min |q|^2 {r:.6e} at {t:.6} (sampled {sr:.6e} at {st:.6})", seg.segment);
+            assert!(r <= sr * (1.0 + 1e-9) + 1e-15, "example {k} segment {}: {r} above the sampled {sr}", seg.segment);
+            let at = bezier::eval(&seg.q_bezier, t).length_squared();
+            assert!((at - r).abs() <= 1e-12 * (1.0 + r), "the reported value is |q(t)|^2 at the reported t");
+        }
+    }
+}

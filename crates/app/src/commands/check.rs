@@ -60,6 +60,18 @@ pub fn report(solution: &Solution) -> String {
                 };
             }
         }
+        if let Some(m) = s.norm_minimum
+            && m.value < g3motion_solver::solution::NORM_WARNING
+        {
+            let _ = writeln!(
+                out,
+                "  warning: |q|^2 dips to {:.2e} at t = {:.3}: the centre w/|q|^2 and the point trajectories are \
+                 amplified {:.1e} times there (near a pole of the rational motion)",
+                m.value,
+                m.t,
+                1.0 / m.value
+            );
+        }
         if let Some(t) = &s.theorems
             && !t.theorem_2
         {

@@ -22,6 +22,8 @@ pub struct SegmentStatus {
     ///
     /// [`SegmentFailure::condition`]: g3motion_solver::SegmentFailure::condition
     pub condition: Option<&'static str>,
+    /// The smallest `|q|^2` on the segment and where, `(t, value)` (solved segments).
+    pub norm_minimum: Option<(f64, f64)>,
     /// Theorem 2's sufficient conditions that do not hold, e.g. `["(26)", "(27)"]`.
     pub theorem2_violated: Vec<&'static str>,
     /// Admissible candidates `(u, length)` in increasing `u`.
@@ -124,6 +126,7 @@ impl Document {
                     segment: s.segment,
                     error: s.error.clone(),
                     condition: s.failure.as_ref().map(|f| f.condition()),
+                    norm_minimum: s.norm_minimum.map(|m| (m.t, m.value)),
                     theorem2_violated: violated,
                     candidates: s.candidates.iter().map(|c| (c.candidate.u, c.length)).collect(),
                     chosen: s.chosen,

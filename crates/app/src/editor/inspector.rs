@@ -19,6 +19,7 @@ pub type Edit = Option<(Project, String)>;
 
 const BAD: Color32 = Color32::from_rgb(200, 35, 35);
 const GOOD: Color32 = Color32::from_rgb(30, 140, 60);
+const WARN: Color32 = Color32::from_rgb(200, 120, 20);
 
 fn validated(p: Project) -> Result<Project, String> {
     p.validate().map_err(|e| e.to_string())?;
@@ -415,6 +416,19 @@ fn segments(ui: &mut Ui, doc: &Document) -> Edit {
                 ui.label(RichText::new(format!("Segment {l}: FAILS{cond}")).color(BAD).strong());
                 ui.label(RichText::new(e).color(BAD).small());
             }
+        }
+        if let Some((t, r)) = s.norm_minimum
+            && r < g3motion_solver::solution::NORM_WARNING
+        {
+            ui.label(
+                RichText::new(format!(
+                    "Segment {l}: |q|² dips to {r:.1e} at t = {t:.3}: near a pole, the centre and the \
+                     trajectories are amplified {:.0e}×",
+                    1.0 / r
+                ))
+                .color(WARN)
+                .small(),
+            );
         }
         if !s.theorem2_violated.is_empty() {
             ui.label(

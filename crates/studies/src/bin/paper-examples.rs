@@ -5,6 +5,7 @@
 //! `docs/paper-examples.md`.
 
 use anyhow::{Context, Result};
+use g3motion_solver::solution::NORM_WARNING;
 use g3motion_solver::{Motion, Project, Solution};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -32,15 +33,17 @@ fn q4(v: [f64; 4]) -> String {
 }
 
 fn segment_table(md: &mut String, sol: &Solution) {
-    let _ =
-        writeln!(md, "| segment | real roots of (21) | admissible u | chosen u | v | status | precision | Theorem 2 |");
-    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(
+        md,
+        "| segment | real roots of (21) | admissible u | chosen u | v | status | precision | Theorem 2 | min \\|q\\|^2 (at t) |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|");
     for s in &sol.segments {
         let roots: Vec<String> = s.roots.iter().map(|r| format!("{r:.9}")).collect();
         let adm: Vec<String> = s.candidates.iter().map(|c| format!("{:.9}", c.candidate.u)).collect();
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             s.segment,
             if roots.is_empty() { "none".into() } else { roots.join(", ") },
             if adm.is_empty() { "none".into() } else { adm.join(", ") },
@@ -49,6 +52,27 @@ fn segment_table(md: &mut String, sol: &Solution) {
             s.error.clone().map_or("admissible".into(), |e| e.replace('|', "\\|")),
             s.precision.map_or("–".into(), |p| format!("{p:?}")),
             s.theorems.map_or("–", |t| if t.theorem_2 { "holds" } else { "does not hold" }),
+            s.norm_minimum.map_or("–".into(), |m| format!(
+                "{}{:.3e} ({:.4})",
+                if m.value < NORM_WARNING { "**near pole** " } else { "" },
+                m.value,
+                m.t
+            )),
+        );
+    }
+    let poles: Vec<String> = sol
+        .segments
+        .iter()
+        .filter_map(|s| s.norm_minimum.filter(|m| m.value < NORM_WARNING).map(|m| (s.segment, m)))
+        .map(|(l, m)| format!("segment {l} (|q|^2 = {:.1e} at t = {:.4})", m.value, m.t))
+        .collect();
+    if !poles.is_empty() {
+        let _ = writeln!(
+            md,
+            "\nAdmissible by (19), but near a pole of the rational motion: {}. There the quartic nearly passes \
+             through zero, so the rotation swings round within a small fraction of the segment and the centre \
+             `w / |q|^2` (and every point trajectory) is amplified by the inverse of that value.",
+            poles.join(", ")
         );
     }
 }
