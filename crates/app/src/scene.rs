@@ -96,7 +96,7 @@ impl StaticScene {
         }
         let mut poses = Vec::with_capacity(k + 1);
         if opts.trajectories {
-            for seg in &motion.segments {
+            for seg in motion.segments() {
                 poses.clear();
                 poses.extend((0..=k).map(|i| seg.pose(i as f64 / k as f64)));
                 let failing = seg.failure.is_some();

@@ -61,7 +61,7 @@ fn poses(c: &mut Criterion) {
     let m = Motion::new(&p).unwrap();
     // (Algorithm 1's bisector rule leaves a few segments withheld as extreme; they evaluate
     // their display fallback, at the same cost.)
-    let failing = m.segments.iter().filter(|s| s.failure.is_some()).count();
+    let failing = m.segments().iter().filter(|s| s.failure.is_some()).count();
     eprintln!("pose benchmarks on 1,000 segments, {failing} of them with the display fallback");
     let n = 1_000_000;
     let params: Vec<f64> = (0..n).map(|i| 1000.0 * ((i as f64 * 0.618_033_988_75) % 1.0)).collect();

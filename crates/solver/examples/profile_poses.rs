@@ -35,7 +35,7 @@ fn main() {
         for _ in 0..reps {
             for (s, o) in black_box(&params).iter().zip(out.iter_mut()) {
                 let (l, u) = locate(*s, n);
-                *o = m.segments[l - 1].pose(u);
+                *o = m.segments()[l - 1].pose(u);
             }
             black_box(&out);
         }

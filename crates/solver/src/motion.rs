@@ -193,8 +193,9 @@ pub struct Motion {
     pub data: Prepared,
     /// The spherical solve, segment by segment.
     pub spherical: SphericalSpline,
-    /// The segments' curves.
-    pub segments: Vec<MotionSegment>,
+    /// The segments' curves (read through [`Motion::segments`]: the SIMD layout `kernels` is
+    /// derived from them).
+    segments: Vec<MotionSegment>,
     /// Playback time `= time_scale * s_data + time_offset`.
     pub time_scale: f64,
     /// See `time_scale`.
@@ -260,6 +261,11 @@ impl Motion {
             })
             .collect();
         Motion { data, spherical, segments, time_scale, time_offset, kernels }
+    }
+
+    /// The segments' curves, `segments()[l - 1]` for segment `l`.
+    pub fn segments(&self) -> &[MotionSegment] {
+        &self.segments
     }
 
     /// The number of segments `N`.

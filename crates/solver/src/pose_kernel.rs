@@ -37,6 +37,12 @@ pub struct PoseKernel {
     w: [[[f64; 4]; 8]; 2],
 }
 
+// The alignment `_mm256_load_pd` relies on.
+const _: () = assert!(
+    core::mem::align_of::<PoseKernel>() == 32 && core::mem::offset_of!(PoseKernel, w) % 32 == 0,
+    "PoseKernel rows must be 32-byte aligned"
+);
+
 impl PoseKernel {
     /// From the two-sided power forms of `q` (scalar first, as everywhere in the solver) and `w`.
     pub fn new(q: &TwoSidedPower<DVec4, 5>, w: &TwoSidedPower<DVec3, 8>) -> Self {
@@ -70,7 +76,9 @@ impl PoseKernel {
     pub fn pose_fma_half(&self, side: usize, x: f64) -> Pose {
         use std::arch::x86_64::*;
         let (q, w) = (&self.q[side], &self.w[side]);
-        // SAFETY: every pointer is that of a `[f64; 4]`, 32 bytes, readable (and aligned).
+        // SAFETY: every pointer is that of a `[f64; 4]` of `self`, 32 readable bytes; it is
+        // 32-byte aligned because `PoseKernel` is `align(32)` and every row sits at a multiple
+        // of 32 bytes from its start (`repr(C)`: `q` at 0, `w` at 320; checked below).
         let ld = |a: &[f64; 4]| unsafe { _mm256_load_pd(a.as_ptr()) };
         let xv = _mm256_set1_pd(x);
         let x2 = _mm256_mul_pd(xv, xv);

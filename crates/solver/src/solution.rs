@@ -106,7 +106,6 @@ pub struct SegmentOut {
     pub time_map: TimeMapKind,
 }
 
-/// What Algorithm 1 did.
 /// Where `|q|^2` is smallest on a segment.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct NormMinimum {
@@ -130,6 +129,7 @@ pub struct CandidateReport {
     pub length: f64,
 }
 
+/// What Algorithm 1 did.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Algorithm1Out {
     /// Whether it ran.
@@ -196,7 +196,7 @@ impl Solution {
             .spherical
             .segments
             .iter()
-            .zip(&motion.segments)
+            .zip(motion.segments())
             .map(|(s, m)| {
                 let a: Option<&SegmentAnalysis> = s.analysis.as_ref().ok();
                 let cand = s.candidate();

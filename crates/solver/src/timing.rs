@@ -52,9 +52,10 @@ struct Inverse {
     value: [f64; 8],
     slope: [f64; 7],
     panels: [[f64; 5]; INVERSE_PANELS],
-    /// `8 u sum |value_k|`: a bound of the rounding error of `sigma(t) - sigma(0)` evaluated from
-    /// `value` on `[0, 1]` (Estrin's scheme does three multiply-adds in a row per term, Higham
-    /// §5.1), and the residual at which the iteration stops.
+    /// `12 u sum |value_k|`: a bound of the rounding error of `sigma(t) - sigma(0)` evaluated from
+    /// `value` on `[0, 1]` by Estrin's scheme (a term meets the rounding of `t^2`, `t^4` and of
+    /// three multiply-adds, twice each without FMA: at most about 10 roundings; Higham §5.1),
+    /// and the residual at which the iteration stops.
     tolerance: f64,
 }
 
@@ -68,15 +69,18 @@ impl Inverse {
         let panels = core::array::from_fn(|i| {
             let ((s0, v0), (s1, v1)) = (at(i), at(i + 1));
             let ds = s1 - s0;
+            // A panel of zero width in floating point (the map increases, so only by rounding)
+            // gets the guess `t_i`: `inv_ds = 0` keeps `y` finite.
+            let inv_ds = if ds > 0.0 { 1.0 / ds } else { 0.0 };
             let (d0, d1) = (ds / (h * v0), ds / (h * v1));
             let c = if d0 > 0.0 && d1 > 0.0 && d0.max(d1) < 8.0 {
                 [d0, 3.0 - 2.0 * d0 - d1, d0 + d1 - 2.0]
             } else {
                 [1.0, 0.0, 0.0]
             };
-            [s0, 1.0 / ds, c[0], c[1], c[2]]
+            [s0, inv_ds, c[0], c[1], c[2]]
         });
-        let tolerance = 8.0 * f64::EPSILON * value.iter().map(|v| v.abs()).sum::<f64>();
+        let tolerance = 12.0 * f64::EPSILON * value.iter().map(|v| v.abs()).sum::<f64>();
         Inverse { value, slope, panels, tolerance }
     }
 }
@@ -180,7 +184,7 @@ impl TimeMap {
     /// The `t` in `[0, 1]` with `sigma(t) = s` (clamped): Newton's method safeguarded by
     /// bisection on the increasing map, on `sigma - sigma(0)` so that the residual is resolved
     /// relative to the segment's own length, not to the magnitude of the time; it stops when a step
-    /// or the residual reaches the rounding level (of the evaluation: `8 u sum |a_k|` for the
+    /// or the residual reaches the rounding level (of the evaluation: `12 u sum |a_k|` for the
     /// power coefficients `a_k`). A table of `sigma` and `sigma'` at `t = i / 8`
     /// gives the bracket (the panel holding `s`) and the first guess (the cubic Hermite
     /// interpolant of the inverse on that panel), close enough that one to three steps reach
@@ -222,7 +226,9 @@ impl TimeMap {
         let [s0, inv_ds, c1, c2, c3] = inv.panels[i];
         let h = 1.0 / INVERSE_PANELS as f64;
         let (mut lo, mut hi) = (i as f64 * h, (i + 1) as f64 * h);
-        let y = ((target - s0) * inv_ds).clamp(0.0, 1.0);
+        // `max` before `min`: NaN becomes 0 (`clamp` would keep it).
+        #[allow(clippy::manual_clamp)]
+        let y = ((target - s0) * inv_ds).max(0.0).min(1.0);
         let mut t = (lo + h * (y * (c1 + y * (c2 + y * c3)))).clamp(lo, hi);
         for step in 0..60 {
             let (v, d) = estrin_d1::<FMA>(&inv.value, &inv.slope, t);

@@ -59,7 +59,7 @@ fn check_centre_conditions(m: &Motion) -> (usize, f64) {
     let d = &m.data;
     let mut worst: f64 = 0.0;
     let mut count = 0;
-    for (seg, ms) in m.spherical.segments.iter().zip(&m.segments) {
+    for (seg, ms) in m.spherical.segments.iter().zip(m.segments()) {
         let (Some(cand), Some(w)) = (seg.candidate(), ms.w_bezier) else { continue };
         let qa = bezier::TwoSidedPower::from_bezier(&cand.control_points);
         let wa = bezier::TwoSidedPower::from_bezier(&w);
@@ -135,14 +135,14 @@ fn trajectories_are_the_rational_bezier_curves_and_g3_at_knots() {
         assert!(m.all_admissible(), "random smooth motion {k} not admissible");
         for &ph in &p.body_points {
             let ph = DVec3::from_array(ph);
-            let curves: Vec<_> = m.segments.iter().map(|s| s.trajectory(ph).unwrap()).collect();
+            let curves: Vec<_> = m.segments().iter().map(|s| s.trajectory(ph).unwrap()).collect();
             // Equal to c + R p_hat to rounding.
             for (l, curve) in curves.iter().enumerate() {
                 for i in 0..=10 {
                     let t = i as f64 / 10.0;
                     let pose = m.pose(l as f64 + t);
                     let direct = pose.translation + pose.rotation * ph;
-                    let q = m.segments[l].q_bezier;
+                    let q = m.segments()[l].q_bezier;
                     let chi = rotation_matrix(bezier::eval(&q, t));
                     let c = pose.translation;
                     let via_chi = c + chi * ph;
@@ -194,8 +194,8 @@ fn c0_jump_would_be_detected() {
     let mut rng = Rng::new(3);
     let m = Motion::new(&random_pose_project(&mut rng, 5)).unwrap();
     let ph = DVec3::new(0.5, 0.25, 0.125);
-    let a = m.segments[0].trajectory(ph).unwrap();
-    let mut b = m.segments[1].trajectory(ph).unwrap();
+    let a = m.segments()[0].trajectory(ph).unwrap();
+    let mut b = m.segments()[1].trajectory(ph).unwrap();
     b.points[3] += DVec3::splat(1e-3);
     let left = CurveGeometry::new(&a.derivatives(1.0));
     let right = CurveGeometry::new(&b.derivatives(0.0));
@@ -276,7 +276,7 @@ fn three_keyframes_from_poses_alone_fail_assumption_6_with_a_typed_error() {
             other => panic!("segment {}: {other:?}", s.segment),
         }
     }
-    assert!(m.segments.iter().all(|s| s.is_fallback()));
+    assert!(m.segments().iter().all(|s| s.is_fallback()));
 }
 
 /// The largest rotation angle between the motion and the truth over `samples` times.
@@ -356,7 +356,7 @@ fn pose_kernel_agrees_with_the_scalar_path() {
         for (s, batch) in params.iter().zip(&out) {
             let l = ((*s as usize) + 1).min(n);
             let t = s - (l - 1) as f64;
-            let scalar = m.segments[l - 1].pose(t);
+            let scalar = m.segments()[l - 1].pose(t);
             for p in [*batch, m.pose(*s)] {
                 let dq = (p.rotation - scalar.rotation).length();
                 let dc = (p.translation - scalar.translation).length();
@@ -380,12 +380,26 @@ fn time_map_inversion_steps() {
     for (name, m) in &motions {
         let (mut total, mut worst, mut count) = (0usize, 0usize, 0usize);
         let mut hist = [0usize; 8];
-        for seg in &m.segments {
+        for seg in m.segments() {
             let tm = &seg.time_map;
             for i in 1..200 {
                 let t = i as f64 / 200.0;
                 let (s, _) = tm.eval(t);
                 let (back, steps) = tm.invert_counting(s);
+                // The FMA build of the same iteration (what AVX2/FMA machines run) lands on the
+                // same parameter to rounding.
+                #[cfg(target_arch = "x86_64")]
+                if std::arch::is_x86_feature_detected!("fma") {
+                    // SAFETY: FMA checked on the line above.
+                    let fused = unsafe { tm.invert_fma(s) };
+                    let (s_fused, d) = tm.eval(fused);
+                    let span = (tm.bezier[7] - tm.bezier[0]).abs().max(s.abs());
+                    assert!(
+                        (s_fused - s).abs() <= 16.0 * f64::EPSILON * span
+                            || (fused - back).abs() <= 1e-12 * (1.0 + 1.0 / d.abs()),
+                        "{name}: invert_fma {fused} vs invert {back}"
+                    );
+                }
                 let (s_back, d) = tm.eval(back);
                 assert!(
                     (s_back - s).abs()
@@ -412,7 +426,7 @@ fn time_map_inversion_steps() {
 fn norm_minimum_matches_dense_sampling() {
     for k in 1..=4 {
         let m = verify_common::example_motion(k);
-        for seg in &m.segments {
+        for seg in m.segments() {
             let Some((t, r)) = seg.norm_minimum() else {
                 assert!(seg.is_fallback());
                 continue;

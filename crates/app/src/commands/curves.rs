@@ -40,7 +40,7 @@ pub fn run(path: &Path, out: &Path, extra: &[[f64; 3]]) -> Result<ExitCode> {
         .map(|p| PointCurves {
             body_point: *p,
             segments: motion
-                .segments
+                .segments()
                 .iter()
                 .map(|s| SegmentCurve {
                     segment: s.segment,

@@ -150,14 +150,19 @@ impl Document {
         self.project.keyframes.len()
     }
 
-    /// The failing segments' numbers and conditions, e.g. "3 (21), 5 (19)".
+    /// The failing segments' numbers and conditions, e.g. "3 (21), 5 (19)": the first five, then
+    /// how many more.
     pub fn failing_summary(&self) -> String {
-        let items: Vec<String> = self
-            .segments
+        const SHOWN: usize = 5;
+        let failing: Vec<&SegmentStatus> = self.segments.iter().filter(|s| s.error.is_some()).collect();
+        let mut items: Vec<String> = failing
             .iter()
-            .filter(|s| s.error.is_some())
+            .take(SHOWN)
             .map(|s| format!("{} {}", s.segment, s.condition.unwrap_or("")).trim_end().to_string())
             .collect();
+        if failing.len() > SHOWN {
+            items.push(format!("… {} more", failing.len() - SHOWN));
+        }
         items.join(", ")
     }
 

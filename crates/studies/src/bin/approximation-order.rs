@@ -95,10 +95,10 @@ fn measure(h: f64) -> Result<Row> {
     let p = project(h, true);
     let m = Motion::new(&p)?;
     let n = m.segment_count();
-    let admissible = m.segments.iter().filter(|s| s.failure.is_none()).count();
+    let admissible = m.segments().iter().filter(|s| s.failure.is_none()).count();
     let mut geometric: f64 = 0.0;
     let mut timed: f64 = 0.0;
-    for seg in m.segments.iter().filter(|s| s.failure.is_none()) {
+    for seg in m.segments().iter().filter(|s| s.failure.is_none()) {
         let l = seg.segment;
         for i in 1..SAMPLES_PER_SEGMENT {
             let t = i as f64 / SAMPLES_PER_SEGMENT as f64;
@@ -113,9 +113,9 @@ fn measure(h: f64) -> Result<Row> {
     }
     let pe = project(h, false);
     let me = Motion::new(&pe)?;
-    let estimated_admissible = me.segments.iter().filter(|s| s.failure.is_none()).count();
+    let estimated_admissible = me.segments().iter().filter(|s| s.failure.is_none()).count();
     let mut estimated_geometric: f64 = 0.0;
-    for seg in me.segments.iter().filter(|s| s.failure.is_none()) {
+    for seg in me.segments().iter().filter(|s| s.failure.is_none()) {
         let l = seg.segment;
         for i in 1..SAMPLES_PER_SEGMENT {
             let t = i as f64 / SAMPLES_PER_SEGMENT as f64;

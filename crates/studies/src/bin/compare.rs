@@ -87,7 +87,8 @@ const COUNT_POSES: usize = 50_000;
 /// scheme (4 FMAs on 4 lanes: 32), the degree-7 `w` likewise (7 FMAs on 3 useful lanes: 42),
 /// `|q|^2` (7), `sqrt(r) / r` (1), `q sqrt(r) / r` (4), `w / r` (3).
 const EVAL_ADD_MUL: f64 = 94.0;
-/// Packed 4-wide instructions among them: 11 FMAs, the multiplies of `|q|^2`, of `q` and of `w`.
+/// Packed 4-wide instructions among them, as compiled (LLVM computes `x^2`, `x^4` in scalar
+/// registers and broadcasts them): 11 FMAs, the multiplies of `|q|^2`, of `q` and of `w`.
 const EVAL_PACKED: f64 = 14.0;
 /// Scalar adds and multiplies among them (`locate_half`, `x^2`, `x^4`, the horizontal sum of
 /// `|q|^2`: 1 packed 2-wide add and 1 scalar, counted as 2 here, `sqrt(r) / r`).
@@ -497,7 +498,7 @@ fn g3_errors(m: &Motion, times: &[f64]) -> G3Acc {
         let centre = (p.translation - c).length();
         e.rot = e.rot.max(rot);
         e.centre = e.centre.max(centre);
-        if m.segments[locate(s, n).0 - 1].failure.is_none() {
+        if m.segments()[locate(s, n).0 - 1].failure.is_none() {
             e.rot_adm = e.rot_adm.max(rot);
             e.centre_adm = e.centre_adm.max(centre);
         }
@@ -525,7 +526,7 @@ fn dd_count(m: &Motion) -> usize {
 }
 
 fn admissible(m: &Motion) -> usize {
-    m.segments.iter().filter(|s| s.failure.is_none()).count()
+    m.segments().iter().filter(|s| s.failure.is_none()).count()
 }
 
 fn measure_size(
