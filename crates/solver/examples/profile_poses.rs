@@ -61,6 +61,22 @@ fn main() {
         }
         by_sorted_time = by_sorted_time.min(t.elapsed().as_nanos() as f64 / per);
     }
+    // A large batch at 10,000 keyframes: 1,000,000 equally spaced parameters (56 MB of output).
+    let big = match Motion::new(&smooth_motion_project(10_000, 0.5, 50.0)) {
+        Ok(m) => m,
+        Err(e) => return eprintln!("{e}"),
+    };
+    let nb = big.segment_count() as f64;
+    let big_params: Vec<f64> = (0..1_000_000).map(|i| nb * i as f64 / 1e6).collect();
+    let mut big_out = vec![Pose::default(); big_params.len()];
+    let mut large = f64::INFINITY;
+    for _ in 0..7 {
+        let t = Instant::now();
+        big.poses(black_box(&big_params), &mut big_out);
+        black_box(&big_out);
+        large = large.min(t.elapsed().as_nanos() as f64 / 1e6);
+    }
+    println!("1e6 equally spaced poses at 10,000 keyframes: {large:.2} ns/pose (fastest of 7)");
     println!(
         "fastest of 15 rounds: poses {fast:.2} ns/pose, scalar loop {scalar:.2} ns/pose (ratio {:.2}), \
          pose() in a loop {single:.2} ns/pose, poses_at_times: random times {by_time:.2} ns/pose, sorted {by_sorted_time:.2} ns/pose",
