@@ -150,34 +150,7 @@ impl MotionSegment {
     /// can be missed: this is a diagnostic, not a certificate).
     pub fn norm_minimum(&self) -> Option<(f64, f64)> {
         let SegmentCurve::Exact { q, .. } = &self.curve else { return None };
-        let r = |t: f64| q.eval(t).length_squared();
-        const SAMPLES: usize = 64;
-        let (mut best_t, mut best) = (0.0, r(0.0));
-        for i in 1..=SAMPLES {
-            let t = i as f64 / SAMPLES as f64;
-            let v = r(t);
-            if v < best {
-                (best_t, best) = (t, v);
-            }
-        }
-        let h = 1.0 / SAMPLES as f64;
-        let (mut a, mut b) = ((best_t - h).max(0.0), (best_t + h).min(1.0));
-        let g = 0.5 * (5f64.sqrt() - 1.0);
-        let (mut x1, mut x2) = (b - g * (b - a), a + g * (b - a));
-        let (mut f1, mut f2) = (r(x1), r(x2));
-        while b - a > 1e-9 {
-            if f1 < f2 {
-                (b, x2, f2) = (x2, x1, f1);
-                x1 = b - g * (b - a);
-                f1 = r(x1);
-            } else {
-                (a, x1, f1) = (x1, x2, f2);
-                x2 = a + g * (b - a);
-                f2 = r(x2);
-            }
-        }
-        let (t, v) = if f1 < f2 { (x1, f1) } else { (x2, f2) };
-        Some(if v < best { (t, v) } else { (best_t, best) })
+        Some(norm_minimum(q))
     }
 
     /// The exact trajectory of body point `p_hat` over this segment (solved segments only).
@@ -479,16 +452,64 @@ impl Motion {
     }
 }
 
-/// The repair mode of [`U3Mode::Repair`]: Algorithm 1 at the knots of failing segments, the
-/// set of knots growing until every segment is admissible or no knot is left to add. Only the
-/// segments next to a knot whose data changed are solved again.
+/// The smallest `|q(t)|^2` on `[0, 1]` and where, `(t, value)`: the smallest of 65 equally
+/// spaced samples, refined by golden-section search on the two intervals beside it to `1e-9` in
+/// `t` (see [`MotionSegment::norm_minimum`]).
+pub fn norm_minimum(q: &TwoSidedPower<DVec4, 5>) -> (f64, f64) {
+    let r = |t: f64| q.eval(t).length_squared();
+    const SAMPLES: usize = 64;
+    let (mut best_t, mut best) = (0.0, r(0.0));
+    for i in 1..=SAMPLES {
+        let t = i as f64 / SAMPLES as f64;
+        let v = r(t);
+        if v < best {
+            (best_t, best) = (t, v);
+        }
+    }
+    let h = 1.0 / SAMPLES as f64;
+    let (mut a, mut b) = ((best_t - h).max(0.0), (best_t + h).min(1.0));
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut x1, mut x2) = (b - g * (b - a), a + g * (b - a));
+    let (mut f1, mut f2) = (r(x1), r(x2));
+    while b - a > 1e-9 {
+        if f1 < f2 {
+            (b, x2, f2) = (x2, x1, f1);
+            x1 = b - g * (b - a);
+            f1 = r(x1);
+        } else {
+            (a, x1, f1) = (x1, x2, f2);
+            x2 = a + g * (b - a);
+            f2 = r(x2);
+        }
+    }
+    let (t, v) = if f1 < f2 { (x1, f1) } else { (x2, f2) };
+    if v < best { (t, v) } else { (best_t, best) }
+}
+
+/// Below this smallest `|q|^2` on a segment the motion nears a pole: the centre and the point
+/// trajectories are amplified more than 100 times there. Reports warn about it, and the repair
+/// mode treats such a segment like a failing one.
+pub const NORM_WARNING: f64 = 1e-2;
+
+/// Whether a solved segment needs the repair: no admissible candidate, or one that nears a pole.
+fn needs_repair(s: &crate::spline::SphericalSegment) -> bool {
+    match s.candidate() {
+        None => true,
+        Some(c) => norm_minimum(&TwoSidedPower::from_bezier(&c.control_points)).1 < NORM_WARNING,
+    }
+}
+
+/// The repair mode of [`U3Mode::Repair`]: Algorithm 1 at the knots of failing segments — no
+/// admissible candidate, or one whose `|q|^2` dips below [`NORM_WARNING`] (a near pole) — the
+/// set of knots growing until no segment fails or no knot is left to add. Only the segments
+/// next to a knot whose data changed are solved again.
 fn repair(data: &mut Prepared, spherical: &mut SphericalSpline, choice: impl Fn(usize) -> crate::segment::RootChoice) {
     let n1 = data.len();
     let mut mask = vec![false; n1];
     loop {
         let mut grew = false;
         for s in &spherical.segments {
-            if s.candidate().is_none() {
+            if needs_repair(s) {
                 for i in [s.segment - 1, s.segment] {
                     grew |= !mask[i];
                     mask[i] = true;

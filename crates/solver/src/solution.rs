@@ -115,9 +115,7 @@ pub struct NormMinimum {
     pub value: f64,
 }
 
-/// Below this smallest `|q|^2` on a segment, reports warn that the motion nears a pole (the
-/// centre and the point trajectories amplified more than 100 times).
-pub const NORM_WARNING: f64 = 1e-2;
+pub use crate::motion::NORM_WARNING;
 
 /// An admissible candidate as reported: its fields and its length (the paper's criterion).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]

@@ -446,3 +446,29 @@ fn norm_minimum_matches_dense_sampling() {
         }
     }
 }
+
+/// The repair mode treats a near pole like a failure: Example 4's data with `U^[3]` estimated and
+/// the default pipeline have one at segment 1 (`|q|^2` about 3e-6) without it; with it no
+/// segment dips below `NORM_WARNING` and every segment stays admissible.
+#[test]
+fn repair_mode_removes_near_poles() {
+    let mut p = example("example4.json");
+    p.algorithm1 = true;
+    p.u3_rule = g3motion_solver::prepare::U3Mode::Repair;
+    for k in &mut p.keyframes {
+        k.u3 = None;
+    }
+    // Without the repair, Algorithm 1's nearest rule is applied nowhere: the near pole is there.
+    let mut plain = p.clone();
+    plain.algorithm1 = false;
+    let m0 = Motion::new(&plain).unwrap();
+    let r0 = m0.segments()[0].norm_minimum().expect("segment 1 solved").1;
+    assert!(r0 < g3motion_solver::solution::NORM_WARNING, "{r0}");
+    let m = Motion::new(&p).unwrap();
+    assert!(m.all_admissible());
+    for seg in m.segments() {
+        let (t, r) = seg.norm_minimum().expect("solved");
+        println!("segment {}: min |q|^2 {r:.3e} at t = {t:.3}", seg.segment);
+        assert!(r >= g3motion_solver::solution::NORM_WARNING, "segment {}: {r}", seg.segment);
+    }
+}
