@@ -19,6 +19,49 @@ fn register_font() {
     let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT);
 }
 
+/// The corner of the plot where the legend covers the fewest points of the curves (each line
+/// sampled at 16 points per segment, in the plot's log coordinates); lower right on a tie.
+fn legend_position(series: &[Series], xr: (f64, f64), yr: (f64, f64), size: (u32, u32)) -> SeriesLabelPosition {
+    // The legend's extent as fractions of the plotting area: about 21 px a line, 8 px a
+    // character and 40 px for the sample line and padding; the area is the image less the
+    // caption, the label areas and the margins.
+    let (pw, ph) = (f64::from(size.0).max(200.0) - 106.0, f64::from(size.1).max(200.0) - 110.0);
+    let chars = series.iter().map(|s| s.name.chars().count()).max().unwrap_or(0) as f64;
+    let (w, h) = (((chars * 8.0 + 40.0) / pw).min(1.0), ((series.len() as f64 * 21.0 + 10.0) / ph).min(1.0));
+    let norm = |v: f64, (lo, hi): (f64, f64)| (v.ln() - lo.ln()) / (hi.ln() - lo.ln());
+    let mut samples = Vec::new();
+    for s in series {
+        let p: Vec<(f64, f64)> = s.points.iter().copied().filter(|p| p.0 > 0.0 && p.1 > 0.0).collect();
+        for pair in p.windows(2) {
+            let (a, b) = ((norm(pair[0].0, xr), norm(pair[0].1, yr)), (norm(pair[1].0, xr), norm(pair[1].1, yr)));
+            samples.extend((0..=16).map(|k| {
+                let f = k as f64 / 16.0;
+                (a.0 + f * (b.0 - a.0), a.1 + f * (b.1 - a.1))
+            }));
+        }
+        samples.extend(p.iter().map(|&(x, y)| (norm(x, xr), norm(y, yr))));
+    }
+    let corners = [
+        (SeriesLabelPosition::LowerRight, (1.0 - w, 0.0)),
+        (SeriesLabelPosition::UpperRight, (1.0 - w, 1.0 - h)),
+        (SeriesLabelPosition::LowerLeft, (0.0, 0.0)),
+        (SeriesLabelPosition::UpperLeft, (0.0, 1.0 - h)),
+        (SeriesLabelPosition::MiddleRight, (1.0 - w, 0.5 - h / 2.0)),
+        (SeriesLabelPosition::MiddleLeft, (0.0, 0.5 - h / 2.0)),
+    ];
+    let covered = |(x0, y0): (f64, f64)| {
+        samples.iter().filter(|&&(x, y)| x >= x0 && x <= x0 + w && y >= y0 && y <= y0 + h).count()
+    };
+    let mut best = (usize::MAX, SeriesLabelPosition::LowerRight);
+    for (pos, origin) in corners {
+        let c = covered(origin);
+        if c < best.0 {
+            best = (c, pos);
+        }
+    }
+    best.1
+}
+
 /// Draws `series` on log-log axes into `path` (PNG, `w x h`).
 ///
 /// # Errors
@@ -75,9 +118,39 @@ pub fn loglog(
         .background_style(WHITE.mix(0.9))
         .border_style(BLACK)
         .label_font(("sans-serif", 15))
-        .position(SeriesLabelPosition::LowerRight)
+        .position(legend_position(series, (xmin / 1.5, xmax * 1.5), (ymin / 5.0, ymax * 5.0), size))
         .draw()
         .map_err(|e| anyhow!("{e}"))?;
     root.present().map_err(|e| anyhow!("{}: {e}", path.display()))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod legend_tests {
+    use super::*;
+
+    fn series(points: Vec<(f64, f64)>) -> Vec<Series> {
+        vec![Series { name: "a curve".into(), colour: RED, points }]
+    }
+
+    #[test]
+    fn the_legend_avoids_the_curves() {
+        let (xr, yr) = ((1.0, 1e4), (1e-3, 1.0));
+        // A curve along the bottom: the legend goes to the top.
+        let low = series(vec![(1.0, 1.2e-3), (10.0, 1.2e-3), (100.0, 1.2e-3), (1e3, 1.2e-3), (1e4, 1.2e-3)]);
+        let p = legend_position(&low, xr, yr, (900, 600));
+        assert!(
+            matches!(
+                p,
+                SeriesLabelPosition::UpperRight
+                    | SeriesLabelPosition::UpperLeft
+                    | SeriesLabelPosition::MiddleRight
+                    | SeriesLabelPosition::MiddleLeft
+            ),
+            "{p:?}"
+        );
+        // A curve along the top: the default, lower right.
+        let high = series(vec![(1.0, 0.9), (1e4, 0.9)]);
+        assert!(matches!(legend_position(&high, xr, yr, (900, 600)), SeriesLabelPosition::LowerRight));
+    }
 }
