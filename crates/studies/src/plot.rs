@@ -19,8 +19,9 @@ fn register_font() {
     let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT);
 }
 
-/// The corner of the plot where the legend covers the fewest points of the curves (each line
-/// sampled at 16 points per segment, in the plot's log coordinates); lower right on a tie.
+/// Where the legend covers the fewest points of the curves (each line sampled at 16 points per
+/// segment, in the plot's log coordinates): a corner (lower right on a tie), else a place of a
+/// 9 x 9 grid over the plotting area.
 fn legend_position(series: &[Series], xr: (f64, f64), yr: (f64, f64), size: (u32, u32)) -> SeriesLabelPosition {
     // The legend's extent as fractions of the plotting area: about 21 px a line, 8 px a
     // character and 40 px for the sample line and padding; the area is the image less the
@@ -41,25 +42,25 @@ fn legend_position(series: &[Series], xr: (f64, f64), yr: (f64, f64), size: (u32
         }
         samples.extend(p.iter().map(|&(x, y)| (norm(x, xr), norm(y, yr))));
     }
-    let corners = [
-        (SeriesLabelPosition::LowerRight, (1.0 - w, 0.0)),
-        (SeriesLabelPosition::UpperRight, (1.0 - w, 1.0 - h)),
-        (SeriesLabelPosition::LowerLeft, (0.0, 0.0)),
-        (SeriesLabelPosition::UpperLeft, (0.0, 1.0 - h)),
-        (SeriesLabelPosition::MiddleRight, (1.0 - w, 0.5 - h / 2.0)),
-        (SeriesLabelPosition::MiddleLeft, (0.0, 0.5 - h / 2.0)),
-    ];
     let covered = |(x0, y0): (f64, f64)| {
         samples.iter().filter(|&&(x, y)| x >= x0 && x <= x0 + w && y >= y0 && y <= y0 + h).count()
     };
-    let mut best = (usize::MAX, SeriesLabelPosition::LowerRight);
-    for (pos, origin) in corners {
+    // The corners first (a tie keeps the first), then a grid of other places inside the area.
+    let corners = [(1.0 - w, 0.0), (1.0 - w, 1.0 - h), (0.0, 0.0), (0.0, 1.0 - h)];
+    let grid = (0..=8).flat_map(|i| (0..=8).map(move |j| (i as f64 / 8.0 * (1.0 - w), j as f64 / 8.0 * (1.0 - h))));
+    let mut best = (usize::MAX, (1.0 - w, 0.0));
+    for origin in corners.into_iter().chain(grid) {
         let c = covered(origin);
         if c < best.0 {
-            best = (c, pos);
+            best = (c, origin);
         }
     }
-    best.1
+    // Pixels from the plotting area's upper-left corner, a little inside.
+    let (u0, v0) = best.1;
+    SeriesLabelPosition::Coordinate(
+        (u0 * pw).round() as i32 + if u0 > 0.0 { -6 } else { 6 },
+        ((1.0 - v0 - h) * ph).round() as i32 + if v0 > 0.0 { 6 } else { -6 },
+    )
 }
 
 /// Draws `series` on log-log axes into `path` (PNG, `w x h`).
@@ -136,21 +137,20 @@ mod legend_tests {
     #[test]
     fn the_legend_avoids_the_curves() {
         let (xr, yr) = ((1.0, 1e4), (1e-3, 1.0));
-        // A curve along the bottom: the legend goes to the top.
+        let size = (900, 600);
+        // Its top edge, in pixels from the top of the plotting area.
+        let top = |p: SeriesLabelPosition| match p {
+            SeriesLabelPosition::Coordinate(_, y) => y,
+            other => panic!("{other:?}"),
+        };
+        // A curve along the bottom: the legend goes up, above the lower half.
         let low = series(vec![(1.0, 1.2e-3), (10.0, 1.2e-3), (100.0, 1.2e-3), (1e3, 1.2e-3), (1e4, 1.2e-3)]);
-        let p = legend_position(&low, xr, yr, (900, 600));
-        assert!(
-            matches!(
-                p,
-                SeriesLabelPosition::UpperRight
-                    | SeriesLabelPosition::UpperLeft
-                    | SeriesLabelPosition::MiddleRight
-                    | SeriesLabelPosition::MiddleLeft
-            ),
-            "{p:?}"
-        );
-        // A curve along the top: the default, lower right.
+        assert!(top(legend_position(&low, xr, yr, size)) < 200);
+        // A curve along the top: the lower right corner.
         let high = series(vec![(1.0, 0.9), (1e4, 0.9)]);
-        assert!(matches!(legend_position(&high, xr, yr, (900, 600)), SeriesLabelPosition::LowerRight));
+        match legend_position(&high, xr, yr, size) {
+            SeriesLabelPosition::Coordinate(x, y) => assert!(x > 400 && y > 350, "{x}, {y}"),
+            other => panic!("{other:?}"),
+        }
     }
 }
