@@ -1745,17 +1745,26 @@ fn targets(md: &mut String, run: &Run) {
         md,
         "| g3motion | RotationSpline | g3motion | ratio | the rounds' ratios | target |\n|---|---:|---:|---:|---:|---|",
     );
-    for (name, r, g, x, rounds) in rows {
+    for (name, r, g, x, rounds) in &rows {
         let _ = writeln!(
             md,
             "| {name} | {} | {} | {} | {rounds} | {} |",
-            dur(r),
-            dur(g),
-            fmt_ratio(x),
-            verdict(x, TARGET_EVAL)
+            dur(*r),
+            dur(*g),
+            fmt_ratio(*x),
+            verdict(*x, TARGET_EVAL)
         );
     }
     if met < 4 {
+        let (r0, g0, x0) = (rows[0].1, rows[0].2, rows[0].3);
+        let _ = writeln!(
+            md,
+            "\nThe quotient of the medians for equally spaced parameters is {}; the verdict uses the median of the \
+             rounds' ratios, {}, as everywhere in this document (on this shared machine the two differ by the \
+             noise between rounds).",
+            fmt_ratio(r0 / g0),
+            fmt_ratio(x0)
+        );
         let per = eval_of(rs, false) / run.evals as f64;
         let bound =
             eval_bounds(run.lim).into_iter().fold(("", String::new(), 0.0), |a, b| if b.2 > a.2 { b } else { a });
