@@ -18,7 +18,7 @@ use crate::quat::{angular_velocity, to_dquat};
 use crate::segment::SegmentFailure;
 use crate::spline::{SphericalSpline, locate};
 use crate::timing::TimeMap;
-use crate::trajectory::RationalBezier8;
+use crate::trajectory::{RationalBezier8, norm_squared_bernstein};
 use crate::translation::translation_control_points;
 use glam::{DQuat, DVec3, DVec4};
 
@@ -492,10 +492,15 @@ pub fn norm_minimum(q: &TwoSidedPower<DVec4, 5>) -> (f64, f64) {
 pub const NORM_WARNING: f64 = 1e-2;
 
 /// Whether a solved segment needs the repair: no admissible candidate, or one that nears a pole.
+/// The Bernstein coefficients of `|q|^2` bound it from below, so the search of [`norm_minimum`]
+/// runs only where that bound falls under [`NORM_WARNING`].
 fn needs_repair(s: &crate::spline::SphericalSegment) -> bool {
     match s.candidate() {
         None => true,
-        Some(c) => norm_minimum(&TwoSidedPower::from_bezier(&c.control_points)).1 < NORM_WARNING,
+        Some(c) => {
+            let bound = norm_squared_bernstein(&c.control_points).into_iter().fold(f64::INFINITY, f64::min);
+            bound < NORM_WARNING && norm_minimum(&TwoSidedPower::from_bezier(&c.control_points)).1 < NORM_WARNING
+        }
     }
 }
 

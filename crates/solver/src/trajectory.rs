@@ -21,19 +21,32 @@ pub struct RationalBezier8 {
     pub points: [DVec3; 9],
 }
 
+/// The Bernstein coefficients (degree 8) of `r = ||q||^2` for a quartic with control points
+/// `b`: `r_k = sum_{i+j=k} C(4,i) C(4,j) / C(8,k) <B_i, B_j>`. They are the weights of every
+/// point trajectory, and by the convex hull property their minimum bounds `r` from below on
+/// `[0, 1]`.
+pub fn norm_squared_bernstein(b: &[DVec4; 5]) -> [f64; 9] {
+    let mut r = [0.0; 9];
+    for i in 0..5 {
+        for j in 0..5 {
+            r[i + j] += binomial(4, i) * binomial(4, j) / binomial(8, i + j) * b[i].dot(b[j]);
+        }
+    }
+    r
+}
+
 impl RationalBezier8 {
     /// The trajectory of body point `p_hat` for quaternion control points `b` (degree 4) and
     /// translation control points `w` (degree 7).
     pub fn body_point(b: &[DVec4; 5], w: &[DVec3; 8], p_hat: DVec3) -> Self {
         let p = DVec4::new(0.0, p_hat.x, p_hat.y, p_hat.z);
         let we: [DVec3; 9] = elevate(w).try_into().unwrap_or([DVec3::ZERO; 9]);
-        let mut weights = [0.0; 9];
+        let weights = norm_squared_bernstein(b);
         let mut num = we;
         for i in 0..5 {
             for j in 0..5 {
                 let k = i + j;
                 let c = binomial(4, i) * binomial(4, j) / binomial(8, k);
-                weights[k] += c * b[i].dot(b[j]);
                 num[k] += vector_part(mul(mul(b[i], p), conj(b[j]))) * c;
             }
         }

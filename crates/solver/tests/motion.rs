@@ -441,6 +441,12 @@ fn norm_minimum_matches_dense_sampling() {
             }
             println!("example {k} segment {}: min |q|^2 {r:.6e} at {t:.6} (sampled {sr:.6e} at {st:.6})", seg.segment);
             assert!(r <= sr * (1.0 + 1e-9) + 1e-15, "example {k} segment {}: {r} above the sampled {sr}", seg.segment);
+            // The Bernstein coefficients of |q|^2 bound it from below (what the repair mode's
+            // pre-check relies on).
+            let bound = g3motion_solver::trajectory::norm_squared_bernstein(&seg.q_bezier)
+                .into_iter()
+                .fold(f64::INFINITY, f64::min);
+            assert!(bound <= sr * (1.0 + 1e-12), "example {k} segment {}: bound {bound} above {sr}", seg.segment);
             let at = bezier::eval(&seg.q_bezier, t).length_squared();
             assert!((at - r).abs() <= 1e-12 * (1.0 + r), "the reported value is |q(t)|^2 at the reported t");
         }
