@@ -1,12 +1,15 @@
-//! Writes the paper's Examples 1–4 as project files into `assets/examples/` (run from the
-//! repository root: `cargo run -p g3motion-solver --example write_paper_examples`).
+//! Writes the example projects into `assets/examples/` (run from the repository root:
+//! `cargo run -p g3motion-solver --example write_paper_examples`).
 //!
-//! Examples 1 and 2 sample curve (38) with its exact derivatives (39) at `s_i = 0..5`; Example 3
-//! is Table 1 and Example 4 is Table 2 of the paper.
+//! The paper's Examples 1 and 2 sample curve (38) with its exact derivatives (39) at
+//! `s_i = 0..5`; Example 3 is Table 1 and Example 4 is Table 2 of the paper. They use the paper's
+//! own estimator and Algorithm 1 settings. Two more are poses and times alone, the first motions
+//! anyone keys: a turntable (a constant-speed turn about z, 90° a second) and a door that
+//! swings about x while it slides along x (`crate::special`'s planar segments).
 
 use g3motion_solver::examples::curve38;
 use g3motion_solver::prepare::U3Mode;
-use g3motion_solver::project::Reference;
+use g3motion_solver::project::{Estimator, Reference};
 use g3motion_solver::{Keyframe, Project};
 use std::path::Path;
 
@@ -38,6 +41,7 @@ fn curve_project(name: &str, gamma: f64, with_u3: bool) -> Project {
         u3_rule: U3Mode::Bisector,
         cuboid_offset: SPHERICAL_OFFSET,
         reference: Some(Reference::PaperCurve38),
+        estimator: Estimator::PaperLocal,
         keyframes,
         ..Project::default()
     }
@@ -68,9 +72,23 @@ fn table_project(name: &str, gamma: f64, algorithm1: bool, rows: &[Row]) -> Proj
         algorithm1,
         u3_rule: U3Mode::Bisector,
         cuboid_offset: SPHERICAL_OFFSET,
+        estimator: Estimator::PaperLocal,
         keyframes,
         ..Project::default()
     }
+}
+
+/// Keyframes at `t = 0, 1, .., n - 1` of a turn about the unit `axis` by `deg_per_s` degrees a
+/// second, the centre at `centre(t)`: poses and times only.
+fn turn_project(name: &str, n: usize, axis: [f64; 3], deg_per_s: f64, centre: impl Fn(f64) -> [f64; 3]) -> Project {
+    let keyframes = (0..n)
+        .map(|i| {
+            let t = i as f64;
+            let (s, c) = (0.5 * (deg_per_s * t).to_radians()).sin_cos();
+            Keyframe { time: Some(t), ..Keyframe::pose([c, s * axis[0], s * axis[1], s * axis[2]], centre(t)) }
+        })
+        .collect();
+    Project { name: name.into(), cuboid_offset: [1.5, 0.0, 0.0], keyframes, ..Project::default() }
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -99,6 +117,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ("example2.json", curve_project("Example 2: curve (38), U^[3] by Algorithm 1, gamma = 230", 230.0, false)),
         ("example3.json", table_project("Example 3: Table 1, Algorithm 1, gamma = 1200", 1200.0, true, &table1)),
         ("example4.json", table_project("Example 4: Table 2, U^[2] and U^[3] estimated", 1.0, false, &table2)),
+        ("turntable.json", turn_project("Turntable: 90° a second about z", 5, [0.0, 0.0, 1.0], 90.0, |_| [0.0; 3])),
+        (
+            "door-and-slide.json",
+            Project {
+                cuboid_offset: [0.0, 0.0, 0.0],
+                cuboid_half_extents: [0.05, 0.5, 1.0],
+                ..turn_project(
+                    "Door and slide: 22.5° a second about x, sliding along x",
+                    5,
+                    [1.0, 0.0, 0.0],
+                    22.5,
+                    |t| [0.5 * t, 0.0, 0.0],
+                )
+            },
+        ),
     ];
     for (file, p) in projects {
         let path = dir.join(file);

@@ -220,6 +220,27 @@ pub fn algorithm1_ordered(
     opts: &Algorithm1Options,
     order: StepOrder,
 ) -> Result<Algorithm1Result, Algorithm1Error> {
+    algorithm1_masked(q, u, u2_in, u3_hint, mask, mask, opts, order)
+}
+
+/// [`algorithm1_ordered`] with a separate mask for Lines 5–7: `modify[i]` says whether
+/// `U_i^[2]` may be modified where (37) fails at knot `i` (`None`: wherever `mask` acts). A knot
+/// where (37) fails and no modification is allowed keeps its `U^[2]`; its `U^[3]` is still placed
+/// (the nearest rule then lands in the region of one of its two segments at most).
+///
+/// # Errors
+/// As [`algorithm1_ordered`].
+#[allow(clippy::too_many_arguments)]
+pub fn algorithm1_masked(
+    q: &[DVec4],
+    u: &[DVec4],
+    u2_in: &[DVec4],
+    u3_hint: Option<&[DVec4]>,
+    mask: Option<&[bool]>,
+    modify: Option<&[bool]>,
+    opts: &Algorithm1Options,
+    order: StepOrder,
+) -> Result<Algorithm1Result, Algorithm1Error> {
     let n1 = q.len();
     if n1 < 2 || u.len() != n1 || u2_in.len() != n1 {
         return Err(Algorithm1Error::TooFewKeyframes(n1.min(u.len()).min(u2_in.len())));
@@ -233,6 +254,7 @@ pub fn algorithm1_ordered(
         _ => None,
     };
     let active = |i: usize| mask.is_none_or(|m| m.get(i).copied().unwrap_or(true));
+    let may_modify = |i: usize| active(i) && modify.is_none_or(|m| m.get(i).copied().unwrap_or(true));
     let n = n1 - 1;
     let frames = Frames::new(q, u)?;
     for l in 1..=n {
@@ -285,7 +307,7 @@ pub fn algorithm1_ordered(
     }
     // Lines 4–7.
     for l in 1..n {
-        if !active(l) {
+        if !may_modify(l) {
             continue;
         }
         let al = frames.alpha(l, &u2);

@@ -39,7 +39,7 @@ pub fn window(i: usize, n: usize) -> core::ops::Range<usize> {
 ///
 /// `z` and the data are already shifted and scaled; `data[k]` is `f(z_k)` for the first
 /// occurrence of a node and `f'(z_k)` for its repetition (Hermite with multiplicity at most 2).
-fn taylor_at_zero<P: Point>(z: &[f64], data: &[P], out_len: usize) -> Vec<P> {
+pub(crate) fn taylor_at_zero<P: Point>(z: &[f64], data: &[P], out_len: usize) -> Vec<P> {
     let n = z.len();
     // Divided difference table, in place.
     let mut dd: Vec<P> = data.to_vec();

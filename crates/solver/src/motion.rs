@@ -495,6 +495,10 @@ pub const NORM_WARNING: f64 = 1e-2;
 /// The Bernstein coefficients of `|q|^2` bound it from below, so the search of [`norm_minimum`]
 /// runs only where that bound falls under [`NORM_WARNING`].
 fn needs_repair(s: &crate::spline::SphericalSegment) -> bool {
+    if s.kind != crate::special::SegmentKind::General {
+        // Algorithm 1 cannot act on planar and constant segments (their frames are singular).
+        return false;
+    }
     match s.candidate() {
         None => true,
         Some(c) => {

@@ -15,9 +15,11 @@
 //! 5. **Algorithm 1** (when on): `U_i^[3]` for every keyframe whose `u3` is not given, and the
 //!    modification of `U_i^[2]` where (37) fails.
 
-use crate::algorithm1::{Algorithm1Error, Algorithm1Options, Algorithm1Result, StepOrder, U3Rule, algorithm1_ordered};
+use crate::algorithm1::{Algorithm1Error, Algorithm1Options, Algorithm1Result, StepOrder, U3Rule, algorithm1_masked};
 use crate::estimate;
-use crate::project::{InputError, Project};
+use crate::logmap;
+use crate::project::{Estimator, InputError, Project};
+use crate::special::{equal_orientations, plane_basis, project};
 use glam::{DVec3, DVec4};
 use serde::Serialize;
 
@@ -50,6 +52,39 @@ pub struct Sources {
     pub f2: Source,
     /// Of `f_i^[3]`.
     pub f3: Source,
+}
+
+/// Makes the data next to a rest fit a rotating neighbour (see [`crate::special`]): a segment
+/// with a rest at one knot (zero rotation data, equal orientations on the other side) can only be
+/// planar, so the estimated rotation data at its other knot are projected onto the plane
+/// `span(Q_{l-1}, Q_l)`. A knot between two such segments whose planes differ gets zero rotation
+/// data (it would have to lie in both planes). Pinned data are never changed: a segment whose
+/// pinned data leave the plane fails (6) and says so.
+fn project_next_to_rests(q: &[DVec4], u: &mut [DVec4], u2: &mut [DVec4], u3: &mut [DVec4], pinned: &[[bool; 3]]) {
+    let n1 = q.len();
+    let rest = logmap::rests(n1, |j| equal_orientations(q[j - 1], q[j]));
+    // For each knot, the planes it must lie in.
+    let mut planes: Vec<Vec<[DVec4; 2]>> = vec![Vec::new(); n1];
+    for l in 1..n1 {
+        let (a, b) = (l - 1, l);
+        if rest[a] == rest[b] || equal_orientations(q[a], q[b]) {
+            continue;
+        }
+        let moving = if rest[a] { b } else { a };
+        if let Some(basis) = plane_basis(q[a], q[b]) {
+            planes[moving].push(basis);
+        }
+    }
+    for i in 0..n1 {
+        let Some(first) = planes[i].first().copied() else { continue };
+        let same = planes[i].iter().all(|p| (project(&first, p[1]) - p[1]).length() < 1e-12);
+        for (k, x) in [&mut u[i], &mut u2[i], &mut u3[i]].into_iter().enumerate() {
+            if pinned[i][k] {
+                continue;
+            }
+            *x = if same { project(&first, *x) } else { DVec4::ZERO };
+        }
+    }
 }
 
 /// The complete data of every keyframe, as interpolated.
@@ -172,36 +207,67 @@ impl Prepared {
             param.iter().map(|t| t * scale).collect()
         };
         let src = |given: bool| if given { Source::Given } else { Source::Estimated };
+        let given_f: Vec<Option<DVec3>> = kf.iter().map(|k| k.f.map(v3)).collect();
         // Step 4: velocities, then curvature data.
-        let u: Vec<DVec4> =
-            (0..n1).map(|i| given_u[i].unwrap_or_else(|| estimate::velocity_quaternion(&param, &q, i))).collect();
-        let f: Vec<DVec3> =
-            (0..n1).map(|i| kf[i].f.map(v3).unwrap_or_else(|| estimate::centre_velocity(&param, &c, i))).collect();
-        let mut u2 = Vec::with_capacity(n1);
-        let mut u3 = Vec::with_capacity(n1);
-        let mut f2 = Vec::with_capacity(n1);
-        let mut f3 = Vec::with_capacity(n1);
-        let mut sources = Vec::with_capacity(n1);
-        for i in 0..n1 {
-            let need_q = given_u2[i].is_none() || given_u3[i].is_none();
-            let (e2, e3) =
-                if need_q { estimate::curvature_quaternions(&param, &q, &u, i) } else { (DVec4::ZERO, DVec4::ZERO) };
-            u2.push(given_u2[i].unwrap_or(e2));
-            u3.push(given_u3[i].unwrap_or(e3));
-            let need_c = kf[i].f2.is_none() || kf[i].f3.is_none();
-            let (g2, g3) =
-                if need_c { estimate::centre_curvature(&param, &c, &f, i) } else { (DVec3::ZERO, DVec3::ZERO) };
-            f2.push(kf[i].f2.map(v3).unwrap_or(g2));
-            f3.push(kf[i].f3.map(v3).unwrap_or(g3));
-            sources.push(Sources {
+        let (mut u, mut u2, mut u3, f, f2, f3) = match project.estimator {
+            Estimator::LogMap => {
+                let rot = logmap::rotation_data(&param, &q, &given_u);
+                let cen = logmap::centre_data(&param, &c, &given_f);
+                let pick4 = |g: &[Option<DVec4>], k: usize| -> Vec<DVec4> {
+                    (0..n1).map(|i| g[i].unwrap_or(rot[i][k])).collect()
+                };
+                let pick3 = |g: &[Option<DVec3>], k: usize| -> Vec<DVec3> {
+                    (0..n1).map(|i| g[i].unwrap_or(cen[i][k])).collect()
+                };
+                let g2: Vec<Option<DVec3>> = kf.iter().map(|k| k.f2.map(v3)).collect();
+                let g3: Vec<Option<DVec3>> = kf.iter().map(|k| k.f3.map(v3)).collect();
+                (
+                    pick4(&given_u, 0),
+                    pick4(&given_u2, 1),
+                    pick4(&given_u3, 2),
+                    pick3(&given_f, 0),
+                    pick3(&g2, 1),
+                    pick3(&g3, 2),
+                )
+            }
+            Estimator::PaperLocal => {
+                let u: Vec<DVec4> = (0..n1)
+                    .map(|i| given_u[i].unwrap_or_else(|| estimate::velocity_quaternion(&param, &q, i)))
+                    .collect();
+                let f: Vec<DVec3> =
+                    (0..n1).map(|i| given_f[i].unwrap_or_else(|| estimate::centre_velocity(&param, &c, i))).collect();
+                let (mut u2, mut u3, mut f2, mut f3) = (vec![], vec![], vec![], vec![]);
+                for i in 0..n1 {
+                    let need_q = given_u2[i].is_none() || given_u3[i].is_none();
+                    let (e2, e3) = if need_q {
+                        estimate::curvature_quaternions(&param, &q, &u, i)
+                    } else {
+                        (DVec4::ZERO, DVec4::ZERO)
+                    };
+                    u2.push(given_u2[i].unwrap_or(e2));
+                    u3.push(given_u3[i].unwrap_or(e3));
+                    let need_c = kf[i].f2.is_none() || kf[i].f3.is_none();
+                    let (g2, g3) =
+                        if need_c { estimate::centre_curvature(&param, &c, &f, i) } else { (DVec3::ZERO, DVec3::ZERO) };
+                    f2.push(kf[i].f2.map(v3).unwrap_or(g2));
+                    f3.push(kf[i].f3.map(v3).unwrap_or(g3));
+                }
+                (u, u2, u3, f, f2, f3)
+            }
+        };
+        let pinned: Vec<[bool; 3]> =
+            (0..n1).map(|i| [given_u[i].is_some(), given_u2[i].is_some(), given_u3[i].is_some()]).collect();
+        project_next_to_rests(&q, &mut u, &mut u2, &mut u3, &pinned);
+        let sources: Vec<Sources> = (0..n1)
+            .map(|i| Sources {
                 u: src(given_u[i].is_some()),
                 u2: src(given_u2[i].is_some()),
                 u3: src(given_u3[i].is_some()),
                 f: src(kf[i].f.is_some()),
                 f2: src(kf[i].f2.is_some()),
                 f3: src(kf[i].f3.is_some()),
-            });
-        }
+            })
+            .collect();
         let mut prepared = Prepared {
             times,
             param,
@@ -239,19 +305,29 @@ impl Prepared {
     }
 
     /// Runs Algorithm 1 from the estimated or given data at the knots `mask` selects (all when
-    /// `None`), replacing `u2`, `u3` and their sources. Given `U^[3]` are kept. Does nothing when
-    /// the project has Algorithm 1 off.
+    /// `None`), replacing `u2`, `u3` and their sources. Given `U^[3]` are kept, and the
+    /// modification of `U^[2]` where (37) fails (Lines 5–7) applies only at knots whose `U^[3]`
+    /// Algorithm 1 computes: it exists to make room for that `U^[3]`. Does nothing when the
+    /// project has Algorithm 1 off.
     pub fn apply_algorithm1(&mut self, mask: Option<&[bool]>) {
+        self.apply_algorithm1_with(mask, true);
+    }
+
+    /// [`Prepared::apply_algorithm1`]; with `modify` false, `U^[2]` is never modified (the
+    /// repair mode's first rounds, which move only `U^[3]`).
+    pub fn apply_algorithm1_with(&mut self, mask: Option<&[bool]>, modify: bool) {
         let Some(opts) = self.options else { return };
+        let may_modify: Vec<bool> = (0..self.len()).map(|i| modify && !self.u3_given[i]).collect();
         self.u2.clone_from(&self.u2_input);
         self.u3.clone_from(&self.u3_input);
         self.sources.clone_from(&self.sources_input);
-        let r = algorithm1_ordered(
+        let r = algorithm1_masked(
             &self.q,
             &self.u,
             &self.u2_input,
             Some(&self.u3_input),
             mask,
+            Some(&may_modify),
             &opts,
             StepOrder::ModifyFirst,
         );

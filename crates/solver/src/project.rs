@@ -11,7 +11,7 @@
 //! A missing or `null` derivative field is estimated (or, for `u3` with Algorithm 1 on,
 //! computed by Algorithm 1). [`Project::from_json`] reports malformed input with the line, the
 //! column and the path of the field; [`Project::validate`] reports input that parses but cannot be
-//! interpolated (non-finite numbers, zero quaternions, equal consecutive orientations, ...) naming
+//! interpolated (non-finite numbers, zero quaternions, times that do not increase, ...) naming
 //! the keyframe and the field.
 
 use crate::segment::RootChoice;
@@ -94,6 +94,19 @@ pub enum Reference {
     PaperCurve38,
 }
 
+/// How missing derivative data are estimated from the poses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Estimator {
+    /// One polynomial per keyframe in the log map, exact on constant-speed turns, aware of rests
+    /// and of single-axis turns ([`crate::logmap`]). The default.
+    #[default]
+    LogMap,
+    /// The paper's Example 4: local polynomials on five keyframes in the quaternion components,
+    /// normalised ([`crate::estimate`]).
+    PaperLocal,
+}
+
 /// A project: the keyframes and the settings of the construction.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -123,6 +136,9 @@ pub struct Project {
     /// The margin of the nearest and repair rules, relative to the point moved.
     #[serde(default = "default_margin")]
     pub margin: f64,
+    /// How missing derivative data are estimated.
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub estimator: Estimator,
     /// Per-segment root choices (`segments[l - 1]` for segment `l`); absent = minimal length.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub root_choices: Vec<Option<RootChoice>>,
@@ -154,6 +170,7 @@ impl Default for Project {
             last_knot_distance: 1.0,
             u3_rule: Default::default(),
             margin: default_margin(),
+            estimator: Estimator::default(),
             root_choices: Vec::new(),
             cuboid_half_extents: default_half_extents(),
             cuboid_offset: [0.0; 3],
@@ -212,17 +229,6 @@ pub enum InputError {
     ZeroQuaternion {
         /// The keyframe.
         keyframe: usize,
-    },
-    /// `Q_i = +-Q_{i+1}`: Section 3 requires consecutive rotations to differ.
-    #[error(
-        "keyframes {keyframe} and {next}: equal orientations (Q_{keyframe} = ±Q_{next}); \
-         Section 3 requires consecutive rotations to differ"
-    )]
-    EqualOrientations {
-        /// The first keyframe.
-        keyframe: usize,
-        /// The next one.
-        next: usize,
     },
     /// Times must increase.
     #[error("keyframe {keyframe}: time {time} does not increase over the previous keyframe's")]
@@ -296,7 +302,8 @@ impl Project {
     }
 
     /// Checks that the project can be interpolated: at least two keyframes, finite numbers,
-    /// non-zero and pairwise different orientations, increasing times, positive settings.
+    /// non-zero orientations, increasing times, positive settings. (Equal consecutive
+    /// orientations are a rest, solved by [`crate::special`].)
     ///
     /// # Errors
     /// The first problem found, naming the keyframe and the field.
@@ -353,12 +360,6 @@ impl Project {
                     && t1 <= t0
                 {
                     return Err(InputError::TimeNotIncreasing { keyframe: i, time: t1 });
-                }
-                let pn = p.q.iter().map(|x| x * x).sum::<f64>().sqrt();
-                let dot: f64 = (0..4).map(|j| p.q[j] / pn * k.q[j] / qn).sum();
-                // Equal rotations to within rounding: the frame (6) is then singular.
-                if dot.abs() >= 1.0 - 4.0 * f64::EPSILON {
-                    return Err(InputError::EqualOrientations { keyframe: i - 1, next: i });
                 }
             }
         }
@@ -419,7 +420,7 @@ mod tests {
     fn validation_errors_name_the_keyframe() {
         let mut p = Project::from_json(r#"{"keyframes": [{"q": [1,0,0,0]}, {"q": [0,1,0,0]}]}"#).unwrap();
         p.keyframes[1].q = [-1.0, 0.0, 0.0, 0.0];
-        assert_eq!(p.validate(), Err(InputError::EqualOrientations { keyframe: 0, next: 1 }));
+        assert_eq!(p.validate(), Ok(()), "equal orientations are a rest");
         p.keyframes[1].q = [0.0; 4];
         assert_eq!(p.validate(), Err(InputError::ZeroQuaternion { keyframe: 1 }));
         p.keyframes[1].q = [0.0, 1.0, 0.0, 0.0];

@@ -248,6 +248,16 @@ pub enum SegmentFailure {
         /// The relative disagreement.
         residual: f64,
     },
+    /// Equal orientations (a rest) with rotation data that do not vanish: (3) at the two ends
+    /// then asks one quaternion curve to stand still and to turn.
+    #[error(
+        "condition (3) cannot hold: the orientations are equal (a rest) but the rotation data do not \
+         vanish (largest |U|, |U^[2]|, |U^[3]| = {largest:.3e}); unpin them or give different orientations"
+    )]
+    RestWithRotation {
+        /// The largest norm of the segment's rotation data.
+        largest: f64,
+    },
     /// A [`RootChoice::Index`] beyond the candidates.
     #[error("root choice {index} is out of range: the segment has {count} admissible candidates")]
     ChoiceOutOfRange {
@@ -270,7 +280,7 @@ impl SegmentFailure {
             SegmentFailure::VanishingDenominator { .. } => "(20)",
             SegmentFailure::NoRealRoot { .. } => "(21)",
             SegmentFailure::NoAdmissibleRoot { .. } => "(19)",
-            SegmentFailure::Unreliable { .. } => "(3)",
+            SegmentFailure::Unreliable { .. } | SegmentFailure::RestWithRotation { .. } => "(3)",
             SegmentFailure::ChoiceOutOfRange { .. } => "root choice",
         }
     }
@@ -414,7 +424,12 @@ fn end_derivatives<T: Real>(l: &[T; 4], f: &[T; 4], q: &Q<T>, u: &Q<T>, u2: &Q<T
 /// The residual of (3) for the rounded control points `b`: the end derivatives of the Bézier
 /// curve against the right-hand sides from `lambda`, `phi` and the data, each order relative to
 /// the sum of the norms of its terms. Computed in `f64` on the values offered to the caller.
-fn conditions_residual<T: Real>(b: &[DVec4; 5], lam: &[[T; 4]; 2], phi: &[[T; 4]; 2], d: &[[Q<T>; 4]; 2]) -> f64 {
+pub(crate) fn conditions_residual<T: Real>(
+    b: &[DVec4; 5],
+    lam: &[[T; 4]; 2],
+    phi: &[[T; 4]; 2],
+    d: &[[Q<T>; 4]; 2],
+) -> f64 {
     let ends = crate::translation::end_derivatives(b);
     let noise = derivative_noise(b);
     let mut worst: f64 = 0.0;
@@ -535,7 +550,11 @@ fn recovered_residual<T: Real>(b: &[DVec4; 5], lam: &[[T; 4]; 2], phi: &[[T; 4];
 }
 
 /// Control points from the left end, (9)–(11), and from the right end, (12)–(14).
-fn control_points<T: Real>(lam: &[[T; 4]; 2], phi: &[[T; 4]; 2], d: &[[Q<T>; 4]; 2]) -> ([Q<T>; 5], [Q<T>; 5]) {
+pub(crate) fn control_points<T: Real>(
+    lam: &[[T; 4]; 2],
+    phi: &[[T; 4]; 2],
+    d: &[[Q<T>; 4]; 2],
+) -> ([Q<T>; 5], [Q<T>; 5]) {
     let c = T::from_f64;
     let [dl1, dl2, dl3] = end_derivatives(&lam[0], &phi[0], &d[0][0], &d[0][1], &d[0][2], &d[0][3]);
     let [dr1, dr2, dr3] = end_derivatives(&lam[1], &phi[1], &d[1][0], &d[1][1], &d[1][2], &d[1][3]);

@@ -10,6 +10,7 @@ use crate::prepare::Sources;
 use crate::regions::KnotTransfer;
 use crate::regions::{KnotKind, KnotRegion, TheoremChecks, first_knot, interior_knot, last_knot};
 use crate::segment::{Candidate, Precision, SegmentAnalysis, SegmentFailure};
+use crate::special::SegmentKind;
 use crate::timing::TimeMapKind;
 use serde::Serialize;
 
@@ -59,6 +60,12 @@ pub enum Status {
 pub struct SegmentOut {
     /// `l`, 1-based.
     pub segment: usize,
+    /// Which construction solved it: `"general"` (Section 4), `"planar"` (a turn about one axis)
+    /// or `"constant"` (no rotation), see [`crate::special`].
+    pub kind: SegmentKind,
+    /// How far the segment's rotation data leave the plane of its two orientations, relative
+    /// ([`crate::special::out_of_plane`]); planar at most [`crate::special::PLANAR_TOLERANCE`].
+    pub out_of_plane: f64,
     /// Admissible or not.
     pub status: Status,
     /// The failure, in words.
@@ -196,11 +203,14 @@ impl Solution {
             .iter()
             .zip(motion.segments())
             .map(|(s, m)| {
-                let a: Option<&SegmentAnalysis> = s.analysis.as_ref().ok();
+                // alpha, beta and (21) exist only for the general construction.
+                let a: Option<&SegmentAnalysis> = s.analysis.as_ref().ok().filter(|_| s.kind == SegmentKind::General);
                 let cand = s.candidate();
                 let failure = s.status().err();
                 SegmentOut {
                     segment: s.segment,
+                    kind: s.kind,
+                    out_of_plane: s.out_of_plane.min(f64::MAX),
                     status: if cand.is_some() { Status::Admissible } else { Status::Error },
                     error: failure.as_ref().map(|f| format!("segment {}: {f}", s.segment)),
                     failure,
@@ -213,7 +223,10 @@ impl Solution {
                     quaternion_control_points: cand.map(|c| c.control_points.map(arr4)),
                     translation_control_points: m.w_bezier.map(|w| w.map(arr3)),
                     norm_minimum: m.norm_minimum().map(|(t, value)| NormMinimum { t, value }),
-                    candidates: a
+                    candidates: s
+                        .analysis
+                        .as_ref()
+                        .ok()
                         .map(|a| {
                             a.candidates.iter().map(|&c| CandidateReport { length: c.length(), candidate: c }).collect()
                         })

@@ -2,14 +2,22 @@
 //! `q : [0, N] -> H` evaluated with its derivatives.
 
 use crate::prepare::Prepared;
-use crate::segment::{Candidate, RootChoice, SegmentAnalysis, SegmentFailure, solve_segment};
+use crate::segment::{Candidate, Precision, RootChoice, SegmentAnalysis, SegmentFailure, solve_segment};
+use crate::special::{SegmentKind, classify, solve_special};
 
 /// One solved (or failed) segment `l`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SphericalSegment {
     /// `l`, 1-based: the segment joins keyframes `l - 1` and `l`.
     pub segment: usize,
-    /// The analysis of Section 4, or the degeneracy that prevents it.
+    /// Which construction solved it ([`crate::special`]).
+    pub kind: SegmentKind,
+    /// How far its derivative data leave the plane of its orientations
+    /// ([`crate::special::out_of_plane`]; 0 for a constant segment).
+    pub out_of_plane: f64,
+    /// The analysis of Section 4, or the degeneracy that prevents it. For a planar or constant
+    /// segment, the single candidate of [`crate::special`] (its `alpha`, `beta` and quartic are
+    /// zero: they do not exist for such data).
     pub analysis: Result<SegmentAnalysis, SegmentFailure>,
     /// The root choice applied.
     pub choice: RootChoice,
@@ -20,12 +28,18 @@ pub struct SphericalSegment {
 impl SphericalSegment {
     /// Solves segment `l` of `data` with `choice`.
     pub fn solve(data: &Prepared, l: usize, choice: RootChoice) -> Self {
-        let analysis = solve_segment(&data.segment_data(l));
+        let d = data.segment_data(l);
+        let (kind, out_of_plane) = classify(&d);
+        let analysis = match kind {
+            SegmentKind::General => solve_segment(&d),
+            _ => solve_special(&d, kind, data.param[l] - data.param[l - 1]).map(single),
+        };
         let chosen = match &analysis {
+            Ok(_) if kind != SegmentKind::General => Ok(0),
             Ok(a) => a.choose(choice),
             Err(e) => Err(e.clone()),
         };
-        SphericalSegment { segment: l, analysis, choice, chosen }
+        SphericalSegment { segment: l, kind, out_of_plane, analysis, choice, chosen }
     }
 
     /// The chosen candidate.
@@ -48,6 +62,25 @@ impl SphericalSegment {
             (_, Err(e)) | (Err(e), _) => e.clone(),
             (Ok(a), Ok(k)) => SegmentFailure::ChoiceOutOfRange { index: *k, count: a.candidates.len() },
         })
+    }
+}
+
+/// The analysis of a planar or constant segment: its one candidate.
+fn single(c: Candidate) -> SegmentAnalysis {
+    let mut candidates = arrayvec::ArrayVec::new();
+    candidates.push(c);
+    SegmentAnalysis {
+        alpha: [[0.0; 4]; 2],
+        beta: [[0.0; 4]; 2],
+        quartic: [0.0; 5],
+        roots: core::iter::once(c.u).collect(),
+        root_v: core::iter::once(c.v).collect(),
+        candidates,
+        unreliable: arrayvec::ArrayVec::new(),
+        precision: Precision::F64,
+        certified: true,
+        uncertain: None,
+        frame_condition: f64::INFINITY,
     }
 }
 

@@ -224,8 +224,11 @@ fn bad_poses_give_typed_errors() {
     assert_eq!(Motion::new(&p).unwrap_err(), InputError::TooFewKeyframes { count: 1 });
     p.keyframes.push(ok([f64::NAN, 0.0, 0.0, 1.0]));
     assert_eq!(Motion::new(&p).unwrap_err(), InputError::NonFinite { keyframe: 1, field: "q" });
+    p.keyframes[1] = ok([0.0, 0.0, 0.0, 0.0]);
+    assert_eq!(Motion::new(&p).unwrap_err(), InputError::ZeroQuaternion { keyframe: 1 });
+    // Equal orientations are a rest, not an error.
     p.keyframes[1] = ok([-2.0, 0.0, 0.0, 0.0]);
-    assert_eq!(Motion::new(&p).unwrap_err(), InputError::EqualOrientations { keyframe: 0, next: 1 });
+    assert!(Motion::new(&p).unwrap().all_admissible());
     p.keyframes[1] = ok([0.0, 1.0, 0.0, 0.0]);
     p.keyframes[1].c = [0.0, f64::INFINITY, 0.0];
     assert_eq!(Motion::new(&p).unwrap_err(), InputError::NonFinite { keyframe: 1, field: "c" });

@@ -1,0 +1,349 @@
+//! Segments the construction of Section 4 does not cover: a constant orientation (a rest, or a
+//! pure translation) and a rotation about one fixed axis (planar quaternion data).
+//!
+//! Section 4 needs assumption (6): `Q_{l-1}, Q_l, U_{l-1}, U_l` independent in R^4. Two common
+//! kinds of data violate it, and both are handled here by a construction derived from the
+//! defining conditions (3) themselves (verified against them like the general case):
+//!
+//! - **Constant** (`Q_{l-1} = ±Q_l` and every rotation datum of the segment zero): `q(t) = Q` (a
+//!   quartic with `B_0 = .. = B_4`). (3) holds with every `lambda_{j,i} = 0` for any
+//!   reparameterisation; the translation takes its own from (4).
+//! - **Planar** (every quaternion datum of the segment in the plane `P = span(Q_{l-1}, Q_l)`
+//!   through the origin, e.g. `Q(s) = (cos θ/2, sin θ/2 n) Q_s` for a fixed axis `n`): the
+//!   rotation has one degree of freedom, the angle. Then the reparameterisation can be *chosen*:
+//!   with `phi_{j,1}, phi_{j,2}, phi_{j,3}` fixed, (3) is linear in the control points and the
+//!   six `lambda_{j,i}`, `i = 1, 2, 3`. We take the reparameterisation of the data parameter
+//!   itself, `phi_{j,1} = h` (the segment's length in the data parameter), `phi_{j,2} =
+//!   phi_{j,3} = 0`: the curve is traced at the data's own pace, and the time map of the segment
+//!   is linear. `B_0 = Q_{l-1}` and `B_4 = Q_l` are fixed by (5); (9)–(11) give `B_1, B_2, B_3`
+//!   from the left end as affine functions of `lambda_{0,1..3}`, (12)–(14) from the right end as
+//!   affine functions of `lambda_{1,1..3}`. Equating them in the plane's two coordinates gives
+//!   six linear equations for the six unknowns, solved by Gaussian elimination with partial
+//!   pivoting ([`solve_dense`]). A constant-speed turn of 90° per segment is reproduced to
+//!   about `1e-9` rad, 180° per segment to `5e-7` (the tests measure it).
+//!
+//! G^3 of the point trajectories only needs (3) and (4) with one `phi` per end, as in the
+//! general case: so a planar or constant segment joins any neighbour whose data at the shared
+//! knot are the same. A rest (constant segment) has zero rotation data at its knots, so the
+//! rotating neighbour comes to rest with `q', q'', q'''` along `Q` there: by (3) that forces
+//! `B_1, B_2, B_3` of the neighbour onto the line of `Q_l`, so the neighbour is planar — its
+//! data at the other knot must lie in its plane ([`crate::prepare`] projects them there).
+//!
+//! # Tolerances
+//! - [`REST_TOLERANCE`]: `|Q_{l-1} - Q_l|` (after sign alignment) below `1e-12` counts as equal
+//!   orientations (a rotation of less than `2e-12` rad, far below anything visible or exported).
+//! - [`PLANAR_TOLERANCE`]: a segment is planar when every derivative datum lies in `P` to a
+//!   relative `1e-9` (see [`out_of_plane`]). The data then differ from their projection onto `P`
+//!   by at most that much, so the knot data the planar solve interpolates differ from those its
+//!   neighbour interpolates by at most `1e-9` relative — below the `1e-8` to which the tests
+//!   demand G^3 of the point trajectories. Near-planar data above it go to the general solve
+//!   (`docs/numerics.md` reports what it gives against the out-of-plane size).
+
+use crate::segment::{Candidate, SegmentData, SegmentFailure, conditions_residual, control_points};
+use glam::DVec4;
+use serde::Serialize;
+
+/// Which construction a segment uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SegmentKind {
+    /// Section 4: the quartic (21) from a frame (6).
+    #[default]
+    General,
+    /// Rotation about one fixed axis: all data in one plane through the origin of R^4.
+    Planar,
+    /// Constant orientation.
+    Constant,
+}
+
+impl SegmentKind {
+    /// A short label for lists and reports.
+    pub fn label(self) -> &'static str {
+        match self {
+            SegmentKind::General => "general",
+            SegmentKind::Planar => "planar",
+            SegmentKind::Constant => "constant",
+        }
+    }
+}
+
+/// Equal orientations: `|Q_{l-1} - Q_l|` at most this (unit, sign-aligned quaternions).
+pub const REST_TOLERANCE: f64 = 1e-12;
+
+/// A segment is planar when [`out_of_plane`] is at most this.
+pub const PLANAR_TOLERANCE: f64 = 1e-9;
+
+/// Whether two unit, sign-aligned orientations are equal to [`REST_TOLERANCE`].
+pub fn equal_orientations(a: DVec4, b: DVec4) -> bool {
+    (a - b).length() <= REST_TOLERANCE || (a + b).length() <= REST_TOLERANCE
+}
+
+/// An orthonormal basis `(e_1, e_2)` of `span(Q_0, Q_1)` with `e_1 = Q_0 / |Q_0|`, or `None` if
+/// the two are parallel.
+pub fn plane_basis(q0: DVec4, q1: DVec4) -> Option<[DVec4; 2]> {
+    let e1 = q0 / q0.length();
+    let mut w = q1;
+    for _ in 0..2 {
+        w -= e1 * e1.dot(w);
+    }
+    let n = w.length();
+    (n > REST_TOLERANCE * q1.length()).then(|| [e1, w / n])
+}
+
+/// The orthogonal projection of `x` onto the plane of the orthonormal `basis`.
+pub fn project(basis: &[DVec4; 2], x: DVec4) -> DVec4 {
+    basis[0] * basis[0].dot(x) + basis[1] * basis[1].dot(x)
+}
+
+/// How far a segment's derivative data leave the plane `P = span(Q_0, Q_1)`: the largest
+/// `|x - proj_P x| / (|x| + w^k)` over `x = U_j, U_j^[2], U_j^[3]` of order `k = 1, 2, 3`, with
+/// `w = max_j |U_j|` (so that a datum far smaller than the motion's own scale cannot make a
+/// segment general by its direction alone). `0` when the data vanish; `+inf` without a plane.
+pub fn out_of_plane(d: &SegmentData) -> f64 {
+    let Some(basis) = plane_basis(d.q[0], d.q[1]) else { return f64::INFINITY };
+    let w = d.u[0].length().max(d.u[1].length());
+    let mut worst: f64 = 0.0;
+    for (k, xs) in [(1, d.u), (2, d.u2), (3, d.u3)] {
+        let scale = w.powi(k);
+        for x in xs {
+            let off = (x - project(&basis, x)).length();
+            if off > 0.0 {
+                worst = worst.max(off / (x.length() + scale));
+            }
+        }
+    }
+    worst
+}
+
+/// The kind of a segment's data and their [`out_of_plane`] measure (0 for a constant segment).
+pub fn classify(d: &SegmentData) -> (SegmentKind, f64) {
+    if equal_orientations(d.q[0], d.q[1]) {
+        return (SegmentKind::Constant, 0.0);
+    }
+    let e = out_of_plane(d);
+    (if e <= PLANAR_TOLERANCE { SegmentKind::Planar } else { SegmentKind::General }, e)
+}
+
+/// Solves a constant or planar segment of data-parameter length `h > 0`.
+///
+/// # Errors
+/// [`SegmentFailure::RestWithRotation`] when the orientations are equal but a rotation datum is
+/// not zero; [`SegmentFailure::Unreliable`] when the planar system is singular or its solution
+/// does not satisfy (3) to [`crate::segment::MAX_CONDITIONS_RESIDUAL`].
+pub fn solve_special(d: &SegmentData, kind: SegmentKind, h: f64) -> Result<Candidate, SegmentFailure> {
+    match kind {
+        SegmentKind::Constant => solve_constant(d, h),
+        SegmentKind::Planar => solve_planar(d, h),
+        SegmentKind::General => Err(SegmentFailure::DependentFrame { condition: f64::INFINITY }),
+    }
+}
+
+fn linear_phi(h: f64) -> [[f64; 3]; 2] {
+    [[h, 0.0, 0.0], [h, 0.0, 0.0]]
+}
+
+fn solve_constant(d: &SegmentData, h: f64) -> Result<Candidate, SegmentFailure> {
+    let rotation = [d.u, d.u2, d.u3].iter().flatten().map(|x| x.length()).fold(0.0, f64::max);
+    if rotation > 0.0 {
+        return Err(SegmentFailure::RestWithRotation { largest: rotation });
+    }
+    let (q0, q1) = (d.q[0], if d.q[0].dot(d.q[1]) < 0.0 { -d.q[1] } else { d.q[1] });
+    // Q_0 and Q_1 agree to REST_TOLERANCE: a straight line between them (a rotation of at most
+    // 2e-12 rad), so that (5) holds exactly at both ends.
+    let b: [DVec4; 5] = core::array::from_fn(|i| q0 + (q1 - q0) * (i as f64 / 4.0));
+    let lambda_end = 4.0 * (q1 - q0).dot(q0);
+    Ok(Candidate {
+        u: h * h,
+        v: h * h,
+        phi: linear_phi(h),
+        lambda: [[lambda_end, 0.0, 0.0], [lambda_end, 0.0, 0.0]],
+        control_points: b,
+        residual: 0.0,
+        conditions_residual: 0.0,
+    })
+}
+
+/// The planar construction of the module documentation.
+fn solve_planar(d: &SegmentData, h: f64) -> Result<Candidate, SegmentFailure> {
+    let unreliable = |residual: f64| SegmentFailure::Unreliable { u: h * h, residual };
+    let basis = plane_basis(d.q[0], d.q[1]).ok_or(unreliable(f64::INFINITY))?;
+    // The data projected onto the plane (they lie in it to PLANAR_TOLERANCE).
+    let p = |x: DVec4| project(&basis, x).to_array();
+    let data: [[[f64; 4]; 4]; 2] = [0, 1].map(|j| [d.q[j], d.u[j], d.u2[j], d.u3[j]].map(|x| x.to_array()));
+    let data = [data[0], data[1]].map(|e| {
+        let [q, u, u2, u3] = e;
+        [q, p(DVec4::from_array(u)), p(DVec4::from_array(u2)), p(DVec4::from_array(u3))]
+    });
+    let phi_rows = [[0.0, h, 0.0, 0.0], [0.0, h, 0.0, 0.0]];
+    // B_1..B_3 from the left minus from the right, in the plane's coordinates: affine in x.
+    let mismatch = |x: &[f64; 6]| -> [f64; 6] {
+        let lam = [[1.0, x[0], x[1], x[2]], [1.0, x[3], x[4], x[5]]];
+        let (left, right) = control_points(&lam, &phi_rows, &data);
+        let mut out = [0.0; 6];
+        for i in 0..3 {
+            let diff = DVec4::from_array(left[i + 1]) - DVec4::from_array(right[i + 1]);
+            out[2 * i] = basis[0].dot(diff);
+            out[2 * i + 1] = basis[1].dot(diff);
+        }
+        out
+    };
+    let m0 = mismatch(&[0.0; 6]);
+    let mut a = [[0.0; 6]; 6];
+    for k in 0..6 {
+        let mut e = [0.0; 6];
+        e[k] = 1.0;
+        let mk = mismatch(&e);
+        for r in 0..6 {
+            a[r][k] = mk[r] - m0[r];
+        }
+    }
+    let x = solve_dense(a, m0.map(|v| -v)).ok_or(unreliable(f64::INFINITY))?;
+    let lam = [[1.0, x[0], x[1], x[2]], [1.0, x[3], x[4], x[5]]];
+    let (left, right) = control_points(&lam, &phi_rows, &data);
+    let b: [DVec4; 5] = core::array::from_fn(|i| match i {
+        0 | 1 => DVec4::from_array(left[i]),
+        3 | 4 => DVec4::from_array(right[i]),
+        _ => (DVec4::from_array(left[2]) + DVec4::from_array(right[2])) * 0.5,
+    });
+    let scale = b.iter().map(|v| v.length()).fold(0.0, f64::max);
+    let mismatch =
+        (1..4).map(|i| (DVec4::from_array(left[i]) - DVec4::from_array(right[i])).length()).fold(0.0, f64::max);
+    let residual = mismatch / scale;
+    let conditions = conditions_residual(&b, &lam, &phi_rows, &data);
+    if !(residual <= crate::segment::MAX_RESIDUAL && conditions <= crate::segment::MAX_CONDITIONS_RESIDUAL)
+        || b.iter().any(|v| !v.is_finite())
+    {
+        return Err(unreliable(residual.max(conditions)));
+    }
+    Ok(Candidate {
+        u: h * h,
+        v: h * h,
+        phi: linear_phi(h),
+        lambda: [[x[0], x[1], x[2]], [x[3], x[4], x[5]]],
+        control_points: b,
+        residual,
+        conditions_residual: conditions,
+    })
+}
+
+/// Solves `A x = b` for a small dense `A` by Gaussian elimination with partial pivoting and one
+/// step of iterative refinement; `None` when a pivot vanishes.
+pub fn solve_dense<const N: usize>(a: [[f64; N]; N], b: [f64; N]) -> Option<[f64; N]> {
+    let elim = |rhs: [f64; N]| -> Option<[f64; N]> {
+        let mut m = a;
+        let mut r = rhs;
+        for col in 0..N {
+            let piv = (col..N).max_by(|&i, &j| m[i][col].abs().total_cmp(&m[j][col].abs()))?;
+            if !(m[piv][col].abs() > 0.0) {
+                return None;
+            }
+            m.swap(col, piv);
+            r.swap(col, piv);
+            for row in col + 1..N {
+                let f = m[row][col] / m[col][col];
+                for k in col..N {
+                    m[row][k] -= f * m[col][k];
+                }
+                r[row] -= f * r[col];
+            }
+        }
+        let mut x = [0.0; N];
+        for row in (0..N).rev() {
+            let s: f64 = (row + 1..N).map(|k| m[row][k] * x[k]).sum();
+            x[row] = (r[row] - s) / m[row][row];
+        }
+        x.iter().all(|v| v.is_finite()).then_some(x)
+    };
+    let x = elim(b)?;
+    let mut res = b;
+    for i in 0..N {
+        for k in 0..N {
+            res[i] = a[i][k].mul_add(-x[k], res[i]);
+        }
+    }
+    let dx = elim(res)?;
+    Some(core::array::from_fn(|i| x[i] + dx[i]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::quat::mul;
+
+    /// The data of `Q(s) = exp(θ(s)/2 n) Q_s` at `s` for an angle function with derivatives
+    /// `th = [θ, θ', θ'', θ''']`.
+    fn axis_jet(n: glam::DVec3, qs: DVec4, th: [f64; 4]) -> [DVec4; 4] {
+        let [a, a1, a2, a3] = th.map(|x| x * 0.5);
+        let (s, c) = a.sin_cos();
+        let e = |x: f64, y: f64| DVec4::new(x, y * n.x, y * n.y, y * n.z);
+        // d^k/ds^k (cos a, sin a n).
+        let d = [
+            e(c, s),
+            e(-s * a1, c * a1),
+            e(-c * a1 * a1 - s * a2, -s * a1 * a1 + c * a2),
+            e(s * a1.powi(3) - 3.0 * c * a1 * a2 - s * a3, -c * a1.powi(3) - 3.0 * s * a1 * a2 + c * a3),
+        ];
+        d.map(|x| mul(x, qs))
+    }
+
+    fn turn(deg_per_segment: f64, h: f64) -> SegmentData {
+        let n = glam::DVec3::new(0.3, -0.5, 0.8).normalize();
+        let qs = DVec4::new(0.5, 0.5, -0.5, 0.5);
+        let w = deg_per_segment.to_radians() / h;
+        let j0 = axis_jet(n, qs, [0.0, w, 0.0, 0.0]);
+        let j1 = axis_jet(n, qs, [w * h, w, 0.0, 0.0]);
+        SegmentData { q: [j0[0], j1[0]], u: [j0[1], j1[1]], u2: [j0[2], j1[2]], u3: [j0[3], j1[3]] }
+    }
+
+    #[test]
+    fn turns_about_a_fixed_axis_are_planar() {
+        for deg in [1.0, 45.0, 90.0, 180.0, 300.0] {
+            let (kind, e) = classify(&turn(deg, 0.7));
+            assert_eq!(kind, SegmentKind::Planar, "{deg}: {e:e}");
+            assert!(e < 1e-14, "{deg}: {e:e}");
+        }
+    }
+
+    #[test]
+    fn planar_solve_meets_three_and_reproduces_a_constant_speed_turn() {
+        for (deg, tol) in [(10.0, 1e-12), (90.0, 1e-8), (180.0, 2e-6)] {
+            let h = 0.7;
+            let d = turn(deg, h);
+            let c = solve_planar(&d, h).unwrap();
+            assert!(c.conditions_residual < 1e-12, "{deg}: {:e}", c.conditions_residual);
+            // The angle of q(t) against the exact angle deg * t (both about the same axis).
+            let q = crate::bezier::TwoSidedPower::from_bezier(&c.control_points);
+            let mut worst: f64 = 0.0;
+            for i in 0..=200 {
+                let t = i as f64 / 200.0;
+                let qt = q.eval(t).normalize();
+                let exact = turn(deg * t, 1.0).q[1];
+                let ang = 4.0 * ((qt - exact).length().min((qt + exact).length()) / 2.0).asin();
+                worst = worst.max(ang);
+            }
+            assert!(worst < tol, "{deg}: {worst:e}");
+        }
+    }
+
+    #[test]
+    fn rest_with_rotation_data_is_refused() {
+        let q = DVec4::new(1.0, 0.0, 0.0, 0.0);
+        let mut d = SegmentData { q: [q, q], u: [DVec4::ZERO; 2], u2: [DVec4::ZERO; 2], u3: [DVec4::ZERO; 2] };
+        assert_eq!(classify(&d).0, SegmentKind::Constant);
+        let c = solve_special(&d, SegmentKind::Constant, 1.0).unwrap();
+        assert!(c.control_points.iter().all(|b| *b == q));
+        d.u[1] = DVec4::new(0.0, 0.1, 0.0, 0.0);
+        assert!(matches!(solve_special(&d, SegmentKind::Constant, 1.0), Err(SegmentFailure::RestWithRotation { .. })));
+    }
+
+    #[test]
+    fn dense_solve_with_pivoting() {
+        let a = [[0.0, 2.0, 1.0], [1.0, 1.0, 0.0], [3.0, 0.0, 1.0]];
+        let x = solve_dense(a, [5.0, 3.0, 6.0]).unwrap();
+        for i in 0..3 {
+            let s: f64 = (0..3).map(|k| a[i][k] * x[k]).sum();
+            assert!((s - [5.0, 3.0, 6.0][i]).abs() < 1e-14);
+        }
+        assert!(solve_dense([[1.0, 2.0], [2.0, 4.0]], [1.0, 2.0]).is_none());
+    }
+}
