@@ -83,12 +83,56 @@ fn unreadable_input_is_one_line_naming_file_position_and_field() {
     let out = run(&["solve", "/nonexistent/project.json"]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/project.json"));
-    // Parses, but cannot be interpolated: names the keyframe.
-    std::fs::write(&p, r#"{"keyframes": [{"q": [1, 0, 0, 0]}, {"q": [-2, 0, 0, 0]}]}"#).unwrap();
+    // Parses, but cannot be interpolated: names the keyframe. (Equal orientations are not such
+    // input any more: they are a rest, see `check_names_planar_and_constant_segments`.)
+    std::fs::write(&p, r#"{"keyframes": [{"q": [1, 0, 0, 0], "time": 1}, {"q": [0, 1, 0, 0], "time": 0}]}"#).unwrap();
     let out = run(&["solve", p.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("keyframes 0 and 1") && err.contains("equal orientations"), "{err}");
+    assert!(err.contains("keyframe 1") && err.contains("does not increase"), "{err}");
+}
+
+#[test]
+fn check_names_planar_and_constant_segments() {
+    // The turntable: four quarter turns about z, every segment planar.
+    let turntable = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/examples/turntable.json");
+    let out = run(&["check", turntable.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&out.stdout);
+    for l in 1..=4 {
+        assert!(
+            text.contains(&format!("segment {l}: planar (turn about one axis), admissible; phi linear, h = 1\n")),
+            "{text}"
+        );
+    }
+    assert!(!text.contains("roots of (21)"), "{text}");
+    // A rest (equal orientations, Q_1 = -Q_0) then a turn: constant, then planar.
+    let p = tmp("rest.json");
+    std::fs::write(
+        &p,
+        r#"{"keyframes": [{"q": [1, 0, 0, 0], "c": [0, 0, 0]}, {"q": [-1, 0, 0, 0], "c": [1, 0, 0]},
+            {"q": [0.7071067811865476, 0, 0, 0.7071067811865475], "c": [2, 0, 0]}]}"#,
+    )
+    .unwrap();
+    let out = run(&["check", p.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{text}");
+    assert!(text.contains("segment 1: constant (rest), admissible; phi linear, h = "), "{text}");
+    assert!(text.contains("segment 2: planar (turn about one axis), admissible"), "{text}");
+    let out = run(&["solve", p.to_str().unwrap()]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["segments"][0]["kind"], "constant");
+    // Rotation data pinned on a rest cannot hold: the failure names the kind and (3).
+    std::fs::write(
+        &p,
+        r#"{"keyframes": [{"q": [1, 0, 0, 0], "u": [0, 0, 0, 0.5]}, {"q": [1, 0, 0, 0]},
+            {"q": [0.7071067811865476, 0, 0, 0.7071067811865475]}]}"#,
+    )
+    .unwrap();
+    let out = run(&["check", p.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("segment 1: constant (rest), FAILS (3): "), "{text}");
 }
 
 #[test]

@@ -37,7 +37,7 @@ fn gamma_changes_a_segments_status() {
 }
 
 #[test]
-fn algorithm1_repairs_example1_segment3() {
+fn algorithm1_never_changes_pinned_data_of_example1() {
     let dir = tempfile::tempdir().unwrap();
     let mut h = on_example(dir.path(), 0);
     let err = h.state().document().segments[2].error.clone().expect("segment 3 of Example 1 fails");
@@ -46,8 +46,11 @@ fn algorithm1_repairs_example1_segment3() {
     h.get_by_role_and_label(Role::CheckBox, "Algorithm 1").click();
     h.run_steps(3);
     assert!(h.state().project().algorithm1);
-    assert!(h.state().document().segments.iter().all(|s| s.error.is_none()));
-    assert!(h.query_by_label("Segment 3: admissible").is_some());
+    // Example 1 pins U^[2] and U^[3] at every keyframe: Algorithm 1 computes no U^[3], so its
+    // modification of U^[2] (Line 6) does not apply and segment 3 still fails, saying why.
+    let m = &h.state().document().motion;
+    assert!((0..m.data.len()).all(|i| m.data.u2[i] == m.data.u2_input[i]));
+    assert!(h.query_by_label("Segment 3: FAILS — (21)").is_some());
 }
 
 #[test]

@@ -23,8 +23,10 @@
 //!   rotation data, and no window crosses them; a window that ends at a rest keyframe also
 //!   interpolates `v' = 0` there, so the motion slows down into the rest. The same holds for
 //!   centres that do not move between two keyframes.
-//! - **Three keyframes.** The data are not in the span of the orientations (as those of a
-//!   component-wise polynomial are), so (6) holds for three keyframes too.
+//! - **Three keyframes are not covered.** Whatever the reference keyframe, `Q_m exp(v(t))` with
+//!   `v(t)` in the span of the logarithms of two rotations stays in the 3-space spanned by the three
+//!   orientations, so the frame (6) is singular: a construction for data in a 3-space (the
+//!   analogue of the planar one) is still to be derived.
 //!
 //! Windows: five keyframes centred on `i`, as in the paper's Example 4 (fewer at the ends of the
 //! motion or of a run between

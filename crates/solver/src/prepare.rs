@@ -317,7 +317,10 @@ impl Prepared {
     /// repair mode's first rounds, which move only `U^[3]`).
     pub fn apply_algorithm1_with(&mut self, mask: Option<&[bool]>, modify: bool) {
         let Some(opts) = self.options else { return };
-        let may_modify: Vec<bool> = (0..self.len()).map(|i| modify && !self.u3_given[i]).collect();
+        // Algorithm 1 acts only at knots whose U^[3] it computes (not given); the others keep
+        // their U^[2] and U^[3] as they are.
+        let active: Vec<bool> = (0..self.len()).map(|i| !self.u3_given[i] && mask.is_none_or(|m| m[i])).collect();
+        let may_modify: Vec<bool> = active.iter().map(|&a| a && modify).collect();
         self.u2.clone_from(&self.u2_input);
         self.u3.clone_from(&self.u3_input);
         self.sources.clone_from(&self.sources_input);
@@ -326,7 +329,7 @@ impl Prepared {
             &self.u,
             &self.u2_input,
             Some(&self.u3_input),
-            mask,
+            Some(&active),
             Some(&may_modify),
             &opts,
             StepOrder::ModifyFirst,
@@ -337,7 +340,7 @@ impl Prepared {
                 self.sources[m.keyframe].u2 = Source::Modified;
             }
             for i in 0..self.len() {
-                if !self.u3_given[i] && mask.is_none_or(|m| m[i]) {
+                if active[i] {
                     self.u3[i] = res.u3[i];
                     self.sources[i].u3 = Source::Algorithm1;
                 }

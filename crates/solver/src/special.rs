@@ -151,12 +151,12 @@ fn solve_constant(d: &SegmentData, h: f64) -> Result<Candidate, SegmentFailure> 
     // Q_0 and Q_1 agree to REST_TOLERANCE: a straight line between them (a rotation of at most
     // 2e-12 rad), so that (5) holds exactly at both ends.
     let b: [DVec4; 5] = core::array::from_fn(|i| q0 + (q1 - q0) * (i as f64 / 4.0));
-    let lambda_end = 4.0 * (q1 - q0).dot(q0);
+    // q' = Q_1 - Q_0 = lambda_{j,1} Q_j (to rounding: the difference is below 1e-12).
     Ok(Candidate {
         u: h * h,
         v: h * h,
         phi: linear_phi(h),
-        lambda: [[lambda_end, 0.0, 0.0], [lambda_end, 0.0, 0.0]],
+        lambda: [[(q1 - q0).dot(q0), 0.0, 0.0], [(q1 - q0).dot(q1), 0.0, 0.0]],
         control_points: b,
         residual: 0.0,
         conditions_residual: 0.0,

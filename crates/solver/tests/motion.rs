@@ -481,3 +481,27 @@ fn repair_mode_removes_near_poles() {
         assert!(r >= g3motion_solver::solution::NORM_WARNING, "segment {}: {r}", seg.segment);
     }
 }
+
+/// Pinned data are never changed: Example 1's exact data (`u2` and `u3` given at every keyframe)
+/// with the default settings (Algorithm 1 on, repair mode). Line 6's modification of `U^[2]` where
+/// (37) fails exists to make room for a computed `U^[3]`; here none is computed, so every `U^[2]`
+/// and `U^[3]` stays as given, and segment 3 (whose quartic (21) has no real root with these
+/// data) is reported failing instead of being repaired behind the user's back.
+#[test]
+fn pinned_curvature_data_are_never_modified() {
+    let mut p = example("example1.json");
+    p.algorithm1 = true;
+    p.u3_rule = g3motion_solver::prepare::U3Mode::Repair;
+    let m = Motion::new(&p).unwrap();
+    let d = &m.data;
+    for i in 0..d.len() {
+        assert_eq!(d.u2[i], d.u2_input[i], "keyframe {i}: U^[2] changed");
+        assert_eq!(d.u3[i], d.u3_input[i], "keyframe {i}: U^[3] changed");
+    }
+    assert!(!m.all_admissible(), "segment 3 of Example 1's exact data has no admissible root");
+    // With U^[3] not given, Algorithm 1 may act (and modify U^[2] where (37) fails).
+    for k in &mut p.keyframes {
+        k.u3 = None;
+    }
+    assert!(Motion::new(&p).unwrap().all_admissible());
+}

@@ -1,8 +1,10 @@
-//! `g3motion check PROJECT`: a readable report per segment.
+//! `g3motion check PROJECT`: a readable report per segment (a planar or constant segment by its
+//! kind, a general one by its root of (21)).
 
 use anyhow::Result;
 use g3motion_solver::Solution;
 use g3motion_solver::solution::Status;
+use g3motion_solver::special::SegmentKind;
 use std::fmt::Write as _;
 use std::io::Write;
 use std::path::Path;
@@ -34,7 +36,19 @@ pub fn report(solution: &Solution) -> String {
     }
     for s in &solution.segments {
         let roots: Vec<String> = s.roots.iter().map(|r| format!("{r:.6e}")).collect();
+        // A planar or constant segment has no quartic (21), so no u and no roots to report: its
+        // kind and its reparameterisation (linear, of the segment's length h) instead.
+        let kind = kind_words(s.kind);
         match s.status {
+            Status::Admissible if kind.is_some() => {
+                let h = s.phi.map_or(String::from("?"), |p| short(p[0][0]));
+                let _ = writeln!(
+                    out,
+                    "segment {}: {}, admissible; phi linear, h = {h}",
+                    s.segment,
+                    kind.unwrap_or_default()
+                );
+            }
             Status::Admissible => {
                 let _ = writeln!(
                     out,
@@ -54,9 +68,12 @@ pub fn report(solution: &Solution) -> String {
             Status::Error => {
                 // The condition that fails as a badge, then the failure in words (without the
                 // "segment l:" prefix the solution's error text carries).
+                let kind = kind.map_or(String::new(), |k| format!(" {k},"));
                 let _ = match &s.failure {
-                    Some(f) => writeln!(out, "segment {}: FAILS {}: {f}", s.segment, f.condition()),
-                    None => writeln!(out, "segment {}: FAILS: {}", s.segment, s.error.as_deref().unwrap_or("unknown")),
+                    Some(f) => writeln!(out, "segment {}:{kind} FAILS {}: {f}", s.segment, f.condition()),
+                    None => {
+                        writeln!(out, "segment {}:{kind} FAILS: {}", s.segment, s.error.as_deref().unwrap_or("unknown"))
+                    }
                 };
             }
         }
@@ -86,6 +103,22 @@ pub fn report(solution: &Solution) -> String {
         if bad == 0 { "all segments admissible".to_string() } else { format!("{bad} of {n} segments fail") }
     );
     out
+}
+
+/// The kind of a planar or constant segment in words; `None` for a general one.
+fn kind_words(kind: SegmentKind) -> Option<&'static str> {
+    match kind {
+        SegmentKind::General => None,
+        SegmentKind::Planar => Some("planar (turn about one axis)"),
+        SegmentKind::Constant => Some("constant (rest)"),
+    }
+}
+
+/// `x` with at most six decimals and no trailing zeros: `1`, `0.5`, `0.333333`.
+fn short(x: f64) -> String {
+    let s = format!("{x:.6}");
+    let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.') } else { &s };
+    if s == "-0" { "0".into() } else { s.to_string() }
 }
 
 /// Runs the subcommand.

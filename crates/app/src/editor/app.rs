@@ -3,7 +3,7 @@
 //! bar, dialogs, shortcuts, undo, files, autosave and the screenshot mode.
 
 use super::document::Document;
-use super::examples::{EXAMPLES, START};
+use super::examples::{EXAMPLES, START, TURNTABLE};
 use super::export::ExportPanel;
 use super::fields::FieldBuffers;
 use super::files::{self, DialogKind, PendingDialog, Recovery, RecoveryStore};
@@ -503,7 +503,10 @@ impl EditorApp {
     // ----- files -----
 
     fn load_document(&mut self, project: Project, path: Option<PathBuf>) -> Result<(), String> {
-        let doc = Document::new(project)?;
+        let mut doc = Document::new(project)?;
+        // Revisions keep increasing across documents: the viewport's texture and the motion
+        // plots are cached by revision, and a new document's own count would repeat the old one's.
+        doc.revision += self.doc.revision + 1;
         self.saved = doc.project.clone();
         self.doc = doc;
         self.path = path;
@@ -853,6 +856,10 @@ impl EditorApp {
             });
             ui.menu_button("Examples", |ui| {
                 for (k, e) in EXAMPLES.iter().enumerate() {
+                    if k == TURNTABLE {
+                        // The paper's examples, then the motions of planar segments.
+                        ui.separator();
+                    }
                     if ui.button(e.title).clicked() {
                         self.request(PendingAction::Example(k));
                     }
@@ -877,7 +884,11 @@ impl EditorApp {
             ui.separator();
             let f = self.doc.failing_count();
             if f == 0 {
-                ui.label(RichText::new("all segments admissible").color(Color32::from_rgb(30, 140, 60)));
+                // Planar and constant segments are counted by kind ("all segments admissible (4 planar)").
+                let kinds = self.doc.kinds_summary().map_or(String::new(), |k| format!(" ({k})"));
+                ui.label(
+                    RichText::new(format!("all segments admissible{kinds}")).color(Color32::from_rgb(30, 140, 60)),
+                );
             } else {
                 let which = self.doc.failing_summary();
                 let text = if f == 1 { format!("segment {which} fails") } else { format!("segments {which} fail") };

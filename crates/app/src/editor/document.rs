@@ -1,13 +1,20 @@
-//! The open project and everything derived from it: the solved motion, each segment's status,
-//! the Theorem 2 regions of every knot and the static part of the viewport's scene.
+//! The open project and everything derived from it: the solved motion, each segment's status
+//! and kind, the Theorem 2 regions of every knot and the static part of the viewport's scene.
+//!
+//! Segment kinds ([`SegmentKind`]): a *planar* segment (a turn about one axis) or a *constant*
+//! one (a rest) is solved without the quartic (21); its `alpha`, `beta` and roots do not exist,
+//! and neither do the Fig. 1 regions of the knots it touches. [`Document::knot_notes`] say so
+//! for such a knot, and [`knot_regions_by_knot`] gives the regions of the other knots.
 //!
 //! The project held here is always one that can be interpolated: [`Document::set_project`]
 //! solves first and refuses (keeping the current state) what [`Motion::new`] rejects.
 
 use crate::scene::{SceneOptions, StaticScene};
+use g3motion_solver::frame::Frame;
 use g3motion_solver::prepare::Source;
-use g3motion_solver::regions::KnotRegion;
-use g3motion_solver::solution::{Solution, knot_regions};
+use g3motion_solver::regions::{KnotKind, KnotRegion, KnotTransfer, first_knot, interior_knot, last_knot};
+use g3motion_solver::solution::Solution;
+use g3motion_solver::special::SegmentKind;
 use g3motion_solver::{Motion, Project};
 use std::time::{Duration, Instant};
 
@@ -16,6 +23,8 @@ use std::time::{Duration, Instant};
 pub struct SegmentStatus {
     /// `l`, 1-based.
     pub segment: usize,
+    /// Which construction solved it: the general one of Section 4, planar or constant.
+    pub kind: SegmentKind,
     /// The failure text (`segment l: ...`) when there is no admissible interpolant.
     pub error: Option<String>,
     /// The paper's condition that fails (`"(21)"`, ...: [`SegmentFailure::condition`]).
@@ -30,6 +39,32 @@ pub struct SegmentStatus {
     pub candidates: Vec<(f64, f64)>,
     /// The chosen candidate.
     pub chosen: Option<usize>,
+}
+
+impl SegmentStatus {
+    /// The kind's name in the segment list and the status bar, `None` for a general segment:
+    /// "planar" or "constant (rest)".
+    pub fn kind_name(&self) -> Option<&'static str> {
+        kind_name(self.kind)
+    }
+}
+
+/// The name of a non-general segment kind: "planar" or "constant (rest)".
+pub fn kind_name(kind: SegmentKind) -> Option<&'static str> {
+    match kind {
+        SegmentKind::General => None,
+        SegmentKind::Planar => Some("planar"),
+        SegmentKind::Constant => Some("constant (rest)"),
+    }
+}
+
+/// What a non-general segment kind means, in a few words.
+pub fn kind_meaning(kind: SegmentKind) -> Option<&'static str> {
+    match kind {
+        SegmentKind::General => None,
+        SegmentKind::Planar => Some("a turn about one axis"),
+        SegmentKind::Constant => Some("a rest, no rotation"),
+    }
 }
 
 /// The project and its solution.
@@ -124,6 +159,7 @@ impl Document {
                 let violated = s.theorems.map(|t| t.violated()).unwrap_or_default();
                 SegmentStatus {
                     segment: s.segment,
+                    kind: s.kind,
                     error: s.error.clone(),
                     condition: s.failure.as_ref().map(|f| f.condition()),
                     norm_minimum: s.norm_minimum.map(|m| (m.t, m.value)),
@@ -133,7 +169,7 @@ impl Document {
                 }
             })
             .collect();
-        self.regions = knot_regions(&self.motion);
+        self.regions = knot_regions_by_knot(&self.motion);
         self.algorithm1_error = solution.algorithm1.and_then(|a| a.error);
         let n = self.motion.data.len();
         if let Some(sel) = self.scene_options.selected
@@ -150,15 +186,22 @@ impl Document {
         self.project.keyframes.len()
     }
 
-    /// The failing segments' numbers and conditions, e.g. "3 (21), 5 (19)": the first five, then
-    /// how many more.
+    /// The failing segments' numbers and conditions, e.g. "3 (21), 5 (19)", a planar or constant
+    /// segment with its kind ("2 constant (3)"): the first five, then how many more.
     pub fn failing_summary(&self) -> String {
         const SHOWN: usize = 5;
         let failing: Vec<&SegmentStatus> = self.segments.iter().filter(|s| s.error.is_some()).collect();
         let mut items: Vec<String> = failing
             .iter()
             .take(SHOWN)
-            .map(|s| format!("{} {}", s.segment, s.condition.unwrap_or("")).trim_end().to_string())
+            .map(|s| {
+                let kind = if s.kind == SegmentKind::General { "" } else { s.kind.label() };
+                [s.segment.to_string().as_str(), kind, s.condition.unwrap_or("")]
+                    .into_iter()
+                    .filter(|x| !x.is_empty())
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            })
             .collect();
         if failing.len() > SHOWN {
             items.push(format!("… {} more", failing.len() - SHOWN));
@@ -171,10 +214,92 @@ impl Document {
         self.segments.iter().filter(|s| s.error.is_some()).count()
     }
 
+    /// How many segments are planar and constant, e.g. "3 planar, 1 constant (rest)"; `None`
+    /// when every segment is general.
+    pub fn kinds_summary(&self) -> Option<String> {
+        let count = |k: SegmentKind| self.segments.iter().filter(|s| s.kind == k).count();
+        let items: Vec<String> = [SegmentKind::Planar, SegmentKind::Constant]
+            .into_iter()
+            .filter_map(|k| Some((count(k), kind_name(k)?)))
+            .filter(|(c, _)| *c > 0)
+            .map(|(c, name)| format!("{c} {name}"))
+            .collect();
+        (!items.is_empty()).then(|| items.join(", "))
+    }
+
     /// The Theorem 2 region at knot `k`.
     pub fn region(&self, k: usize) -> Option<&KnotRegion> {
         self.regions.iter().find(|r| r.knot == k)
     }
+
+    /// The segments that meet at knot `k`: `k` (if `k > 0`) and `k + 1` (if `k < N`), 1-based.
+    pub fn knot_segments(&self, k: usize) -> Vec<&SegmentStatus> {
+        [k, k + 1].into_iter().filter(|&l| l >= 1).filter_map(|l| self.segments.get(l - 1)).collect()
+    }
+
+    /// For a knot that touches a planar or constant segment, why the Fig. 1 panel has no region
+    /// there, one sentence per such segment, e.g. "segment 2 is planar (a turn about one axis):
+    /// no region of Theorem 2 is needed, it is admissible". Empty when every segment at the knot
+    /// is general.
+    pub fn knot_notes(&self, k: usize) -> Vec<String> {
+        self.knot_segments(k)
+            .into_iter()
+            .filter_map(|s| {
+                let meaning = kind_meaning(s.kind)?;
+                let (l, kind) = (s.segment, s.kind.label());
+                Some(match &s.error {
+                    None => {
+                        format!("segment {l} is {kind} ({meaning}): no region of Theorem 2 is needed, it is admissible")
+                    }
+                    Some(e) => {
+                        let e = e.strip_prefix(&format!("segment {l}: ")).unwrap_or(e);
+                        format!("segment {l} is {kind} ({meaning}): Theorem 2 does not apply to it; it fails: {e}")
+                    }
+                })
+            })
+            .collect()
+    }
+}
+
+/// The Theorem 2 region of every knot whose segments are all general with a regular frame (6),
+/// in knot order. [`g3motion_solver::solution::knot_regions`] gives every knot's region or none
+/// (its frames must all exist), so one planar or constant segment would empty the Fig. 1 panel
+/// at every knot; this computes the same regions knot by knot (`crates/app/src/editor/
+/// REQUESTS.md`, request 8).
+pub fn knot_regions_by_knot(motion: &Motion) -> Vec<KnotRegion> {
+    let d = &motion.data;
+    let n = d.len() - 1;
+    let general = |l: usize| motion.spherical.segments.get(l - 1).is_some_and(|s| s.kind == SegmentKind::General);
+    let frames: Vec<Option<Frame<f64>>> = (1..=n)
+        .map(|l| {
+            general(l)
+                .then(|| Frame::<f64>::new([d.q[l - 1], d.q[l], d.u[l - 1], d.u[l]].map(|v| v.to_array())).ok())
+                .flatten()
+        })
+        .collect();
+    let frame = |l: usize| frames.get(l.wrapping_sub(1)).and_then(Option::as_ref);
+    let coords = |f: &Frame<f64>, x: glam::DVec4| f.coords(&x.to_array()).0;
+    let alpha = |l: usize| frame(l).map(|f| [coords(f, d.u2[l - 1]), coords(f, d.u2[l])]);
+    // The coordinates of U_k^[3] in knot k's plane.
+    let current = |kind: KnotKind, k: usize| {
+        let (l, [i, j]) = kind.plane(k);
+        frame(l).map(|f| {
+            let b = coords(f, d.u3[k]);
+            [b[i], b[j]]
+        })
+    };
+    let mut out = Vec::with_capacity(n + 1);
+    out.extend(alpha(1).zip(current(KnotKind::First, 0)).map(|(a, c)| first_knot(&a, c)));
+    for l in 1..n {
+        let (Some(f), Some(a), Some(b), Some(c)) = (frame(l), alpha(l), alpha(l + 1), current(KnotKind::Interior, l))
+        else {
+            continue;
+        };
+        let t = KnotTransfer::new(f, d.q[l + 1], d.u[l + 1]);
+        out.push(interior_knot(l, &a, &b, &t, c));
+    }
+    out.extend(alpha(n).zip(current(KnotKind::Last, n)).map(|(a, c)| last_knot(n, &a, c)));
+    out
 }
 
 /// A short name of a value's source.
@@ -184,5 +309,38 @@ pub fn source_name(s: Source) -> &'static str {
         Source::Estimated => "estimated",
         Source::Algorithm1 => "Algorithm 1",
         Source::Modified => "pinned, modified by Alg. 1",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::editor::examples::{EXAMPLES, TURNTABLE};
+
+    #[test]
+    fn regions_knot_by_knot_are_the_solvers_for_general_motions() {
+        for e in &EXAMPLES[..TURNTABLE] {
+            let p = Project::from_json(e.json).unwrap();
+            let m = Motion::new(&p).unwrap();
+            assert_eq!(knot_regions_by_knot(&m), g3motion_solver::solution::knot_regions(&m), "{}", e.title);
+        }
+    }
+
+    #[test]
+    fn knots_at_planar_segments_have_a_note_instead_of_a_region() {
+        let doc = Document::new(Project::from_json(EXAMPLES[TURNTABLE].json).unwrap()).unwrap();
+        assert!(doc.segments.iter().all(|s| s.kind == SegmentKind::Planar && s.error.is_none()));
+        assert!(doc.regions.is_empty());
+        for k in 0..doc.keyframe_count() {
+            let notes = doc.knot_notes(k);
+            assert_eq!(notes.len(), if k == 0 || k == 4 { 1 } else { 2 }, "{notes:?}");
+            for (note, l) in notes.iter().zip([k.max(1), k + 1]) {
+                let expected = format!(
+                    "segment {l} is planar (a turn about one axis): no region of Theorem 2 is needed, it is admissible"
+                );
+                assert_eq!(note, &expected);
+            }
+        }
+        assert_eq!(doc.kinds_summary().as_deref(), Some("4 planar"));
     }
 }

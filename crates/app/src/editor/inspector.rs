@@ -1,17 +1,19 @@
 //! The inspector (right panel): the selected keyframe's time, centre and orientation
 //! (quaternion, axis–angle, Euler angles), its derivative data with their sources and "pinned"
 //! toggles, the construction's settings (gamma, Algorithm 1, the `U^[3]` rule) and every
-//! segment's status with its root choice.
+//! segment's status with its root choice (a planar or constant segment is named by its kind and
+//! has no root to choose).
 //!
 //! Every field commits only a valid value: the edited project is checked with
 //! [`Project::validate`] before it is returned, and a refusal is shown at the field.
 
-use super::document::{Document, source_name};
+use super::document::{Document, kind_meaning, source_name};
 use super::fields::{self, FieldBuffers};
 use super::keyframes::{set_root_choice, with_times};
 use super::orientation;
 use egui::{Color32, Id, RichText, Ui};
 use g3motion_solver::prepare::{Source, U3Mode};
+use g3motion_solver::special::SegmentKind;
 use g3motion_solver::{Keyframe, Project, RootChoice};
 
 /// An edit the inspector asks for: the new project and a description for the status bar.
@@ -281,6 +283,12 @@ fn derivatives(ui: &mut Ui, doc: &Document, i: usize, buffers: &mut FieldBuffers
     edit
 }
 
+/// The text with its first letter in upper case.
+fn capitalised(s: &str) -> String {
+    let mut c = s.chars();
+    c.next().map_or(String::new(), |f| f.to_uppercase().chain(c).collect())
+}
+
 fn fmt_vec(v: &[f64]) -> String {
     let parts: Vec<String> = v.iter().map(|x| format!("{x:.4}")).collect();
     format!("({})", parts.join(", "))
@@ -407,15 +415,27 @@ fn segments(ui: &mut Ui, doc: &Document) -> Edit {
     for s in &doc.segments {
         let l = s.segment;
         ui.separator();
+        // A planar or constant segment is named by its kind ("Segment 2: planar, admissible").
+        let kind = s.kind_name().map_or(String::new(), |k| format!(" {k},"));
         match &s.error {
             None => {
-                ui.label(RichText::new(format!("Segment {l}: admissible")).color(GOOD));
+                ui.label(RichText::new(format!("Segment {l}:{kind} admissible")).color(GOOD));
             }
             Some(e) => {
                 let cond = s.condition.map_or(String::new(), |c| format!(" — {c}"));
-                ui.label(RichText::new(format!("Segment {l}: FAILS{cond}")).color(BAD).strong());
+                ui.label(RichText::new(format!("Segment {l}:{kind} FAILS{cond}")).color(BAD).strong());
                 ui.label(RichText::new(e).color(BAD).small());
             }
+        }
+        if let Some(meaning) = kind_meaning(s.kind) {
+            ui.label(
+                RichText::new(format!(
+                    "{}: solved without the quartic (21); Theorem 2's regions do not apply",
+                    capitalised(meaning)
+                ))
+                .weak()
+                .small(),
+            );
         }
         if let Some((t, r)) = s.norm_minimum
             && r < g3motion_solver::solution::NORM_WARNING
@@ -437,7 +457,8 @@ fn segments(ui: &mut Ui, doc: &Document) -> Edit {
                     .small(),
             );
         }
-        if !s.candidates.is_empty() {
+        // A planar or constant segment has one solution: there is no root to choose.
+        if !s.candidates.is_empty() && s.kind == SegmentKind::General {
             let current = doc.project.root_choice(l);
             let text = |c: Option<usize>| match c {
                 None => "minimal length (paper)".to_string(),

@@ -8,8 +8,9 @@
 //!   displacement.
 //! * **Insert** puts the motion's pose at the middle of the selected keyframe's segment.
 //! * **Duplicate** copies the keyframe (pose and pinned data) to the middle of its segment,
-//!   turned by 1° about the motion's angular velocity, because consecutive orientations must
-//!   differ (Section 3).
+//!   turned by 1° about the motion's angular velocity, so that the copy does not make a rest
+//!   (equal consecutive orientations are a constant segment, which the copied rotation data
+//!   would contradict).
 //! * **Move up / down swap the poses and derivative data, not the times**: times stay
 //!   increasing, so the keyframe moves one place in the sequence and takes its neighbour's time.
 //! * **Delete** keeps at least two keyframes.

@@ -13,7 +13,7 @@
 //! * [`motion_plots`]: angular speed, curvature and torsion along the motion;
 //! * [`history`]: undo/redo; [`files`]: reading, atomic saving, recovery, dialogs;
 //! * [`fields`]: validated numeric input; [`orientation`]: quaternion, axis–angle, Euler;
-//! * [`examples`]: the paper's examples, embedded.
+//! * [`examples`]: the paper's examples and the planar turntable and door and slide, embedded.
 
 pub mod app;
 pub mod document;

@@ -10,6 +10,9 @@
 //! Algorithm 1's point at distance `gamma` are drawn. Dragging the current point pins
 //! `U^[3]` at the knot to the quaternion with the new plane coordinates (the other two
 //! coordinates kept) and the motion re-solves live.
+//!
+//! A knot that touches a planar or constant segment has no region (that segment's `alpha`,
+//! `beta` and (21) do not exist): the panel says so ([`Document::knot_notes`]) instead.
 
 use super::document::Document;
 use egui::{Color32, RichText, Ui};
@@ -161,9 +164,29 @@ impl RegionsPlot {
     pub fn ui(&mut self, ui: &mut Ui, doc: &Document, k: usize, total_height: f32) -> BetaDrag {
         let height = (total_height - STATUS_HEIGHT - 34.0).max(100.0);
         let mut out = BetaDrag::default();
-        let Some(region) = doc.region(k).cloned() else {
-            ui.label("No region: the frame (6) of an adjacent segment is singular.");
-            return out;
+        let notes = doc.knot_notes(k);
+        let region = match (notes.is_empty(), doc.region(k)) {
+            // A planar or constant segment at the knot: its alpha, beta and (21) do not exist,
+            // so neither does the region; say why instead of plotting zeros.
+            (false, _) => {
+                ui.label(RichText::new(format!("Knot {k}: no region of Theorem 2")).strong());
+                for note in notes {
+                    ui.label(note);
+                }
+                ui.label(
+                    RichText::new("There is no point to drag here; U^[3] can still be pinned in the inspector.")
+                        .weak()
+                        .small(),
+                );
+                self.cancel_drag(&mut out);
+                return out;
+            }
+            (true, Some(r)) => r.clone(),
+            (true, None) => {
+                ui.label("No region: the frame (6) of an adjacent segment is singular.");
+                self.cancel_drag(&mut out);
+                return out;
+            }
         };
         let n = doc.keyframe_count() - 1;
         let alg_point = match region.kind {
@@ -309,6 +332,15 @@ impl RegionsPlot {
             .auto_shrink([false, false])
             .show(ui, |ui| Self::status(ui, doc, &region));
         out
+    }
+
+    /// Ends a drag when the knot has no region any more (so that the edit's undo step closes).
+    fn cancel_drag(&mut self, out: &mut BetaDrag) {
+        self.transform = None;
+        if self.dragging {
+            self.dragging = false;
+            out.ended = true;
+        }
     }
 
     fn status(ui: &mut Ui, doc: &Document, region: &KnotRegion) {

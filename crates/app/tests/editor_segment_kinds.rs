@@ -1,0 +1,166 @@
+//! Segment kinds in the editor: the turntable (opened from the Examples menu) and the door and
+//! slide are planar everywhere and admissible, named "planar" in the segment list and the status
+//! bar, with an explanation instead of a Fig. 1 region; a project with a rest (two equal
+//! consecutive orientations) opens admissible with a "constant (rest)" segment.
+
+mod editor_common;
+
+use editor_common::{config, harness};
+use egui_kittest::Harness;
+use egui_kittest::kittest::{NodeT, Queryable};
+use g3motion::editor::EditorApp;
+use g3motion::editor::examples::{DOOR_AND_SLIDE, EXAMPLES, TURNTABLE};
+use g3motion_solver::special::SegmentKind;
+
+/// Nothing on screen is a failure badge or a non-finite number.
+fn assert_nothing_fails_or_is_nan(h: &Harness<'_, EditorApp>, what: &str) {
+    for bad in ["FAILS", " fail", "NaN", "inf"] {
+        let hits: Vec<String> = h.query_all_by_label_contains(bad).filter_map(|n| n.accesskit_node().label()).collect();
+        assert!(hits.is_empty(), "{what}: {bad:?} on screen: {hits:?}");
+    }
+}
+
+/// Selects every knot in turn (so the Fig. 1 panel draws each one): it explains why there is no
+/// region at a knot of a planar or constant segment, and nothing fails or shows NaN.
+fn visit_every_knot(h: &mut Harness<'_, EditorApp>, what: &str) {
+    for k in 0..h.state().document().keyframe_count() {
+        h.state_mut().select(k);
+        h.run_steps(2);
+        assert!(h.state().document().region(k).is_none(), "{what}: knot {k} has a region");
+        assert!(h.state().beta_point_screen_pos().is_none(), "{what}: knot {k}: a point is drawn");
+        let notes = h.state().document().knot_notes(k);
+        assert!(!notes.is_empty(), "{what}: knot {k}: no note");
+        for note in notes {
+            assert!(h.query_by_label(&note).is_some(), "{what}: knot {k}: {note} not shown");
+        }
+        assert!(h.query_by_label(&format!("Knot {k}: no region of Theorem 2")).is_some(), "{what}: knot {k}");
+        assert_nothing_fails_or_is_nan(h, &format!("{what}, knot {k}"));
+    }
+}
+
+#[test]
+fn turntable_from_the_examples_menu_is_planar_and_admissible() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = harness(config(dir.path()));
+    h.get_by_label("Examples").click();
+    h.run_steps(2);
+    h.get_by_label(EXAMPLES[TURNTABLE].title).click();
+    h.run_steps(3);
+    assert_eq!(h.state().project().name, "Turntable: 90° a second about z");
+    let doc = h.state().document();
+    assert_eq!(doc.segments.len(), 4);
+    assert_eq!(doc.failing_count(), 0);
+    for s in &doc.segments {
+        assert_eq!(s.kind, SegmentKind::Planar, "segment {}", s.segment);
+        assert!(s.error.is_none(), "segment {}: {:?}", s.segment, s.error);
+    }
+    // The segment list names the kind, in the admissible colour (no failure badge anywhere).
+    for l in 1..=4 {
+        assert!(h.query_by_label(&format!("Segment {l}: planar, admissible")).is_some(), "segment {l}");
+    }
+    assert!(h.query_all_by_label_contains("planar").count() >= 4);
+    // No root to choose for a planar segment.
+    assert!(h.query_all_by_label_contains("Root of segment").next().is_none());
+    // The status bar counts the kinds.
+    assert!(h.query_by_label("all segments admissible (4 planar)").is_some());
+    assert_nothing_fails_or_is_nan(&h, "turntable");
+    // Fig. 1 at knot 0: the explanation instead of a region.
+    assert_eq!(
+        h.state().document().knot_notes(0),
+        ["segment 1 is planar (a turn about one axis): no region of Theorem 2 is needed, it is admissible"]
+    );
+    visit_every_knot(&mut h, "turntable");
+    // A drag in the Fig. 1 panel's place does nothing (there is no point), and the API refuses.
+    assert!(h.state_mut().set_beta_point(1, [0.0, 0.0]).is_err());
+    assert!(!h.state().is_dirty());
+}
+
+#[test]
+fn door_and_slide_is_planar_and_admissible() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = harness(config(dir.path()));
+    h.state_mut().load_example(DOOR_AND_SLIDE);
+    h.run_steps(3);
+    let doc = h.state().document();
+    assert!(doc.segments.iter().all(|s| s.kind == SegmentKind::Planar && s.error.is_none()));
+    let n = doc.segments.len();
+    assert!(h.query_by_label(&format!("all segments admissible ({n} planar)")).is_some());
+    visit_every_knot(&mut h, "door and slide");
+}
+
+#[test]
+fn a_rest_opens_admissible_with_a_constant_segment() {
+    let dir = tempfile::tempdir().unwrap();
+    // Keyframes 0 and 1 have the same orientation (a rest while the centre moves on), then two
+    // quarter turns about z.
+    let path = dir.path().join("rest.json");
+    std::fs::write(
+        &path,
+        r#"{"name": "rest, then a turn", "keyframes": [
+            {"time": 0, "q": [1, 0, 0, 0], "c": [0, 0, 0]},
+            {"time": 1, "q": [1, 0, 0, 0], "c": [1, 0, 0]},
+            {"time": 2, "q": [0.7071067811865476, 0, 0, 0.7071067811865475], "c": [2, 0, 0]},
+            {"time": 3, "q": [0, 0, 0, 1], "c": [3, 0, 0]}
+        ]}"#,
+    )
+    .unwrap();
+    let mut h = harness(config(dir.path()));
+    let before = h.state().document().revision;
+    h.state_mut().open_path(&path).expect("a rest is not an input error");
+    // A new document's revision is past the old one's (the caches of the viewport and the
+    // motion plots are keyed by it).
+    assert!(h.state().document().revision > before);
+    h.run_steps(3);
+    assert!(h.state().dialog().is_none());
+    assert_eq!(h.state().path(), Some(path.as_path()));
+    let doc = h.state().document();
+    assert_eq!(doc.failing_count(), 0);
+    assert_eq!(doc.segments[0].kind, SegmentKind::Constant);
+    assert!(doc.segments.iter().all(|s| s.error.is_none()));
+    assert!(h.query_by_label("Segment 1: constant (rest), admissible").is_some());
+    let summary = doc.kinds_summary().unwrap();
+    assert!(summary.contains("1 constant (rest)"), "{summary}");
+    assert!(h.query_by_label(&format!("all segments admissible ({summary})")).is_some(), "{summary}");
+    assert_nothing_fails_or_is_nan(&h, "rest");
+    // Knots 0 and 1 touch the rest: the Fig. 1 panel says so.
+    for k in [0, 1] {
+        h.state_mut().select(k);
+        h.run_steps(2);
+        let note = h.state().document().knot_notes(k)[0].clone();
+        assert_eq!(
+            note,
+            "segment 1 is constant (a rest, no rotation): no region of Theorem 2 is needed, it is admissible"
+        );
+        assert!(h.query_by_label(&note).is_some(), "knot {k}");
+    }
+}
+
+#[test]
+fn a_rest_with_rotation_data_fails_and_names_its_kind() {
+    let dir = tempfile::tempdir().unwrap();
+    // U pinned at keyframe 0 of a rest: (3) cannot hold. The failure is red and names the kind.
+    let path = dir.path().join("rest-turning.json");
+    std::fs::write(
+        &path,
+        r#"{"keyframes": [{"q": [1, 0, 0, 0], "u": [0, 0, 0, 0.5]}, {"q": [1, 0, 0, 0], "c": [1, 0, 0]},
+            {"q": [0.7071067811865476, 0, 0, 0.7071067811865475], "c": [2, 0, 0]}]}"#,
+    )
+    .unwrap();
+    let mut h = harness(config(dir.path()));
+    h.state_mut().open_path(&path).unwrap();
+    h.run_steps(3);
+    let doc = h.state().document();
+    assert_eq!(doc.failing_count(), 1);
+    assert_eq!(doc.segments[0].condition, Some("(3)"));
+    assert_eq!(doc.failing_summary(), "1 constant (3)");
+    assert!(h.query_by_label("Segment 1: constant (rest), FAILS — (3)").is_some());
+    assert!(h.query_by_label("Segment 2: planar, admissible").is_some());
+    assert!(h.query_by_label("segment 1 constant (3) fails").is_some());
+    let note = &h.state().document().knot_notes(0)[0];
+    assert!(
+        note.starts_with(
+            "segment 1 is constant (a rest, no rotation): Theorem 2 does not apply to it; it fails: condition (3)"
+        ),
+        "{note}"
+    );
+}

@@ -1,0 +1,603 @@
+//! Motions with constant and planar segments ([`g3motion_solver::special`]) built from poses and
+//! times alone: a turntable, a door that turns while it slides, a pure translation, a pause, a
+//! half turn in one segment; each against the exact motion it was sampled from. Then (3) checked
+//! from the control points alone on every special segment, G^3 of body-point trajectories at every
+//! interior knot, a sweep of keyframes leaving a turntable's plane by `eps`, and three keyframes
+//! of a non-planar rotation.
+//!
+//! Run with `--nocapture` to see the numbers quoted in `docs/special-motions.md`.
+
+mod verify_common;
+
+use g3motion_solver::quat::{mul, to_dquat};
+use g3motion_solver::special::SegmentKind;
+use g3motion_solver::trajectory::CurveGeometry;
+use g3motion_solver::{Candidate, Keyframe, Motion, Project, SegmentData};
+use glam::{DQuat, DVec3, DVec4};
+use std::f64::consts::PI;
+use verify_common::{derivative_noise, end_derivatives, lstsq, verify_candidate};
+
+/// An exact motion: orientation (scalar-first, unit) and centre as functions of time.
+type Exact = Box<dyn Fn(f64) -> (DVec4, DVec3)>;
+
+/// The unit quaternion of a rotation by `angle` about the unit axis `n`.
+fn axis_quat(n: DVec3, angle: f64) -> DVec4 {
+    let (s, c) = (0.5 * angle).sin_cos();
+    DVec4::new(c, s * n.x, s * n.y, s * n.z)
+}
+
+/// A project of poses sampled from `exact` at `times` (no derivative data), default settings.
+fn project_from(times: &[f64], exact: &dyn Fn(f64) -> (DVec4, DVec3)) -> Project {
+    let keyframes = times
+        .iter()
+        .map(|&t| {
+            let (q, c) = exact(t);
+            Keyframe { time: Some(t), ..Keyframe::pose(q.to_array(), c.to_array()) }
+        })
+        .collect();
+    Project { keyframes, ..Project::default() }
+}
+
+/// The rotation angle between two unit quaternions (of either sign): `4 asin(|a -+ b| / 2)`,
+/// accurate for tiny angles (unlike `2 acos |<a, b>|`).
+fn rotation_distance(a: DQuat, b: DQuat) -> f64 {
+    let chord = (a - b).length().min((a + b).length());
+    4.0 * (0.5 * chord).min(1.0).asin()
+}
+
+/// Equally spaced times over the motion's time range.
+fn sample_times(m: &Motion, samples: usize) -> Vec<f64> {
+    let (t0, t1) = m.time_range();
+    (0..=samples).map(|i| t0 + (t1 - t0) * i as f64 / samples as f64).collect()
+}
+
+/// The largest rotation angle and centre distance between the motion and `exact` at equal times.
+fn errors_vs_exact(m: &Motion, exact: &dyn Fn(f64) -> (DVec4, DVec3), samples: usize) -> (f64, f64) {
+    let (mut rot, mut pos): (f64, f64) = (0.0, 0.0);
+    for t in sample_times(m, samples) {
+        let pose = m.pose_at_time(t);
+        let (q, c) = exact(t);
+        rot = rot.max(rotation_distance(pose.rotation, to_dquat(q)));
+        pos = pos.max((pose.translation - c).length());
+    }
+    (rot, pos)
+}
+
+/// The smallest `|q|^2` over the solved segments (`+inf` if none is solved).
+fn min_norm(m: &Motion) -> f64 {
+    m.segments().iter().filter_map(|s| s.norm_minimum()).map(|(_, r)| r).fold(f64::INFINITY, f64::min)
+}
+
+fn kinds(m: &Motion) -> Vec<SegmentKind> {
+    m.spherical.segments.iter().map(|s| s.kind).collect()
+}
+
+fn assert_admissible(m: &Motion, name: &str) {
+    for (s, ms) in m.spherical.segments.iter().zip(m.segments()) {
+        assert!(s.candidate().is_some(), "{name}, segment {}: {:?}", s.segment, s.status().err());
+        assert!(!ms.is_fallback() && ms.failure.is_none(), "{name}, segment {}: fallback", ms.segment);
+    }
+    assert!(m.all_admissible(), "{name}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The motions.
+
+/// 90° a second about z, centre fixed at the origin.
+fn turntable() -> (Project, Exact) {
+    let exact = |t: f64| (axis_quat(DVec3::Z, 0.5 * PI * t), DVec3::ZERO);
+    (project_from(&[0.0, 1.0, 2.0, 3.0, 4.0], &exact), Box::new(exact))
+}
+
+/// 22.5° a second about x while sliding along x at 0.5 units a second.
+fn door_and_slide() -> (Project, Exact) {
+    let exact = |t: f64| (axis_quat(DVec3::X, 22.5f64.to_radians() * t), DVec3::new(0.5 * t, 0.0, 0.0));
+    (project_from(&[0.0, 1.0, 2.0, 3.0, 4.0], &exact), Box::new(exact))
+}
+
+/// A constant tilted orientation, the centre on a cubic path; uneven keyframe times.
+fn slide() -> (Project, Exact) {
+    let q = DVec4::new(0.9, 0.1, -0.3, 0.2).normalize();
+    let exact = move |t: f64| (q, DVec3::new(t, 0.5 * t * t - 0.1 * t * t * t, 0.2 * t * t * t));
+    (project_from(&[0.0, 0.8, 2.0, 2.5, 4.0], &exact), Box::new(exact))
+}
+
+/// The axis of the pause.
+fn pause_axis() -> DVec3 {
+    DVec3::new(1.0, 1.0, 2.0).normalize()
+}
+
+/// 45° a second about a tilted axis for two seconds (the centre moving along x), a rest from
+/// t = 2 to t = 3, then 45° a second on (the centre moving along y). The "exact" motion is this
+/// piecewise constant-speed motion; the interpolant slows down into and out of the rest (zero
+/// data at the rest's knots), so only the keyframes and the rest itself are reproduced.
+fn pause() -> (Project, Exact) {
+    let n = pause_axis();
+    let w = 45f64.to_radians();
+    let exact = move |t: f64| {
+        let (angle, c) = if t <= 2.0 {
+            (w * t, DVec3::new(0.5 * t, 0.0, 0.0))
+        } else if t <= 3.0 {
+            (2.0 * w, DVec3::new(1.0, 0.0, 0.0))
+        } else {
+            (w * (t - 1.0), DVec3::new(1.0, 0.5 * (t - 3.0), 0.0))
+        };
+        (axis_quat(n, angle), c)
+    };
+    (project_from(&[0.0, 1.0, 2.0, 3.0, 4.0, 5.0], &exact), Box::new(exact))
+}
+
+/// A half turn in one segment about a tilted axis, the centre moving.
+fn half_turn() -> (Project, Exact) {
+    let n = DVec3::new(0.3, -0.5, 0.8).normalize();
+    let exact = move |t: f64| (axis_quat(n, PI * t), DVec3::new(t, 0.0, -0.5 * t));
+    (project_from(&[0.0, 1.0], &exact), Box::new(exact))
+}
+
+/// Every motion of the tests above, by name.
+fn special_motions() -> Vec<(&'static str, Project, Exact)> {
+    let mut v = Vec::new();
+    for (name, f) in [
+        ("turntable", turntable as fn() -> (Project, Exact)),
+        ("door and slide", door_and_slide),
+        ("slide", slide),
+        ("pause", pause),
+        ("half turn", half_turn),
+    ] {
+        let (p, e) = f();
+        v.push((name, p, e));
+    }
+    v
+}
+
+// ---------------------------------------------------------------------------------------------
+// 1.–5.: the motions against their exact motions.
+
+#[test]
+fn turntable_is_planar_and_reproduced() {
+    let (p, exact) = turntable();
+    let m = Motion::new(&p).unwrap();
+    assert_admissible(&m, "turntable");
+    assert_eq!(kinds(&m), vec![SegmentKind::Planar; 4]);
+    let (rot, pos) = errors_vs_exact(&m, &exact, 400);
+    let r = min_norm(&m);
+    println!(
+        "turntable: {} segments planar; rotation error {rot:.3e} rad, centre error {pos:.3e}, min |q|^2 {r:.6}",
+        4
+    );
+    assert!(rot <= 1e-4, "rotation error {rot:e}");
+    assert!(pos <= 1e-12, "the centre stays at the origin: {pos:e}");
+    assert!(r >= 0.25, "min |q|^2 {r}");
+    // The time maps are linear: the keyframes are passed at their times.
+    for (i, k) in p.keyframes.iter().enumerate() {
+        let s = m.param_at_time(k.time.unwrap());
+        assert!((s - i as f64).abs() < 1e-12, "keyframe {i}: {s}");
+    }
+}
+
+#[test]
+fn door_and_slide_is_planar_and_reproduced() {
+    let (p, exact) = door_and_slide();
+    let m = Motion::new(&p).unwrap();
+    assert_admissible(&m, "door and slide");
+    assert_eq!(kinds(&m), vec![SegmentKind::Planar; 4]);
+    let (rot, pos) = errors_vs_exact(&m, &exact, 400);
+    let r = min_norm(&m);
+    println!("door and slide: rotation error {rot:.3e} rad, centre error {pos:.3e}, min |q|^2 {r:.6}");
+    assert!(rot <= 1e-4, "rotation error {rot:e}");
+    assert!(pos <= 1e-4, "centre error {pos:e}");
+    assert!(r >= 0.25, "min |q|^2 {r}");
+}
+
+#[test]
+fn slide_is_constant_and_reproduced() {
+    let (p, exact) = slide();
+    let m = Motion::new(&p).unwrap();
+    assert_admissible(&m, "slide");
+    assert_eq!(kinds(&m), vec![SegmentKind::Constant; 4]);
+    let q0 = to_dquat(exact(0.0).0);
+    let mut turn: f64 = 0.0;
+    for t in sample_times(&m, 400) {
+        turn = turn.max(rotation_distance(m.pose_at_time(t).rotation, q0));
+    }
+    let (rot, pos) = errors_vs_exact(&m, &exact, 400);
+    println!("slide: orientation moves by {turn:.3e} rad; rotation error {rot:.3e} rad, centre error {pos:.3e}");
+    assert!(turn <= 1e-12, "orientation not constant: {turn:e}");
+    // The centre is a cubic, its estimated data exact: the degree-7 w of (4) reproduces it.
+    assert!(pos <= 1e-9, "centre error {pos:e}");
+}
+
+#[test]
+fn pause_is_a_constant_segment_between_planar_ones() {
+    let (p, exact) = pause();
+    let m = Motion::new(&p).unwrap();
+    assert_admissible(&m, "pause");
+    use SegmentKind::{Constant, Planar};
+    assert_eq!(kinds(&m), vec![Planar, Planar, Constant, Planar, Planar]);
+    // During the rest: the orientation and the centre of keyframe 2.
+    let (q2, c2) = exact(2.0);
+    let (mut turn, mut drift): (f64, f64) = (0.0, 0.0);
+    for i in 0..=200 {
+        let t = 2.0 + i as f64 / 200.0;
+        let pose = m.pose_at_time(t);
+        turn = turn.max(rotation_distance(pose.rotation, to_dquat(q2)));
+        drift = drift.max((pose.translation - c2).length());
+    }
+    // At the keyframes, and against the piecewise constant-speed motion (which the interpolant
+    // leaves near the rest, where it slows down).
+    let mut at_keys: f64 = 0.0;
+    for k in &p.keyframes {
+        let t = k.time.unwrap();
+        at_keys = at_keys.max(rotation_distance(m.pose_at_time(t).rotation, to_dquat(exact(t).0)));
+    }
+    let (rot, pos) = errors_vs_exact(&m, &exact, 500);
+    let r = min_norm(&m);
+    // The angular speed at the rest's knots (zero) and in the middle of the turns.
+    let speed = |t: f64| m.pose_velocity_at_time(t).angular.length();
+    println!(
+        "pause: kinds {:?}; during the rest the orientation moves {turn:.3e} rad and the centre {drift:.3e}; \
+         at the keyframes {at_keys:.3e} rad; against the piecewise constant-speed motion {rot:.3e} rad, {pos:.3e}; \
+         angular speed at t = 0.5, 2, 3, 4.5: {:.4} {:.3e} {:.3e} {:.4} (exact {:.4}); min |q|^2 {r:.6}",
+        kinds(&m).iter().map(|k| k.label()).collect::<Vec<_>>(),
+        speed(0.5),
+        speed(2.0),
+        speed(3.0),
+        speed(4.5),
+        45f64.to_radians()
+    );
+    assert!(turn <= 1e-9, "orientation moves during the rest: {turn:e}");
+    assert!(drift <= 1e-9, "centre moves during the rest: {drift:e}");
+    assert!(at_keys <= 1e-12, "{at_keys:e}");
+    assert!(speed(2.0) <= 1e-9 && speed(3.0) <= 1e-9, "the body comes to rest");
+    // The segments next to the rest dip (see docs/special-motions.md); the solver's own warning level.
+    assert!(r >= g3motion_solver::solution::NORM_WARNING, "min |q|^2 {r}");
+}
+
+#[test]
+fn half_turn_in_one_segment_is_planar() {
+    let (p, exact) = half_turn();
+    let m = Motion::new(&p).unwrap();
+    assert_admissible(&m, "half turn");
+    assert_eq!(kinds(&m), vec![SegmentKind::Planar]);
+    let (rot, pos) = errors_vs_exact(&m, &exact, 400);
+    let r = min_norm(&m);
+    println!("half turn (180° in one segment): rotation error {rot:.3e} rad, centre error {pos:.3e}, min |q|^2 {r:.6}");
+    assert!(rot <= 1e-5, "rotation error {rot:e}");
+    assert!(pos <= 1e-5, "centre error {pos:e}");
+    assert!(r >= 0.25, "min |q|^2 {r}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// 6.: (3) from the control points alone.
+
+/// `|U_j|` at most this (relative to `|Q_j| = 1`) counts as zero: the end of a rest, or a
+/// keyframe where the estimated motion starts from rest.
+const ZERO_VELOCITY: f64 = 1e-12;
+
+/// (3) at end `j` from the control points alone, as [`verify_candidate`] checks it, for one end
+/// (so that a segment whose other end has `U = 0` can be checked too). With `U_j != 0`: the three
+/// least-squares problems of `verify_candidate`. With `U_j = 0`, (3) reads
+/// `q' = lambda_1 Q`, `q'' = lambda_2 Q + phi_1^2 U^[2]`,
+/// `q''' = lambda_3 Q + phi_1^3 U^[3] + 3 (lambda_1 phi_1^2 + phi_1 phi_2) U^[2]`, and `phi_1`,
+/// `phi_2` are recovered from the coefficients of `U^[2]` (when it is not zero; otherwise only
+/// `lambda` is recovered, with the candidate's `phi_1`).
+///
+/// Returns the largest relative residual (excess over the control points' rounding noise, over
+/// the sum of the norms of the terms), after asserting that the recovered `phi_{j,1..3}` are the
+/// linear reparameterisation `(h, 0, 0)` and the recovered `lambda_{j,k}` the candidate's.
+fn verify_end(data: &SegmentData, cand: &Candidate, j: usize, h: f64, what: &str) -> f64 {
+    let d = end_derivatives(&cand.control_points)[j];
+    let noise = derivative_noise(&cand.control_points)[j];
+    let (q, u, u2, u3) = (data.q[j], data.u[j], data.u2[j], data.u3[j]);
+    let excess = |r: DVec4, k: usize, size: f64| {
+        let e = (r.length() - noise[k]).max(0.0);
+        if e > 0.0 { e / size } else { 0.0 }
+    };
+    let moving = u.length() > ZERO_VELOCITY;
+    let (lambda, phi, residual): ([f64; 3], [Option<f64>; 3], [f64; 3]);
+    if moving {
+        let ([l1, f1], r1) = lstsq([q, u], d[1]);
+        let e1 = excess(r1, 0, d[1].length() + (q * l1).length() + (u * f1).length());
+        let t2 = u2 * (f1 * f1);
+        let ([l2, x], r2) = lstsq([q, u], d[2] - t2);
+        let f2 = x - 2.0 * l1 * f1;
+        let e2 = excess(r2, 1, d[2].length() + t2.length() + (q * l2).length() + (u * x).length());
+        let t3a = u3 * (f1 * f1 * f1);
+        let t3b = u2 * (3.0 * (l1 * f1 * f1 + f1 * f2));
+        let ([l3, y], r3) = lstsq([q, u], d[3] - t3a - t3b);
+        let f3 = y - 3.0 * l2 * f1 - 3.0 * l1 * f2;
+        let e3 = excess(r3, 2, d[3].length() + t3a.length() + t3b.length() + (q * l3).length() + (u * y).length());
+        (lambda, phi, residual) = ([l1, l2, l3], [Some(f1), Some(f2), Some(f3)], [e1, e2, e3]);
+    } else {
+        let ([l1], r1) = lstsq([q], d[1]);
+        let e1 = excess(r1, 0, d[1].length() + (q * l1).length());
+        if u2.length() > ZERO_VELOCITY {
+            let ([l2, f1sq], r2) = lstsq([q, u2], d[2]);
+            let e2 = excess(r2, 1, d[2].length() + (q * l2).length() + (u2 * f1sq).length());
+            let p1 = f1sq.sqrt();
+            let t3a = u3 * (p1 * p1 * p1);
+            let t3b = u2 * (3.0 * l1 * p1 * p1);
+            let ([l3, z], r3) = lstsq([q, u2], d[3] - t3a - t3b);
+            let e3 = excess(r3, 2, d[3].length() + t3a.length() + t3b.length() + (q * l3).length() + (u2 * z).length());
+            (lambda, phi, residual) = ([l1, l2, l3], [Some(p1), Some(z / (3.0 * p1)), None], [e1, e2, e3]);
+        } else {
+            // No rotation datum of order 1 or 2: q'' along Q, q''' along Q plus phi_1^3 U^[3].
+            let p1 = cand.phi[j][0];
+            let t3 = u3 * (p1 * p1 * p1);
+            let ([l2], r2) = lstsq([q], d[2]);
+            let ([l3], r3) = lstsq([q], d[3] - t3);
+            let e2 = excess(r2, 1, d[2].length() + (q * l2).length());
+            let e3 = excess(r3, 2, d[3].length() + (q * l3).length() + t3.length());
+            (lambda, phi, residual) = ([l1, l2, l3], [None; 3], [e1, e2, e3]);
+        }
+    }
+    let want = [h, 0.0, 0.0];
+    let base = if moving { q.length().min(u.length()) } else { q.length() };
+    for k in 0..3 {
+        // Recovered against reported, relative to verify_candidate's scale of the order-k
+        // coefficients (which covers large lambda, i.e. large control points).
+        let scale = (d[k + 1].length() + noise[k] / 1e-8) / base;
+        if let Some(f) = phi[k] {
+            assert!(
+                (f - want[k]).abs() <= verify_common::PARAM_TOL * want[k].abs().max(scale),
+                "{what} end {j}: recovered phi {phi:?}, want ({h}, 0, 0)"
+            );
+        }
+        assert!(
+            (cand.phi[j][k] - want[k]).abs() <= 1e-15 * h,
+            "{what} end {j}: the candidate's phi {:?} is not linear",
+            cand.phi[j]
+        );
+        let rep = cand.lambda[j][k];
+        assert!(
+            (lambda[k] - rep).abs() <= verify_common::PARAM_TOL * rep.abs().max(scale).max(1e-300),
+            "{what} end {j}: recovered lambda {lambda:?} vs the candidate's {:?}",
+            cand.lambda[j]
+        );
+    }
+    residual.iter().fold(0.0, |a: f64, &b| a.max(b))
+}
+
+#[test]
+fn special_segments_meet_condition_3_from_their_control_points() {
+    let (mut full, mut ends, mut zero_ends) = (0, 0, 0);
+    let (mut worst_full, mut worst_end): (f64, f64) = (0.0, 0.0);
+    for (name, p, _) in special_motions() {
+        let m = Motion::new(&p).unwrap();
+        for s in &m.spherical.segments {
+            if s.kind == SegmentKind::General {
+                continue;
+            }
+            let l = s.segment;
+            let what = format!("{name} segment {l} ({})", s.kind.label());
+            let data = m.data.segment_data(l);
+            let h = m.data.param[l] - m.data.param[l - 1];
+            let cand = s.candidate().unwrap_or_else(|| panic!("{what}: {:?}", s.status().err()));
+            // (5): the ends are the data.
+            for (j, b) in [cand.control_points[0], cand.control_points[4]].into_iter().enumerate() {
+                assert!((b - data.q[j]).length() <= 1e-14, "{what}: (5) at end {j}");
+            }
+            let moving = [0, 1].map(|j| data.u[j].length() > ZERO_VELOCITY);
+            if moving[0] && moving[1] {
+                // The shared verification of the other tests, unchanged.
+                let v = verify_candidate(&data, cand);
+                v.check(cand).unwrap_or_else(|e| panic!("{what}: {e}"));
+                worst_full = worst_full.max(v.max_residual());
+                full += 1;
+            }
+            for (j, &moves) in moving.iter().enumerate() {
+                let e = verify_end(&data, cand, j, h, &what);
+                assert!(e <= verify_common::RESIDUAL_TOL, "{what} end {j}: residual of (3) {e:e}");
+                worst_end = worst_end.max(e);
+                ends += 1;
+                zero_ends += usize::from(!moves);
+            }
+        }
+    }
+    println!(
+        "(3) from the control points: {full} special segments through verify_candidate (worst residual \
+         {worst_full:.2e}); {ends} ends one by one, {zero_ends} of them with U = 0 (worst residual {worst_end:.2e})"
+    );
+    assert!(full >= 9 && zero_ends >= 8, "{full} {zero_ends}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// 7.: G^3 of body-point trajectories.
+
+/// The jumps of tangent, curvature, torsion and d(curvature)/ds at the interior knots of the
+/// trajectories of `points`, each relative to a scale that stays meaningful on straight and
+/// planar trajectories: with `L` the size (bounding-box diagonal) of the whole trajectory,
+/// curvature jumps relative to `max(kappa, 1/L)`, torsion jumps relative to
+/// `max(|tau|, kappa, 1/L)`, d(kappa)/ds jumps relative to `max(|dkappa/ds|, kappa^2, 1/L^2)`.
+/// Torsion is skipped where `kappa L < 1e-6` (a straight piece has no osculating plane). Knots
+/// where the point is at rest (speed below `1e-9 L` per unit parameter) are skipped and counted:
+/// there is no tangent to compare. Returns `(worst jumps, knots compared, knots at rest)`.
+fn g3_jumps(m: &Motion, points: &[DVec3], name: &str) -> ([f64; 4], usize, usize) {
+    let mut worst = [0.0f64; 4];
+    let (mut compared, mut resting) = (0, 0);
+    for &ph in points {
+        let curves: Vec<_> = m.segments().iter().map(|s| s.trajectory(ph).expect("solved")).collect();
+        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        for c in &curves {
+            for i in 0..=50 {
+                let p = c.eval(i as f64 / 50.0);
+                lo = lo.min(p);
+                hi = hi.max(p);
+            }
+        }
+        let size = (hi - lo).length().max(1e-300);
+        for l in 1..curves.len() {
+            let (dl, dr) = (curves[l - 1].derivatives(1.0), curves[l].derivatives(0.0));
+            if dl[1].length().min(dr[1].length()) < 1e-9 * size {
+                resting += 1;
+                continue;
+            }
+            let (a, b) = (CurveGeometry::new(&dl), CurveGeometry::new(&dr));
+            let kappa = a.curvature.max(b.curvature);
+            let e = [
+                (a.tangent - b.tangent).length(),
+                (a.curvature - b.curvature).abs() / kappa.max(1.0 / size),
+                if kappa * size < 1e-6 {
+                    0.0
+                } else {
+                    (a.torsion - b.torsion).abs() / a.torsion.abs().max(b.torsion.abs()).max(kappa).max(1.0 / size)
+                },
+                (a.dkappa_ds - b.dkappa_ds).abs()
+                    / a.dkappa_ds.abs().max(b.dkappa_ds.abs()).max(kappa * kappa).max(1.0 / (size * size)),
+            ];
+            if e.iter().any(|x| x.is_nan() || *x > 1e-8) {
+                println!(
+                    "  {name}, p^ {ph}, knot {l}: T {:?}|{:?} kappa {:e}|{:e} tau {:e}|{:e} dkappa/ds {:e}|{:e}",
+                    a.tangent, b.tangent, a.curvature, b.curvature, a.torsion, b.torsion, a.dkappa_ds, b.dkappa_ds
+                );
+            }
+            for i in 0..4 {
+                worst[i] = worst[i].max(if e[i].is_nan() { f64::INFINITY } else { e[i] });
+            }
+            compared += 1;
+        }
+    }
+    (worst, compared, resting)
+}
+
+/// Body points: off-axis corners, and for the door one on its axis (a straight trajectory).
+fn body_points() -> Vec<DVec3> {
+    vec![
+        DVec3::new(1.5, 0.0, 0.0),
+        DVec3::new(0.5, 0.25, 0.125),
+        DVec3::new(-0.3, 0.7, 0.2),
+        DVec3::new(0.0, 0.4, -1.0),
+    ]
+}
+
+#[test]
+fn body_point_trajectories_are_g3_at_every_interior_knot() {
+    let motions: Vec<(&str, Project)> = special_motions().into_iter().map(|(n, p, _)| (n, p)).collect();
+    let mut failures = Vec::new();
+    for (name, p) in motions {
+        let m = Motion::new(&p).unwrap();
+        assert_admissible(&m, name);
+        let (w, compared, resting) = g3_jumps(&m, &body_points(), name);
+        println!(
+            "G^3 {name}: {compared} knots compared ({resting} at rest skipped); jumps: tangent {:.2e}, curvature {:.2e}, \
+             torsion {:.2e}, dkappa/ds {:.2e}",
+            w[0], w[1], w[2], w[3]
+        );
+        if m.segment_count() > 1 {
+            assert!(compared > 0, "{name}");
+        }
+        // The pause's planar segments at the ends of the motion start from U = 0 with U^[2] != 0
+        // (the log-map estimator's cubic through collinear values with zero slope at the rest),
+        // need lambda up to 3.4e3 and lose about six digits in their third derivatives: their
+        // torsion and dkappa/ds jump by about 2e-6 (measured), not 1e-8. Asserted at the level
+        // measured so that it cannot grow unnoticed; docs/special-motions.md reports it.
+        let tol = if name == "pause" { 1e-5 } else { 1e-8 };
+        if !w.iter().all(|x| *x <= tol) {
+            failures.push(format!("{name}: {w:?}"));
+        }
+    }
+    // The door's axis point travels on a straight line: measured too.
+    let m = Motion::new(&door_and_slide().0).unwrap();
+    let (w, compared, _) = g3_jumps(&m, &[DVec3::new(0.7, 0.0, 0.0)], "door axis");
+    println!(
+        "G^3 door axis point (straight): {compared} knots; jumps {:.2e} {:.2e} {:.2e} {:.2e}",
+        w[0], w[1], w[2], w[3]
+    );
+    if !w.iter().all(|x| *x <= 1e-8) {
+        failures.push(format!("door axis: {w:?}"));
+    }
+    assert!(failures.is_empty(), "G^3 jumps above the tolerance: {failures:#?}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// 8.: near-planar data.
+
+/// The turntable's motion tilted out of its plane: `exp(eps sin(t) x / 2) Q(t)`.
+fn tilted_turntable_motion(eps: f64) -> impl Fn(f64) -> (DVec4, DVec3) {
+    move |t: f64| (mul(axis_quat(DVec3::X, eps * t.sin()), axis_quat(DVec3::Z, 0.5 * PI * t)), DVec3::ZERO)
+}
+
+/// Its keyframes at t = 0..4, poses only.
+fn tilted_turntable(eps: f64) -> Project {
+    project_from(&[0.0, 1.0, 2.0, 3.0, 4.0], &tilted_turntable_motion(eps))
+}
+
+/// One row of the sweep.
+struct SweepRow {
+    eps: f64,
+    planar: usize,
+    admissible: usize,
+    /// Largest rotation distance to the unperturbed motion at 201 equal times.
+    distance: f64,
+}
+
+/// Prints the sweep's table for projects made by `setup` from the tilted turntable.
+fn sweep(setup: impl Fn(&mut Project), title: &str) -> Vec<SweepRow> {
+    let mut p0 = tilted_turntable(0.0);
+    setup(&mut p0);
+    let base = Motion::new(&p0).unwrap();
+    assert_eq!(kinds(&base), vec![SegmentKind::Planar; 4], "{title}");
+    let times = sample_times(&base, 200);
+    println!("\n{title}\n");
+    println!(
+        "| eps | planar | general | admissible | largest out-of-plane | distance to eps = 0 (rad) | distance to the sampled motion (rad) | max angular speed (exact {:.3}) | min \\|q\\|^2 |",
+        0.5 * PI
+    );
+    println!("|---|---|---|---|---|---|---|---|---|");
+    let mut rows = Vec::new();
+    for e in 1..=12 {
+        let eps = 10f64.powi(-e);
+        let mut p = tilted_turntable(eps);
+        setup(&mut p);
+        let exact = tilted_turntable_motion(eps);
+        let m = Motion::new(&p).unwrap();
+        let count = |k: SegmentKind| m.spherical.segments.iter().filter(|s| s.kind == k).count();
+        let (planar, general) = (count(SegmentKind::Planar), count(SegmentKind::General));
+        let admissible = m.spherical.segments.iter().filter(|s| s.candidate().is_some()).count();
+        let oop = m.spherical.segments.iter().map(|s| s.out_of_plane).fold(0.0, f64::max);
+        let (mut distance, mut to_exact, mut speed): (f64, f64, f64) = (0.0, 0.0, 0.0);
+        for &t in &times {
+            let pose = m.pose_at_time(t);
+            distance = distance.max(rotation_distance(pose.rotation, base.pose_at_time(t).rotation));
+            to_exact = to_exact.max(rotation_distance(pose.rotation, to_dquat(exact(t).0)));
+        }
+        // The angular speed on a finer grid (a near pole spins the body fast and briefly).
+        let (t0, t1) = m.time_range();
+        for i in 0..=4000 {
+            speed = speed.max(m.pose_velocity_at_time(t0 + (t1 - t0) * i as f64 / 4000.0).angular.length());
+        }
+        let per_segment: Vec<String> = m
+            .spherical
+            .segments
+            .iter()
+            .zip(m.segments())
+            .map(|(s, ms)| {
+                let r = ms.norm_minimum().map_or("fallback".to_string(), |(_, r)| format!("{r:.1e}"));
+                format!("{}:{}:{r}", s.segment, &s.kind.label()[..1])
+            })
+            .collect();
+        println!(
+            "| 1e-{e} | {planar} | {general} | {admissible}/4 | {oop:.1e} | {distance:.2e} | {to_exact:.2e} | {speed:.3} | {:.1e} |  <!-- {} -->",
+            min_norm(&m),
+            per_segment.join(" ")
+        );
+        rows.push(SweepRow { eps, planar, admissible, distance });
+    }
+    rows
+}
+
+#[test]
+fn near_planar_sweep() {
+    let rows = sweep(|_| {}, "Default settings (Algorithm 1 in the repair mode):");
+    // For diagnosis: the same data without Algorithm 1 (the estimated U^[3] everywhere).
+    let _ = sweep(|p| p.algorithm1 = false, "Algorithm 1 off:");
+    // What holds robustly: well below PLANAR_TOLERANCE every segment is planar and admissible,
+    // and the motion is the unperturbed one to within a few eps.
+    for r in &rows {
+        assert!(r.distance.is_finite(), "eps {:e}: {}", r.eps, r.distance);
+        if r.eps <= 1e-10 {
+            assert_eq!((r.planar, r.admissible), (4, 4), "eps {:e}", r.eps);
+            assert!(r.distance <= 10.0 * r.eps + 1e-13, "eps {:e}: distance {:e}", r.eps, r.distance);
+        }
+    }
+}
