@@ -5,7 +5,7 @@
 #      the command line, the editor through egui_kittest);
 #   3. the example projects and the 50-digit mpmath reference are regenerated and must equal the
 #      committed files;
-#   4. every example exported to .glb and .gltf: the Khronos glTF-Validator (0 errors, 0 warnings)
+#   4. every example (the paper's four, the turntable, the door and slide) exported to .glb and .gltf: the Khronos glTF-Validator (0 errors, 0 warnings)
 #      and three.js's GLTFLoader + AnimationMixer in headless Chromium against the exact motion;
 #   5. the editor in a real window under Xvfb: a screenshot is written and checked.
 set -euo pipefail
@@ -37,11 +37,11 @@ python3 tests/reference/examples_mpmath.py "$out/example1.solution.json" "$out/e
 git diff --exit-code -- tests/reference/examples_reference.json
 
 step "glTF exports of every example: validator and three.js"
-for n in 1 2 3 4; do
-  p="assets/examples/example$n.json"
-  "$bin" export "$p" -o "$out/example$n.glb" --keyframes --trajectories --expected "$out/example$n.expected.json"
-  "$bin" export "$p" -o "$out/example$n.gltf"
-  G3_CONSUMERS_NO_INSTALL=1 tests/gltf-consumers/run.sh "$out/example$n.glb" "$out/example$n.expected.json" "$out/example$n.gltf"
+for n in example1 example2 example3 example4 turntable door-and-slide; do
+  p="assets/examples/$n.json"
+  "$bin" export "$p" -o "$out/$n.glb" --keyframes --trajectories --expected "$out/$n.expected.json"
+  "$bin" export "$p" -o "$out/$n.gltf"
+  G3_CONSUMERS_NO_INSTALL=1 tests/gltf-consumers/run.sh "$out/$n.glb" "$out/$n.expected.json" "$out/$n.gltf"
 done
 
 step "headless render"
