@@ -10,8 +10,10 @@
 //! 3. **Data parameter**: the keyframe times when given, otherwise the centripetal
 //!    parameterisation ([`crate::estimate::centripetal`]). Playback times are the given times, or
 //!    the data parameter scaled to one second per segment on average.
-//! 4. **Estimate** what is missing ([`crate::estimate`]): `U_i`, then `U_i^[2]` (and `U_i^[3]`
-//!    when Algorithm 1 is off); `f_i`, then `f_i^[2]`, `f_i^[3]`.
+//! 4. **Estimate** what is missing, by the project's estimator: the log map ([`crate::logmap`],
+//!    the default) or the paper's local polynomials ([`crate::estimate`]); `U_i, U_i^[2], U_i^[3]`
+//!    and `f_i, f_i^[2], f_i^[3]`. Then the estimated rotation data next to a rest are projected
+//!    onto the plane of the rotating neighbour (`project_next_to_rests`).
 //! 5. **Algorithm 1** (when on): `U_i^[3]` for every keyframe whose `u3` is not given, and the
 //!    modification of `U_i^[2]` where (37) fails.
 
@@ -67,7 +69,8 @@ fn project_next_to_rests(q: &[DVec4], u: &mut [DVec4], u2: &mut [DVec4], u3: &mu
     let mut planes: Vec<Vec<[DVec4; 2]>> = vec![Vec::new(); n1];
     for l in 1..n1 {
         let (a, b) = (l - 1, l);
-        if rest[a] == rest[b] || equal_orientations(q[a], q[b]) {
+        // Equal orientations make both knots rests, so this also skips the rest itself.
+        if rest[a] == rest[b] {
             continue;
         }
         let moving = if rest[a] { b } else { a };
@@ -208,6 +211,8 @@ impl Prepared {
         };
         let src = |given: bool| if given { Source::Given } else { Source::Estimated };
         let given_f: Vec<Option<DVec3>> = kf.iter().map(|k| k.f.map(v3)).collect();
+        let given_f2: Vec<Option<DVec3>> = kf.iter().map(|k| k.f2.map(v3)).collect();
+        let given_f3: Vec<Option<DVec3>> = kf.iter().map(|k| k.f3.map(v3)).collect();
         // Step 4: velocities, then curvature data.
         let (mut u, mut u2, mut u3, f, f2, f3) = match project.estimator {
             Estimator::LogMap => {
@@ -219,15 +224,13 @@ impl Prepared {
                 let pick3 = |g: &[Option<DVec3>], k: usize| -> Vec<DVec3> {
                     (0..n1).map(|i| g[i].unwrap_or(cen[i][k])).collect()
                 };
-                let g2: Vec<Option<DVec3>> = kf.iter().map(|k| k.f2.map(v3)).collect();
-                let g3: Vec<Option<DVec3>> = kf.iter().map(|k| k.f3.map(v3)).collect();
                 (
                     pick4(&given_u, 0),
                     pick4(&given_u2, 1),
                     pick4(&given_u3, 2),
                     pick3(&given_f, 0),
-                    pick3(&g2, 1),
-                    pick3(&g3, 2),
+                    pick3(&given_f2, 1),
+                    pick3(&given_f3, 2),
                 )
             }
             Estimator::PaperLocal => {
@@ -246,11 +249,11 @@ impl Prepared {
                     };
                     u2.push(given_u2[i].unwrap_or(e2));
                     u3.push(given_u3[i].unwrap_or(e3));
-                    let need_c = kf[i].f2.is_none() || kf[i].f3.is_none();
+                    let need_c = given_f2[i].is_none() || given_f3[i].is_none();
                     let (g2, g3) =
                         if need_c { estimate::centre_curvature(&param, &c, &f, i) } else { (DVec3::ZERO, DVec3::ZERO) };
-                    f2.push(kf[i].f2.map(v3).unwrap_or(g2));
-                    f3.push(kf[i].f3.map(v3).unwrap_or(g3));
+                    f2.push(given_f2[i].unwrap_or(g2));
+                    f3.push(given_f3[i].unwrap_or(g3));
                 }
                 (u, u2, u3, f, f2, f3)
             }
@@ -263,9 +266,9 @@ impl Prepared {
                 u: src(given_u[i].is_some()),
                 u2: src(given_u2[i].is_some()),
                 u3: src(given_u3[i].is_some()),
-                f: src(kf[i].f.is_some()),
-                f2: src(kf[i].f2.is_some()),
-                f3: src(kf[i].f3.is_some()),
+                f: src(given_f[i].is_some()),
+                f2: src(given_f2[i].is_some()),
+                f3: src(given_f3[i].is_some()),
             })
             .collect();
         let mut prepared = Prepared {
