@@ -31,6 +31,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod algorithm1;
+pub mod banded;
 pub mod bezier;
 pub mod bound;
 pub mod ddouble;
@@ -44,6 +45,7 @@ pub mod poly;
 pub mod pose_kernel;
 pub mod prepare;
 pub mod project;
+pub mod quartic_spline;
 pub mod quat;
 pub mod real;
 pub mod regions;
@@ -51,6 +53,7 @@ pub mod segment;
 pub mod solution;
 pub mod special;
 pub mod spline;
+pub mod spline_estimator;
 pub mod timing;
 pub mod trajectory;
 pub mod translation;

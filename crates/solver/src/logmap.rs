@@ -59,6 +59,17 @@ pub fn log(q: DVec4) -> DVec3 {
     v * (s.atan2(q.x) / s)
 }
 
+/// The exponential of the pure quaternion `v` (a 3-vector): `(cos |v|, sin |v| / |v| v)`, the
+/// inverse of [`log`] for `|v| < π`.
+pub fn exp(v: DVec3) -> DVec4 {
+    let a = v.length();
+    if a == 0.0 {
+        return DVec4::new(1.0, 0.0, 0.0, 0.0);
+    }
+    let s = a.sin() / a;
+    DVec4::new(a.cos(), v.x * s, v.y * s, v.z * s)
+}
+
 fn pure(v: DVec3) -> DVec4 {
     DVec4::new(0.0, v.x, v.y, v.z)
 }
@@ -271,15 +282,6 @@ mod tests {
         assert!((j[1] - d1).length() < 1e-5, "{}", j[1] - d1);
         assert!((j[2] * 2.0 - d2).length() < 1e-5, "{}", j[2] * 2.0 - d2);
         assert!((j[3] * 6.0 - d3).length() < 1e-4, "{}", j[3] * 6.0 - d3);
-    }
-
-    fn exp(v: DVec3) -> DVec4 {
-        let a = v.length();
-        if a == 0.0 {
-            return DVec4::new(1.0, 0.0, 0.0, 0.0);
-        }
-        let s = a.sin() / a;
-        DVec4::new(a.cos(), v.x * s, v.y * s, v.z * s)
     }
 
     #[test]

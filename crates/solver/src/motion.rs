@@ -187,7 +187,9 @@ impl Motion {
     /// reported per segment (`MotionSegment::failure`) and shown with a fallback.
     pub fn new(project: &Project) -> Result<Self, InputError> {
         let mut data = Prepared::new(project)?;
-        let choice = |l| project.root_choice(l);
+        let choices: Vec<_> =
+            (1..data.len()).map(|l| project.explicit_root_choice(l).unwrap_or_else(|| data.root_choice(l))).collect();
+        let choice = |l: usize| choices[l - 1];
         let mut spherical = SphericalSpline::solve(&data, choice);
         if project.algorithm1 && project.u3_rule == U3Mode::Repair {
             repair(&mut data, &mut spherical, choice);

@@ -21,7 +21,9 @@ use crate::algorithm1::{Algorithm1Error, Algorithm1Options, Algorithm1Result, St
 use crate::estimate;
 use crate::logmap;
 use crate::project::{Estimator, InputError, Project};
-use crate::special::{equal_orientations, plane_basis, project};
+use crate::segment::RootChoice;
+use crate::special::{SegmentKind, classify, equal_orientations, plane_basis, project};
+use crate::spline_estimator;
 use glam::{DVec3, DVec4};
 use serde::Serialize;
 
@@ -90,6 +92,27 @@ fn project_next_to_rests(q: &[DVec4], u: &mut [DVec4], u2: &mut [DVec4], u3: &mu
     }
 }
 
+/// The keyframes whose rotation data the spline estimator gives: every keyframe with no pinned
+/// rotation datum that touches no planar or constant segment (as classified with the log map's
+/// data `rot`, which stay there: exact on constant-speed turns, zero at rests).
+fn spline_keyframes(q: &[DVec4], rot: &[[DVec4; 3]], given: &[&[Option<DVec4>]; 3]) -> Vec<bool> {
+    let n1 = q.len();
+    let mut ok: Vec<bool> = (0..n1).map(|i| given.iter().all(|g| g[i].is_none())).collect();
+    for l in 1..n1 {
+        let d = crate::segment::SegmentData {
+            q: [q[l - 1], q[l]],
+            u: [rot[l - 1][0], rot[l][0]],
+            u2: [rot[l - 1][1], rot[l][1]],
+            u3: [rot[l - 1][2], rot[l][2]],
+        };
+        if classify(&d).0 != SegmentKind::General {
+            ok[l - 1] = false;
+            ok[l] = false;
+        }
+    }
+    ok
+}
+
 /// The complete data of every keyframe, as interpolated.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Prepared {
@@ -130,6 +153,10 @@ pub struct Prepared {
     pub sources_input: Vec<Sources>,
     /// Whether `U_i^[3]` was given (Algorithm 1 keeps it).
     pub u3_given: Vec<bool>,
+    /// Whether keyframe `i`'s rotation data are the jets of the C^3 quartic spline of
+    /// [`crate::spline_estimator`] (then a segment with such data at both ends has the spline
+    /// itself as the candidate with `u = h^2`, which [`Prepared::root_choice`] picks).
+    pub spline: Vec<bool>,
     /// Algorithm 1's options, `None` when it is off.
     pub options: Option<Algorithm1Options>,
 }
@@ -214,10 +241,26 @@ impl Prepared {
         let given_f2: Vec<Option<DVec3>> = kf.iter().map(|k| k.f2.map(v3)).collect();
         let given_f3: Vec<Option<DVec3>> = kf.iter().map(|k| k.f3.map(v3)).collect();
         // Step 4: velocities, then curvature data.
+        let mut spline = vec![false; n1];
         let (mut u, mut u2, mut u3, f, f2, f3) = match project.estimator {
-            Estimator::LogMap => {
-                let rot = logmap::rotation_data(&param, &q, &given_u);
-                let cen = logmap::centre_data(&param, &c, &given_f);
+            Estimator::LogMap | Estimator::Spline => {
+                let mut rot = logmap::rotation_data(&param, &q, &given_u);
+                let mut cen = logmap::centre_data(&param, &c, &given_f);
+                if project.estimator == Estimator::Spline {
+                    spline = spline_keyframes(&q, &rot, &[&given_u, &given_u2, &given_u3]);
+                    let fitted = spline_estimator::rotation_data(&param, &q);
+                    for i in 0..n1 {
+                        match fitted[i] {
+                            Some(d) if spline[i] => rot[i] = d,
+                            _ => spline[i] = false,
+                        }
+                    }
+                    for (i, d) in spline_estimator::centre_data(&param, &c).into_iter().enumerate() {
+                        if let Some(d) = d {
+                            cen[i] = d;
+                        }
+                    }
+                }
                 let pick4 = |g: &[Option<DVec4>], k: usize| -> Vec<DVec4> {
                     (0..n1).map(|i| g[i].unwrap_or(rot[i][k])).collect()
                 };
@@ -287,6 +330,7 @@ impl Prepared {
             flipped,
             input_norm,
             sources_input: sources.clone(),
+            spline,
             sources,
             u3_given: given_u3.iter().map(Option::is_some).collect(),
             algorithm1: None,
@@ -350,6 +394,18 @@ impl Prepared {
             }
         }
         self.algorithm1 = Some(r);
+    }
+
+    /// The root to take on segment `l` when the project names none: the spline itself where
+    /// both ends have the spline's data ([`Prepared::spline`]), otherwise the paper's minimal
+    /// length.
+    pub fn root_choice(&self, l: usize) -> RootChoice {
+        if self.spline[l - 1] && self.spline[l] {
+            let h = self.param[l] - self.param[l - 1];
+            RootChoice::NearestU(h * h)
+        } else {
+            RootChoice::MinimalLength
+        }
     }
 
     /// The number of keyframes, `N + 1`.

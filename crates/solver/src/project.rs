@@ -98,9 +98,14 @@ pub enum Reference {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Estimator {
-    /// One polynomial per keyframe in the log map, exact on constant-speed turns, aware of rests
-    /// and of single-axis turns ([`crate::logmap`]). The default.
+    /// The derivatives of one C^3 quartic spline through all keyframes, fitted to a degree-5
+    /// log-map reference ([`crate::spline_estimator`]): every segment admissible by
+    /// construction. Keyframes next to rests and of planar segments take the log map's data.
+    /// The default.
     #[default]
+    Spline,
+    /// One polynomial per keyframe in the log map, exact on constant-speed turns, aware of rests
+    /// and of single-axis turns ([`crate::logmap`]).
     LogMap,
     /// The paper's Example 4: local polynomials on five keyframes in the quaternion components,
     /// normalised ([`crate::estimate`]).
@@ -371,9 +376,16 @@ impl Project {
         self.keyframes[i].time.unwrap_or(i as f64)
     }
 
-    /// The root choice for segment `l` (1-based).
+    /// The root choice the project names for segment `l` (1-based), if any.
+    pub fn explicit_root_choice(&self, l: usize) -> Option<RootChoice> {
+        self.root_choices.get(l - 1).copied().flatten()
+    }
+
+    /// The root choice for segment `l` (1-based): the project's, or the paper's minimal
+    /// length. ([`crate::motion::Motion::new`] defaults to
+    /// [`crate::prepare::Prepared::root_choice`] instead, which knows the estimator's data.)
     pub fn root_choice(&self, l: usize) -> RootChoice {
-        self.root_choices.get(l - 1).copied().flatten().unwrap_or_default()
+        self.explicit_root_choice(l).unwrap_or_default()
     }
 }
 

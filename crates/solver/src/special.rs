@@ -165,39 +165,67 @@ fn solve_constant(d: &SegmentData, h: f64) -> Result<Candidate, SegmentFailure> 
 
 /// The planar construction of the module documentation.
 fn solve_planar(d: &SegmentData, h: f64) -> Result<Candidate, SegmentFailure> {
+    let basis = plane_basis(d.q[0], d.q[1]).ok_or(SegmentFailure::Unreliable { u: h * h, residual: f64::INFINITY })?;
+    solve_linear_in(d, h, &basis)
+}
+
+/// The candidate with the linear reparameterisation `phi = [[h, 0, 0], [h, 0, 0]]` on a general
+/// segment, when the data admit one: (3) is then linear in `lambda_{j,1..3}`, and the twelve
+/// equations (the inner control points from both ends agree) in six unknowns are solved by least
+/// squares. They are consistent exactly when the data are the derivatives of one quartic up to
+/// the `lambda` terms, as the spline estimator's are ([`crate::spline_estimator`]); the result is
+/// then the root `u = v = h^2` of (21), found here without the quartic, whose roots cluster on
+/// densely sampled data (a near-double root can turn complex under rounding).
+///
+/// # Errors
+/// [`SegmentFailure::Unreliable`] when the system is singular or the solution does not satisfy
+/// (3) to [`crate::segment::MAX_CONDITIONS_RESIDUAL`] (data that no linear reparameterisation
+/// fits).
+pub fn solve_linear(d: &SegmentData, h: f64) -> Result<Candidate, SegmentFailure> {
+    solve_linear_in(d, h, &[DVec4::X, DVec4::Y, DVec4::Z, DVec4::W])
+}
+
+/// (3) with the linear reparameterisation, in the coordinates of an orthonormal `basis` of a
+/// subspace holding every datum (the data are projected onto it): `2 x 3` control-point
+/// equations per basis vector in the six `lambda`, solved directly when square (the plane),
+/// by the normal equations otherwise.
+fn solve_linear_in(d: &SegmentData, h: f64, basis: &[DVec4]) -> Result<Candidate, SegmentFailure> {
     let unreliable = |residual: f64| SegmentFailure::Unreliable { u: h * h, residual };
-    let basis = plane_basis(d.q[0], d.q[1]).ok_or(unreliable(f64::INFINITY))?;
-    // The data projected onto the plane (they lie in it to PLANAR_TOLERANCE).
-    let p = |x: DVec4| project(&basis, x).to_array();
+    let p = |x: DVec4| basis.iter().fold(DVec4::ZERO, |acc, e| acc + *e * e.dot(x)).to_array();
     let data: [[[f64; 4]; 4]; 2] = [0, 1].map(|j| [d.q[j], d.u[j], d.u2[j], d.u3[j]].map(|x| x.to_array()));
     let data = [data[0], data[1]].map(|e| {
         let [q, u, u2, u3] = e;
         [q, p(DVec4::from_array(u)), p(DVec4::from_array(u2)), p(DVec4::from_array(u3))]
     });
     let phi_rows = [[0.0, h, 0.0, 0.0], [0.0, h, 0.0, 0.0]];
-    // B_1..B_3 from the left minus from the right, in the plane's coordinates: affine in x.
-    let mismatch = |x: &[f64; 6]| -> [f64; 6] {
+    // B_1..B_3 from the left minus from the right, in the basis' coordinates: affine in x.
+    let mismatch = |x: &[f64; 6]| -> Vec<f64> {
         let lam = [[1.0, x[0], x[1], x[2]], [1.0, x[3], x[4], x[5]]];
         let (left, right) = control_points(&lam, &phi_rows, &data);
-        let mut out = [0.0; 6];
+        let mut out = Vec::with_capacity(3 * basis.len());
         for i in 0..3 {
             let diff = DVec4::from_array(left[i + 1]) - DVec4::from_array(right[i + 1]);
-            out[2 * i] = basis[0].dot(diff);
-            out[2 * i + 1] = basis[1].dot(diff);
+            out.extend(basis.iter().map(|e| e.dot(diff)));
         }
         out
     };
     let m0 = mismatch(&[0.0; 6]);
-    let mut a = [[0.0; 6]; 6];
-    for k in 0..6 {
-        let mut e = [0.0; 6];
-        e[k] = 1.0;
-        let mk = mismatch(&e);
-        for r in 0..6 {
-            a[r][k] = mk[r] - m0[r];
-        }
+    let columns: Vec<Vec<f64>> = (0..6)
+        .map(|k| {
+            let mut e = [0.0; 6];
+            e[k] = 1.0;
+            mismatch(&e).iter().zip(&m0).map(|(a, b)| a - b).collect()
+        })
+        .collect();
+    let x = if m0.len() == 6 {
+        let a: [[f64; 6]; 6] = core::array::from_fn(|r| core::array::from_fn(|k| columns[k][r]));
+        solve_dense(a, core::array::from_fn(|r| -m0[r]))
+    } else {
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let a: [[f64; 6]; 6] = core::array::from_fn(|r| core::array::from_fn(|k| dot(&columns[r], &columns[k])));
+        solve_dense(a, core::array::from_fn(|r| -dot(&columns[r], &m0)))
     }
-    let x = solve_dense(a, m0.map(|v| -v)).ok_or(unreliable(f64::INFINITY))?;
+    .ok_or(unreliable(f64::INFINITY))?;
     let lam = [[1.0, x[0], x[1], x[2]], [1.0, x[3], x[4], x[5]]];
     let (left, right) = control_points(&lam, &phi_rows, &data);
     let b: [DVec4; 5] = core::array::from_fn(|i| match i {

@@ -30,10 +30,21 @@ impl SphericalSegment {
     pub fn solve(data: &Prepared, l: usize, choice: RootChoice) -> Self {
         let d = data.segment_data(l);
         let (kind, out_of_plane) = classify(&d);
-        let analysis = match kind {
+        let h = data.param[l] - data.param[l - 1];
+        let mut analysis = match kind {
             SegmentKind::General => solve_segment(&d),
-            _ => solve_special(&d, kind, data.param[l] - data.param[l - 1]).map(single),
+            _ => solve_special(&d, kind, h).map(single),
         };
+        if kind == SegmentKind::General && data.spline[l - 1] && data.spline[l] {
+            // The spline's own segment, from the linear construction (it is the root u = h^2 of
+            // (21), which the quartic may have lost to rounding in a root cluster).
+            if let Ok(c) = crate::special::solve_linear(&d, h) {
+                match &mut analysis {
+                    Ok(a) => insert_candidate(a, c),
+                    Err(_) => analysis = Ok(single(c)),
+                }
+            }
+        }
         let chosen = match &analysis {
             Ok(_) if kind != SegmentKind::General => Ok(0),
             Ok(a) => a.choose(choice),
@@ -66,6 +77,23 @@ impl SphericalSegment {
 }
 
 /// The analysis of a planar or constant segment: its one candidate.
+/// Adds `c` to the admissible candidates in order of `u`, in place of any within a relative
+/// `1e-6` of its `u` (the same root, as (21) found it).
+fn insert_candidate(a: &mut SegmentAnalysis, c: Candidate) {
+    a.candidates.retain(|x| (x.u - c.u).abs() > 1e-6 * c.u);
+    if a.candidates.is_full() {
+        // Four candidates and none equal to c: c replaces the farthest in u (cannot happen for
+        // four distinct roots of (21) of which c is one; kept total for rounding).
+        if let Some(k) = (0..a.candidates.len())
+            .max_by(|&i, &j| (a.candidates[i].u - c.u).abs().total_cmp(&(a.candidates[j].u - c.u).abs()))
+        {
+            a.candidates.remove(k);
+        }
+    }
+    let at = a.candidates.iter().position(|x| x.u > c.u).unwrap_or(a.candidates.len());
+    a.candidates.insert(at, c);
+}
+
 fn single(c: Candidate) -> SegmentAnalysis {
     let mut candidates = arrayvec::ArrayVec::new();
     candidates.push(c);

@@ -267,19 +267,26 @@ fn time_maps_keyframe_times_to_knots_and_is_monotone() {
 }
 
 #[test]
-fn three_keyframes_from_poses_alone_fail_assumption_6_with_a_typed_error() {
-    // Velocities estimated from three orientations lie in span(Q_0, Q_1, Q_2): the frame (6) is
-    // singular, whatever the orientations.
+fn three_keyframes_from_poses_alone_solve() {
+    // Relative to one of the keyframes, log-map data of three orientations stay in their span
+    // and (6) fails; the spline estimator's reference is charted at each segment's midpoint, so
+    // its data leave that 3-space and every segment is the spline's own.
     let mut rng = Rng::new(99);
-    let p = random_pose_project(&mut rng, 3);
-    let m = Motion::new(&p).unwrap();
-    for s in &m.spherical.segments {
-        match s.status() {
-            Err(g3motion_solver::SegmentFailure::DependentFrame { condition }) => assert!(condition > 1e14),
-            other => panic!("segment {}: {other:?}", s.segment),
-        }
+    for k in 0..20 {
+        let (p, truth) = random_motion(&mut rng, 3);
+        let m = Motion::new(&p).unwrap();
+        assert!(
+            m.all_admissible(),
+            "motion {k}: {:?}",
+            m.spherical.segments.iter().map(|s| s.status().err()).collect::<Vec<_>>()
+        );
+        let low = m.segments().iter().filter_map(|s| s.norm_minimum()).map(|(_, v)| v).fold(f64::INFINITY, f64::min);
+        assert!(low >= 0.25, "motion {k}: |q|^2 dips to {low}");
+        // Three keyframes of a smooth motion over a few seconds: the error is the
+        // interpolant's, not a failure's.
+        let e = max_angle_error(&m, &*truth, 200);
+        assert!(e < 0.5, "motion {k}: {e} rad from the truth");
     }
-    assert!(m.segments().iter().all(|s| s.is_fallback()));
 }
 
 /// The largest rotation angle between the motion and the truth over `samples` times.

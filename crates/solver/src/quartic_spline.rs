@@ -1,0 +1,340 @@
+//! C^3 quartic splines through given points, closest to a reference curve: the interpolant whose
+//! own derivatives [`crate::spline_estimator`] gives the construction as data.
+//!
+//! A quartic spline `p` on the breakpoints `t_0 < .. < t_N` with knots of multiplicity one
+//! (so `p` is C^3) is `p(x) = sum_j c_j N_j(x)` in the B-spline basis of degree 4 on the knot
+//! vector `(t_0 x5, t_1, .., t_{N-1}, t_N x5)`: `N + 4` coefficients. [`QuarticSpline::fit`]
+//! takes the one with `p(t_i) = P_i` exactly (`N + 1` linear constraints) that minimises
+//! `sum_l int_0^1 |p(t_{l-1} + h_l s) - r_l(s)|^2 ds` for a reference `r_l` on each segment (the
+//! integral by 5-point Gauss–Legendre, exact for the `p` part). Interpolation at the knots alone
+//! would leave three coefficients free, and on equally spaced knots the alternating sequence
+//! `c_j = (-1)^j` vanishes at every knot (`N_j(t_i)` are `1, 11, 11, 1` over 24): the fit to a
+//! reference inside the segments is what determines `p`, and its accuracy is the reference's.
+//!
+//! The equality-constrained least-squares problem is solved through its KKT system, ordered so
+//! that it is banded (half-bandwidths about 8), by [`crate::banded`]: linear in `N`.
+//!
+//! Basis functions and their derivatives follow Piegl and Tiller, *The NURBS Book* (1997),
+//! algorithm A2.3.
+
+use crate::banded::{Banded, Singular};
+
+/// The degree.
+const P: usize = 4;
+
+/// Gauss–Legendre nodes and weights on `[0, 1]`, 5 points (exact to degree 9): the nodes
+/// `(1 ± x_k) / 2` of the standard ones `x_k` on `[-1, 1]`, the weights halved.
+const GAUSS: [(f64, f64); 5] = {
+    const X: [f64; 2] = [0.906_179_845_938_664, 0.538_469_310_105_683];
+    const W: [f64; 3] = [0.236_926_885_056_189_1, 0.478_628_670_499_366_5, 0.568_888_888_888_888_9];
+    [
+        ((1.0 - X[0]) / 2.0, W[0] / 2.0),
+        ((1.0 - X[1]) / 2.0, W[1] / 2.0),
+        (0.5, W[2] / 2.0),
+        ((1.0 + X[1]) / 2.0, W[1] / 2.0),
+        ((1.0 + X[0]) / 2.0, W[0] / 2.0),
+    ]
+};
+
+/// A C^3 quartic spline with values in `R^D`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct QuarticSpline<const D: usize> {
+    /// The breakpoints `t_0 < .. < t_N`.
+    breaks: Vec<f64>,
+    /// The full knot vector.
+    knots: Vec<f64>,
+    /// The `N + 4` B-spline coefficients.
+    coef: Vec<[f64; D]>,
+}
+
+/// Why a spline cannot be fitted.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum FitError {
+    /// Fewer than two breakpoints, or points and breakpoints of different lengths.
+    #[error("a spline needs at least two breakpoints with a point each")]
+    TooFew,
+    /// Breakpoints not strictly increasing (or not finite) at the given index.
+    #[error("breakpoint {0} is not after the one before it")]
+    NotIncreasing(usize),
+    /// The KKT system is singular (cannot happen for increasing breakpoints; reported, not
+    /// assumed).
+    #[error(transparent)]
+    Singular(#[from] Singular),
+}
+
+/// `[N_{s-4}, .., N_s]` and their first three derivatives at `x` in the span `s`
+/// (`knots[s] <= x <= knots[s + 1]`): `ders[k][j]` is the `k`-th derivative of `N_{s-4+j}`.
+fn basis(knots: &[f64], s: usize, x: f64) -> [[f64; P + 1]; 4] {
+    // The NURBS Book, A2.3, with p = 4 and n = 3.
+    let mut ndu = [[0.0; P + 1]; P + 1];
+    let mut left = [0.0; P + 1];
+    let mut right = [0.0; P + 1];
+    ndu[0][0] = 1.0;
+    for j in 1..=P {
+        left[j] = x - knots[s + 1 - j];
+        right[j] = knots[s + j] - x;
+        let mut saved = 0.0;
+        for r in 0..j {
+            ndu[j][r] = right[r + 1] + left[j - r];
+            let temp = ndu[r][j - 1] / ndu[j][r];
+            ndu[r][j] = saved + right[r + 1] * temp;
+            saved = left[j - r] * temp;
+        }
+        ndu[j][j] = saved;
+    }
+    let mut ders = [[0.0; P + 1]; 4];
+    for j in 0..=P {
+        ders[0][j] = ndu[j][P];
+    }
+    for r in 0..=P as isize {
+        let mut a = [[0.0; P + 1]; 2];
+        let (mut s1, mut s2) = (0usize, 1usize);
+        a[0][0] = 1.0;
+        for k in 1..=3isize {
+            let mut d = 0.0;
+            let rk = r - k;
+            let pk = P as isize - k;
+            if r >= k {
+                a[s2][0] = a[s1][0] / ndu[(pk + 1) as usize][rk as usize];
+                d = a[s2][0] * ndu[rk as usize][pk as usize];
+            }
+            let j1 = if rk >= -1 { 1 } else { -rk };
+            let j2 = if r - 1 <= pk { k - 1 } else { P as isize - r };
+            for j in j1..=j2 {
+                let (ju, rkj) = (j as usize, (rk + j) as usize);
+                a[s2][ju] = (a[s1][ju] - a[s1][ju - 1]) / ndu[(pk + 1) as usize][rkj];
+                d += a[s2][ju] * ndu[rkj][pk as usize];
+            }
+            if r <= pk {
+                a[s2][k as usize] = -a[s1][(k - 1) as usize] / ndu[(pk + 1) as usize][r as usize];
+                d += a[s2][k as usize] * ndu[r as usize][pk as usize];
+            }
+            ders[k as usize][r as usize] = d;
+            core::mem::swap(&mut s1, &mut s2);
+        }
+    }
+    let mut f = P as f64;
+    for (k, row) in ders.iter_mut().enumerate().skip(1) {
+        for v in row.iter_mut() {
+            *v *= f;
+        }
+        f *= (P - k) as f64;
+    }
+    ders
+}
+
+impl<const D: usize> QuarticSpline<D> {
+    /// The spline through `points[i]` at `breaks[i]` closest to `reference(l, s)` (segment `l`,
+    /// 1-based, at the local parameter `s` in `[0, 1]`) in the sense of the module
+    /// documentation.
+    ///
+    /// # Errors
+    /// [`FitError`] for fewer than two points or breakpoints that do not increase.
+    pub fn fit(
+        breaks: &[f64],
+        points: &[[f64; D]],
+        reference: impl Fn(usize, f64) -> [f64; D],
+    ) -> Result<Self, FitError> {
+        let n1 = breaks.len();
+        if n1 < 2 || points.len() != n1 {
+            return Err(FitError::TooFew);
+        }
+        for i in 1..n1 {
+            if !(breaks[i] > breaks[i - 1]) || !breaks[i].is_finite() {
+                return Err(FitError::NotIncreasing(i));
+            }
+        }
+        let n = n1 - 1;
+        let mut knots = Vec::with_capacity(n + 9);
+        knots.extend([breaks[0]; P]);
+        knots.extend_from_slice(breaks);
+        knots.extend([breaks[n]; P]);
+        let m = n + 4;
+        // Unknowns: the coefficients c_j and the multipliers y_i of p(t_i) = P_i, ordered by
+        // where they act (c_j at j, y_i at the middle of the coefficients its knot touches).
+        let mut keys: Vec<(f64, usize)> = (0..m).map(|j| (j as f64, j)).collect();
+        let touch = |i: usize| -> (usize, [f64; P + 1]) {
+            // Segment i + 1's span for i < n, segment n's for the last knot.
+            let s = if i < n { i + P } else { n + P - 1 };
+            (s - P, basis(&knots, s, breaks[i])[0])
+        };
+        for i in 0..n1 {
+            let (first, _) = touch(i);
+            keys.push((
+                first as f64
+                    + if i == 0 {
+                        0.5
+                    } else if i == n {
+                        3.5
+                    } else {
+                        1.5
+                    },
+                m + i,
+            ));
+        }
+        keys.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut pos = vec![0usize; m + n1];
+        for (p, &(_, v)) in keys.iter().enumerate() {
+            pos[v] = p;
+        }
+        // Entries: G (coefficient pairs of one span) and A (knot i against its coefficients).
+        let mut entries: Vec<(usize, usize, f64)> = Vec::with_capacity(25 * n + 10 * n1);
+        let mut rhs = vec![[0.0; D]; m + n1];
+        for l in 1..=n {
+            let s = l + P - 1;
+            let h = breaks[l] - breaks[l - 1];
+            for &(g, w) in &GAUSS {
+                let x = breaks[l - 1] + h * g;
+                let b = basis(&knots, s, x)[0];
+                let r = reference(l, g);
+                for a in 0..=P {
+                    for c in 0..=P {
+                        entries.push((pos[s - P + a], pos[s - P + c], w * b[a] * b[c]));
+                    }
+                    for d in 0..D {
+                        rhs[pos[s - P + a]][d] += w * b[a] * r[d];
+                    }
+                }
+            }
+        }
+        for (i, point) in points.iter().enumerate() {
+            let (first, b) = touch(i);
+            for (a, &v) in b.iter().enumerate() {
+                if v != 0.0 {
+                    entries.push((pos[m + i], pos[first + a], v));
+                    entries.push((pos[first + a], pos[m + i], v));
+                }
+            }
+            rhs[pos[m + i]] = *point;
+        }
+        let (mut kl, mut ku) = (0usize, 0usize);
+        for &(r, c, _) in &entries {
+            kl = kl.max(r.saturating_sub(c));
+            ku = ku.max(c.saturating_sub(r));
+        }
+        let mut kkt = Banded::zeros(m + n1, kl, ku);
+        for (r, c, v) in entries {
+            kkt.add(r, c, v);
+        }
+        kkt.factor()?;
+        kkt.solve(&mut rhs);
+        let coef = (0..m).map(|j| rhs[pos[j]]).collect();
+        Ok(QuarticSpline { breaks: breaks.to_vec(), knots, coef })
+    }
+
+    /// The number of segments `N`.
+    pub fn segments(&self) -> usize {
+        self.breaks.len() - 1
+    }
+
+    /// `[p, p', p'', p''']` at `x` on segment `l` (1-based; `x` may lie a little outside it).
+    pub fn jet_on(&self, l: usize, x: f64) -> [[f64; D]; 4] {
+        let s = l + P - 1;
+        let b = basis(&self.knots, s, x);
+        core::array::from_fn(|k| {
+            let mut v = [0.0; D];
+            for (a, &w) in b[k].iter().enumerate() {
+                for (d, vd) in v.iter_mut().enumerate() {
+                    *vd += w * self.coef[s - P + a][d];
+                }
+            }
+            v
+        })
+    }
+
+    /// `[p, p', p'', p''']` at breakpoint `i` (the spline is C^3 there).
+    pub fn jet_at_break(&self, i: usize) -> [[f64; D]; 4] {
+        let l = (i + 1).min(self.segments());
+        self.jet_on(l, self.breaks[i])
+    }
+
+    /// `p(x)` for `x` in `[t_0, t_N]`.
+    pub fn value(&self, x: f64) -> [f64; D] {
+        let l = self.breaks.partition_point(|&b| b <= x).clamp(1, self.segments());
+        self.jet_on(l, x)[0]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn poly(c: &[f64], x: f64, k: usize) -> f64 {
+        (k..c.len()).map(|i| c[i] * (0..k).map(|m| (i - m) as f64).product::<f64>() * x.powi((i - k) as i32)).sum()
+    }
+
+    #[test]
+    fn basis_is_a_partition_of_unity_with_matching_derivatives() {
+        let breaks = [0.0, 0.5, 1.7, 2.0, 3.1];
+        let spline = QuarticSpline::<1>::fit(&breaks, &[[0.0]; 5], |_, _| [0.0]).unwrap();
+        for (l, x) in [(1, 0.2), (2, 1.0), (3, 1.95), (4, 3.1)] {
+            let s = l + P - 1;
+            let b = basis(&spline.knots, s, x);
+            assert!((b[0].iter().sum::<f64>() - 1.0).abs() < 1e-15);
+            let e = 1e-5;
+            let (bp, bm) = (basis(&spline.knots, s, x + e), basis(&spline.knots, s, x - e));
+            for k in 1..4 {
+                for j in 0..=P {
+                    let fd = (bp[k - 1][j] - bm[k - 1][j]) / (2.0 * e);
+                    assert!((b[k][j] - fd).abs() < 1e-5 * (1.0 + fd.abs()), "l {l} k {k} j {j}: {} vs {fd}", b[k][j]);
+                }
+            }
+        }
+    }
+
+    /// A quartic polynomial as the reference and the points is reproduced exactly, with its
+    /// derivatives, on uneven breakpoints.
+    #[test]
+    fn reproduces_a_quartic() {
+        let c = [0.3, -1.0, 0.5, 2.0, -0.7];
+        let breaks = [0.0, 0.3, 1.1, 1.4, 2.6, 3.0, 3.2];
+        let pts: Vec<[f64; 1]> = breaks.iter().map(|&x| [poly(&c, x, 0)]).collect();
+        let spline = QuarticSpline::fit(&breaks, &pts, |l, s| {
+            let x = breaks[l - 1] + (breaks[l] - breaks[l - 1]) * s;
+            [poly(&c, x, 0)]
+        })
+        .unwrap();
+        for (i, &x) in breaks.iter().enumerate() {
+            let j = spline.jet_at_break(i);
+            for (k, v) in j.iter().enumerate() {
+                let want = poly(&c, x, k);
+                assert!((v[0] - want).abs() < 1e-10 * (1.0 + want.abs()), "break {i} order {k}: {} vs {want}", v[0]);
+            }
+        }
+    }
+
+    /// Interpolation is exact and the fit is C^3 at the breakpoints, on many equally spaced
+    /// breakpoints (where interpolation alone is ill-posed).
+    #[test]
+    fn interpolates_and_is_c3_on_many_even_breakpoints() {
+        let n = 400;
+        let breaks: Vec<f64> = (0..=n).map(|i| i as f64 * 0.05).collect();
+        let f = |x: f64| [x.sin(), (0.3 * x).cos()];
+        let pts: Vec<[f64; 2]> = breaks.iter().map(|&x| f(x)).collect();
+        let spline = QuarticSpline::fit(&breaks, &pts, |l, s| f(breaks[l - 1] + 0.05 * s)).unwrap();
+        for i in 1..n {
+            let (a, b) = (spline.jet_on(i, breaks[i]), spline.jet_on(i + 1, breaks[i]));
+            assert!((a[0][0] - pts[i][0]).abs() < 1e-13 && (a[0][1] - pts[i][1]).abs() < 1e-13);
+            for k in 0..4 {
+                for d in 0..2 {
+                    assert!((a[k][d] - b[k][d]).abs() < 1e-8 * 20f64.powi(k as i32), "break {i} order {k}");
+                }
+            }
+        }
+        // Close to the function between the breakpoints (quartic accuracy, h = 0.05).
+        for i in 0..4 * n {
+            let x = i as f64 * 0.0125 + 0.003;
+            let (v, w) = (spline.value(x), f(x));
+            assert!((v[0] - w[0]).abs() < 1e-9 && (v[1] - w[1]).abs() < 1e-9, "x {x}");
+        }
+    }
+
+    #[test]
+    fn rejects_bad_breakpoints() {
+        assert_eq!(QuarticSpline::<1>::fit(&[0.0], &[[0.0]], |_, _| [0.0]), Err(FitError::TooFew));
+        assert_eq!(
+            QuarticSpline::<1>::fit(&[0.0, 1.0, 1.0], &[[0.0]; 3], |_, _| [0.0]),
+            Err(FitError::NotIncreasing(2))
+        );
+    }
+}

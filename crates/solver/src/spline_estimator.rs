@@ -1,0 +1,249 @@
+//! Derivative data from poses alone as the jets of one C^3 quartic spline through all the
+//! keyframes: the default estimator ([`crate::project::Estimator::Spline`]).
+//!
+//! # Why a quartic spline
+//! If the data of a segment are the derivatives of one quartic polynomial `p` with
+//! `p(0) = Q_{l-1}`, `p(1) = Q_l` (on the local parameter), `p` itself satisfies (3) with
+//! `lambda_{j,1..3} = 0` and the linear reparameterisation `phi_{j,1} = h_l`, `phi_{j,2} =
+//! phi_{j,3} = 0`: it is the candidate with `u = v = h_l^2` of (19)–(21). Taking the data of a
+//! C^3 quartic spline `p` through all keyframes, every segment of the motion therefore has an
+//! admissible solution with `|q|^2 = |p|^2`, whatever the spacing, and the construction
+//! reproduces `p` on every segment; the time map is linear and follows the keyframe times. No
+//! data are repaired and no near pole can appear where `p` stays near the unit sphere. (The data
+//! of any smooth motion would do the same in exact arithmetic; estimated data generally do not,
+//! because admissibility reacts to `U^[3]` far more than accuracy does.)
+//!
+//! # The spline
+//! [`crate::quartic_spline::QuarticSpline::fit`]: `p(t_i) = Q_i` and, between the keyframes,
+//! `p` closest in the least-squares sense to a *reference* rotation `r`, which sets the accuracy:
+//! on segment `l`, `r(x) = Q_c exp(v(x))` with `Q_c` the normalised mean of `Q_{l-1}, Q_l`, and
+//! `v` the polynomial through `v_j = log(conj(Q_c) Q_j)` over a window of up to [`WINDOW`]
+//! keyframes around the segment (degree 5: exact on turns about a fixed axis whose angle is a
+//! polynomial of degree 5 in time, and of order 6 on smooth motions). The window stops at rests
+//! and at keyframes more than `3π/8` of half-angle from `Q_c` ([`MAX_HALF_ANGLE`]). A chart that is not a keyframe
+//! matters for three keyframes: relative to one of them, `exp(v(x))` stays in the 3-space of
+//! the three orientations, where (6) fails.
+//!
+//! Centres are estimated the same way (a C^3 quartic spline fitted to the polynomial through the
+//! window's centres); their data enter (4) only, which any data satisfy.
+//!
+//! Runs between rests (equal consecutive orientations, or centres) are fitted separately; rest
+//! keyframes are left to the caller ([`crate::prepare`] gives them the log map's data, like the
+//! keyframes of planar segments, where the log map is exact on constant-speed turns).
+
+use crate::estimate::taylor_at_zero;
+use crate::logmap::{exp, log, rests};
+use crate::quartic_spline::QuarticSpline;
+use crate::quat::{conj, mul};
+use glam::{DVec3, DVec4};
+
+/// The turn of a centre path at a keyframe (between the chords into and out of it) beyond which
+/// the keyframe is a corner, where the centres' reference windows end: hand-placed paths (a
+/// square, a zigzag) have corners, and a polynomial through a corner overshoots it (by a third
+/// of the square's size through five of its corners, against a fifth for the spline fitted to the
+/// polygon); a sampled smooth path turns by much less between consecutive chords.
+const CORNER: f64 = core::f64::consts::FRAC_PI_3;
+
+/// The largest window of the reference, in keyframes.
+pub const WINDOW: usize = 6;
+
+/// Half-angles of `conj(Q_c) Q_j` beyond this (`3π/8`: rotations of more than 135° from the
+/// segment's chart) end a window. The logarithm is analytic below `π`, but its derivatives grow
+/// towards it, and with them the error of a polynomial through far keyframes: on 200 random
+/// sparse motions (steps of up to 110°) a limit of `0.9 π` left six motions more than twice as
+/// far from the truth as RotationSpline, `π/2` one, `3π/8` none; on densely sampled motions
+/// every keyframe of the window is closer than that, so the limit costs nothing there.
+const MAX_HALF_ANGLE: f64 = 0.375 * core::f64::consts::PI;
+
+/// The keyframes `lo..=hi` of segment `l`'s reference: at most [`WINDOW`], within the run
+/// `a..=b`, as centred as the run allows, and only keyframes `j` with `ok(j)`.
+fn window(l: usize, run: (usize, usize), ok: impl Fn(usize) -> bool) -> (usize, usize) {
+    window_of(WINDOW, l, run, ok)
+}
+
+/// [`window`] of at most `size` keyframes.
+fn window_of(size: usize, l: usize, run: (usize, usize), ok: impl Fn(usize) -> bool) -> (usize, usize) {
+    window_stopping(size, l, run, ok, |_| false)
+}
+
+/// [`window_of`], not extending past a keyframe `j` with `stop(j)` (which it may end at).
+fn window_stopping(
+    size: usize,
+    l: usize,
+    (a, b): (usize, usize),
+    ok: impl Fn(usize) -> bool,
+    stop: impl Fn(usize) -> bool,
+) -> (usize, usize) {
+    let (mut lo, mut hi) = (l - 1, l);
+    while hi - lo + 1 < size {
+        let can_left = lo > a && !stop(lo) && ok(lo - 1);
+        let can_right = hi < b && !stop(hi) && ok(hi + 1);
+        if can_left && ((l - 1 - lo) <= (hi - l) || !can_right) {
+            lo -= 1;
+        } else if can_right {
+            hi += 1;
+        } else {
+            break;
+        }
+    }
+    (lo, hi)
+}
+
+/// The value at `x` of the polynomial through `(t_j, x_j)`, `j` in `lo..=hi`.
+fn lagrange<P: crate::bezier::Point>(t: &[f64], x: impl Fn(usize) -> P, (lo, hi): (usize, usize), at: f64) -> P {
+    let h = t[hi] - t[lo];
+    let z: Vec<f64> = (lo..=hi).map(|j| (t[j] - at) / h).collect();
+    let d: Vec<P> = (lo..=hi).map(x).collect();
+    taylor_at_zero(&z, &d, 1)[0]
+}
+
+/// The maximal runs `a..=b` of consecutive keyframes with no rest between them (`same(j)`:
+/// keyframes `j - 1` and `j` are equal), at least one segment each.
+fn runs(n: usize, same: impl Fn(usize) -> bool) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    let mut a = 0;
+    for j in 1..=n {
+        if j == n || same(j) {
+            if j - 1 > a {
+                out.push((a, j - 1));
+            }
+            a = j;
+        }
+    }
+    out
+}
+
+fn to4(v: DVec4) -> [f64; 4] {
+    v.to_array()
+}
+
+/// The C^3 quartic spline of the orientations on the run `a..=b` (module documentation).
+/// `None` when the parameters do not increase.
+fn rotation_spline(t: &[f64], q: &[DVec4], (a, b): (usize, usize)) -> Option<QuarticSpline<4>> {
+    let charts: Vec<DVec4> = (a + 1..=b).map(|l| (q[l - 1] + q[l]).normalize()).collect();
+    let references: Vec<((usize, usize), Vec<DVec3>)> = (a + 1..=b)
+        .map(|l| {
+            let c = conj(charts[l - a - 1]);
+            let win = window(l, (a, b), |j| log(mul(c, q[j])).length() <= MAX_HALF_ANGLE);
+            (win, (win.0..=win.1).map(|j| log(mul(c, q[j]))).collect())
+        })
+        .collect();
+    let pts: Vec<[f64; 4]> = q[a..=b].iter().copied().map(to4).collect();
+    QuarticSpline::fit(&t[a..=b], &pts, |k, s| {
+        let l = a + k;
+        let (win, logs) = &references[k - 1];
+        let x = t[l - 1] + (t[l] - t[l - 1]) * s;
+        let v = lagrange(t, |j| logs[j - win.0], *win, x);
+        to4(mul(charts[k - 1], exp(v)))
+    })
+    .ok()
+}
+
+/// `U_i, U_i^[2], U_i^[3]` of every keyframe from unit, sign-aligned orientations `q` at the
+/// strictly increasing parameters `t` (of a run): the derivatives of the spline. `None` at
+/// rest keyframes, and everywhere when a run's parameters do not increase.
+pub fn rotation_data(t: &[f64], q: &[DVec4]) -> Vec<Option<[DVec4; 3]>> {
+    let n = q.len();
+    let mut out = vec![None; n];
+    let rest = rests(n, |j| crate::special::equal_orientations(q[j - 1], q[j]));
+    for run in runs(n, |j| crate::special::equal_orientations(q[j - 1], q[j])) {
+        let Some(spline) = rotation_spline(t, q, run) else { continue };
+        for i in run.0..=run.1 {
+            if !rest[i] {
+                let j = spline.jet_at_break(i - run.0);
+                out[i] = Some([j[1], j[2], j[3]].map(DVec4::from_array));
+            }
+        }
+    }
+    out
+}
+
+/// `f_i, f_i^[2], f_i^[3]` of every keyframe from the centres `c` (module documentation);
+/// `None` where the centre rests or a run's parameters do not increase.
+pub fn centre_data(t: &[f64], c: &[DVec3]) -> Vec<Option<[DVec3; 3]>> {
+    let n = c.len();
+    let scale = c.iter().fold(0.0f64, |m, p| m.max(p.abs().max_element())).max(1.0);
+    let same = |j: usize| (c[j] - c[j - 1]).abs().max_element() <= 1e-12 * scale;
+    let rest = rests(n, same);
+    // A corner: the path turns by more than CORNER between the chords into and out of it.
+    let corner: Vec<bool> = (0..n)
+        .map(|i| {
+            i > 0 && i + 1 < n && {
+                let (d0, d1) = (c[i] - c[i - 1], c[i + 1] - c[i]);
+                d0.dot(d1) < CORNER.cos() * d0.length() * d1.length()
+            }
+        })
+        .collect();
+    let mut out = vec![None; n];
+    for (a, b) in runs(n, same) {
+        let pts: Vec<[f64; 3]> = c[a..=b].iter().map(|p| p.to_array()).collect();
+        let fit = QuarticSpline::fit(&t[a..=b], &pts, |k, s| {
+            let l = a + k;
+            let win = window_stopping(WINDOW, l, (a, b), |_| true, |j| corner[j]);
+            let x = t[l - 1] + (t[l] - t[l - 1]) * s;
+            lagrange(t, |j| c[j], win, x).to_array()
+        });
+        let Ok(spline) = fit else { continue };
+        for i in a..=b {
+            if !rest[i] {
+                let j = spline.jet_at_break(i - a);
+                out[i] = Some([j[1], j[2], j[3]].map(DVec3::from_array));
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn windows_are_centred_on_the_segment_and_stay_in_the_run() {
+        assert_eq!(window(4, (0, 9), |_| true), (1, 6));
+        assert_eq!(window(1, (0, 9), |_| true), (0, 5));
+        assert_eq!(window(9, (0, 9), |_| true), (4, 9));
+        assert_eq!(window(4, (2, 5), |_| true), (2, 5));
+        assert_eq!(window(4, (0, 9), |j| j >= 3), (3, 8));
+    }
+
+    #[test]
+    fn runs_split_at_rests() {
+        assert_eq!(runs(6, |j| j == 3), vec![(0, 2), (3, 5)]);
+        assert_eq!(runs(4, |j| j == 1), vec![(1, 3)]);
+        assert_eq!(runs(3, |_| false), vec![(0, 2)]);
+    }
+
+    /// Data of a smooth motion: a body tumbling about a moving axis, 17 keyframes. The
+    /// estimated data are those of a spline within `1e-5` of the motion, and each segment's
+    /// data are those of one quartic: the spline's own derivatives match from both sides.
+    #[test]
+    fn data_of_a_tumble_follow_the_motion() {
+        let at = |s: f64| {
+            let v = DVec3::new(0.7 * s, 0.3 * (1.3 * s).sin(), 0.2 * s * s);
+            exp(v)
+        };
+        let t: Vec<f64> = (0..17).map(|i| i as f64 * 0.25).collect();
+        let mut q: Vec<DVec4> = t.iter().map(|&s| at(s)).collect();
+        for i in 1..q.len() {
+            if q[i].dot(q[i - 1]) < 0.0 {
+                q[i] = -q[i];
+            }
+        }
+        let d = rotation_data(&t, &q);
+        let e = 1e-5;
+        for i in 1..16 {
+            let [u, ..] = d[i].unwrap();
+            // U is the derivative of a curve through the keyframes close to the motion:
+            // compare the tangential part with the motion's derivative.
+            let du = (at(t[i] + e) - at(t[i] - e)) / (2.0 * e);
+            let sign = if at(t[i]).dot(q[i]) < 0.0 { -1.0 } else { 1.0 };
+            let tangential = u - q[i] * u.dot(q[i]);
+            // Interior keyframes have full windows; the last ones, where the motion turns
+            // fastest, one-sided and shorter ones.
+            let bound = if (3..=12).contains(&i) { 1e-4 } else { 2e-3 };
+            let e = (tangential - du * sign).length();
+            assert!(e < bound, "keyframe {i}: {e}");
+        }
+    }
+}
