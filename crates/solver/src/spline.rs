@@ -31,20 +31,24 @@ impl SphericalSegment {
         let d = data.segment_data(l);
         let (kind, out_of_plane) = classify(&d);
         let h = data.param[l] - data.param[l - 1];
-        let mut analysis = match kind {
-            SegmentKind::General => solve_segment(&d),
+        // On the spline's own segments, the linear construction gives the spline itself: the
+        // root u = h^2 of (21), which the quartic may have lost to rounding in a root cluster.
+        let linear = (kind == SegmentKind::General && data.spline[l - 1] && data.spline[l])
+            .then(|| crate::special::solve_linear(&d, h).ok())
+            .flatten();
+        let analysis = match (kind, linear) {
+            // The quartic's other roots are then only reported: its f64 analysis, certified or
+            // not, without the double-double pass that certification would need on dense data.
+            (SegmentKind::General, Some(c)) => match crate::segment::solve_segment_in::<f64>(&d) {
+                Ok(mut a) => {
+                    insert_candidate(&mut a, c);
+                    Ok(a)
+                }
+                Err(_) => Ok(single(c)),
+            },
+            (SegmentKind::General, None) => solve_segment(&d),
             _ => solve_special(&d, kind, h).map(single),
         };
-        if kind == SegmentKind::General && data.spline[l - 1] && data.spline[l] {
-            // The spline's own segment, from the linear construction (it is the root u = h^2 of
-            // (21), which the quartic may have lost to rounding in a root cluster).
-            if let Ok(c) = crate::special::solve_linear(&d, h) {
-                match &mut analysis {
-                    Ok(a) => insert_candidate(a, c),
-                    Err(_) => analysis = Ok(single(c)),
-                }
-            }
-        }
         let chosen = match &analysis {
             Ok(_) if kind != SegmentKind::General => Ok(0),
             Ok(a) => a.choose(choice),

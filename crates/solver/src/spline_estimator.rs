@@ -42,7 +42,7 @@ use glam::{DVec3, DVec4};
 /// square, a zigzag) have corners, and a polynomial through a corner overshoots it (by a third
 /// of the square's size through five of its corners, against a fifth for the spline fitted to the
 /// polygon); a sampled smooth path turns by much less between consecutive chords.
-const CORNER: f64 = core::f64::consts::FRAC_PI_3;
+pub const CORNER: f64 = core::f64::consts::FRAC_PI_3;
 
 /// The largest window of the reference, in keyframes.
 pub const WINDOW: usize = 6;
@@ -53,7 +53,7 @@ pub const WINDOW: usize = 6;
 /// sparse motions (steps of up to 110°) a limit of `0.9 π` left six motions more than twice as
 /// far from the truth as RotationSpline, `π/2` one, `3π/8` none; on densely sampled motions
 /// every keyframe of the window is closer than that, so the limit costs nothing there.
-const MAX_HALF_ANGLE: f64 = 0.375 * core::f64::consts::PI;
+pub const MAX_HALF_ANGLE: f64 = 0.375 * core::f64::consts::PI;
 
 /// The keyframes `lo..=hi` of segment `l`'s reference: at most [`WINDOW`], within the run
 /// `a..=b`, as centred as the run allows, and only keyframes `j` with `ok(j)`.

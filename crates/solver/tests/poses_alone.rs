@@ -1,0 +1,216 @@
+//! Motions from poses alone with the default pipeline (the spline estimator): a torque-free rigid
+//! body integrated from Euler's equations, random smooth motions of 3 to 50 keyframes at random
+//! spacings, and hand-typed keyframes. Each must be admissible on every segment, keep
+//! `|q|^2 >= 0.25` (no near pole), and stay close to the truth where there is one.
+
+mod verify_common;
+
+use g3motion_solver::{Keyframe, Motion, Project};
+use glam::{DQuat, DVec3, DVec4};
+use verify_common::Rng;
+
+/// Scalar-first quaternion product.
+fn mul(a: DVec4, b: DVec4) -> DVec4 {
+    DVec4::new(
+        a.x * b.x - a.y * b.y - a.z * b.z - a.w * b.w,
+        a.x * b.y + a.y * b.x + a.z * b.w - a.w * b.z,
+        a.x * b.z - a.y * b.w + a.z * b.x + a.w * b.y,
+        a.x * b.w + a.y * b.z - a.z * b.y + a.w * b.x,
+    )
+}
+
+/// A torque-free asymmetric rigid body (principal moments 1, 2, 3.2, body angular velocity
+/// (1.5, 0.3, 1.1) at t = 0): Euler's equations `I w' = (I w) x w` and `q' = q (0, w) / 2`,
+/// integrated by classical Runge–Kutta with step 1e-4 (global error about 1e-14 here, far below
+/// what is measured), sampled every `1/64` s over 4 s. The centre follows a ballistic parabola.
+struct RigidBody {
+    q: Vec<DVec4>,
+    dt: f64,
+}
+
+impl RigidBody {
+    fn new() -> Self {
+        let inertia = DVec3::new(1.0, 2.0, 3.2);
+        let f = |w: DVec3, q: DVec4| -> (DVec3, DVec4) {
+            let dw = (inertia * w).cross(w) / inertia;
+            (dw, mul(q, DVec4::new(0.0, w.x, w.y, w.z)) * 0.5)
+        };
+        let (mut w, mut q) = (DVec3::new(1.5, 0.3, 1.1), DVec4::new(1.0, 0.0, 0.0, 0.0));
+        let step = 1e-4;
+        let samples = 4 * 64;
+        // 1/64 s = 156 steps of 1e-4 and a remainder step.
+        let sub = 10_000 / 64;
+        let mut out = vec![q];
+        for _ in 0..samples {
+            let mut left = 1.0 / 64.0;
+            for k in 0..=sub {
+                let h = if k < sub { step } else { left };
+                left -= step;
+                if h <= 0.0 {
+                    break;
+                }
+                let (k1w, k1q) = f(w, q);
+                let (k2w, k2q) = f(w + k1w * (h / 2.0), q + k1q * (h / 2.0));
+                let (k3w, k3q) = f(w + k2w * (h / 2.0), q + k2q * (h / 2.0));
+                let (k4w, k4q) = f(w + k3w * h, q + k3q * h);
+                w += (k1w + k2w * 2.0 + k3w * 2.0 + k4w) * (h / 6.0);
+                q += (k1q + k2q * 2.0 + k3q * 2.0 + k4q) * (h / 6.0);
+            }
+            out.push(q / q.length());
+        }
+        RigidBody { q: out, dt: 1.0 / 64.0 }
+    }
+
+    fn centre(t: f64) -> DVec3 {
+        DVec3::new(t, 0.5 * t, 4.0 * t - 0.5 * 9.81 * 0.25 * t * t)
+    }
+
+    /// Poses only, every `stride` samples.
+    fn project(&self, stride: usize) -> Project {
+        let keyframes = (0..self.q.len())
+            .step_by(stride)
+            .map(|i| {
+                let t = i as f64 * self.dt;
+                Keyframe { time: Some(t), ..Keyframe::pose(self.q[i].to_array(), Self::centre(t).to_array()) }
+            })
+            .collect();
+        Project { keyframes, ..Project::default() }
+    }
+}
+
+fn angle(a: DQuat, q: DVec4) -> f64 {
+    2.0 * a.dot(DQuat::from_xyzw(q.y, q.z, q.w, q.x).normalize()).abs().min(1.0).acos()
+}
+
+fn smallest_norm(m: &Motion) -> f64 {
+    m.segments().iter().filter_map(|s| s.norm_minimum()).map(|(_, v)| v).fold(f64::INFINITY, f64::min)
+}
+
+/// The rigid body at 9, 17, 33 and 65 keyframes: errors at equal times (at every sample the
+/// keyframes do not contain) fall with an observed order of at least 4, and the centre error
+/// stays below 1e-3 of the path's extent.
+#[test]
+fn rigid_body_from_poses_converges_at_order_four_or_more() {
+    let body = RigidBody::new();
+    let mut rows = Vec::new();
+    for stride in [32, 16, 8, 4] {
+        let m = Motion::new(&body.project(stride)).unwrap();
+        assert!(m.all_admissible(), "stride {stride}");
+        assert!(smallest_norm(&m) >= 0.25, "stride {stride}: |q|^2 {}", smallest_norm(&m));
+        let (mut rot, mut pos) = (0.0f64, 0.0f64);
+        for (i, q) in body.q.iter().enumerate() {
+            let t = i as f64 * body.dt;
+            let p = m.pose_at_time(t);
+            rot = rot.max(angle(p.rotation, *q));
+            pos = pos.max((p.translation - RigidBody::centre(t)).length());
+        }
+        println!("{} keyframes: rotation {rot:.3e} rad, centre {pos:.3e}", body.q.len() / stride + 1);
+        rows.push((rot, pos));
+    }
+    let extent = (RigidBody::centre(4.0) - RigidBody::centre(0.0)).length();
+    for (k, w) in rows.windows(2).enumerate() {
+        let order = (w[0].0 / w[1].0).log2();
+        // Until the error reaches the integrator's and rounding's floor.
+        assert!(order >= 4.0 || w[1].0 < 1e-9, "halving {k}: observed order {order}");
+    }
+    for (rot, pos) in &rows {
+        assert!(*pos <= 1e-3 * extent, "centre error {pos}");
+        assert!(*rot < 0.05);
+    }
+    // 33 keyframes (h = 0.125): RotationSpline is 2.5e-3 rad from the truth here (scipy 1.17,
+    // measured outside the tests); g3motion must be two orders better.
+    assert!(rows[2].0 < 2.5e-5, "{}", rows[2].0);
+}
+
+/// A random smooth motion: `Q(t) = Q_b exp(v(t))` with `v` a sum of three random sinusoids
+/// (amplitudes up to 0.6 rad, frequencies 0.3–1 rad/s), the centre on a random curve; keyframes
+/// at random spacings of 0.2–1 s.
+fn random_motion(rng: &mut Rng, n: usize) -> Project {
+    let axis = |rng: &mut Rng| DVec3::new(rng.range(-0.6, 0.6), rng.range(-0.6, 0.6), rng.range(-0.6, 0.6));
+    let a = [axis(rng), axis(rng), axis(rng)];
+    let w = [rng.range(0.3, 1.0), rng.range(0.3, 1.0), rng.range(0.3, 1.0)];
+    let phase = [rng.range(0.0, 6.3), rng.range(0.0, 6.3), rng.range(0.0, 6.3)];
+    let base =
+        DVec4::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)).normalize();
+    let b: Vec<DVec3> =
+        (0..3).map(|_| DVec3::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0), rng.range(-2.0, 2.0))).collect();
+    let q_at = |t: f64| {
+        let v = (0..3).fold(DVec3::ZERO, |acc, k| acc + a[k] * (w[k] * t + phase[k]).sin());
+        let (s, c) = v.length().sin_cos();
+        let e = if v.length() > 0.0 { v * (s / v.length()) } else { DVec3::ZERO };
+        mul(base, DVec4::new(c, e.x, e.y, e.z))
+    };
+    let c_at = |t: f64| b[0] * t + b[1] * (w[2] * t).sin() + b[2] * (0.1 * t * t);
+    let mut t = 0.0;
+    let keyframes = (0..n)
+        .map(|_| {
+            let k = Keyframe { time: Some(t), ..Keyframe::pose(q_at(t).to_array(), c_at(t).to_array()) };
+            t += rng.range(0.2, 1.0);
+            k
+        })
+        .collect();
+    Project { keyframes, ..Project::default() }
+}
+
+/// Random smooth motions, 3 to 50 keyframes at random spacings, poses only: every segment
+/// admissible and no near pole.
+#[test]
+fn random_motions_from_poses_are_admissible_without_near_poles() {
+    let mut rng = Rng::new(31);
+    let (mut segments, mut low) = (0, f64::INFINITY);
+    for k in 0..300 {
+        let n = 3 + (rng.range(0.0, 48.0) as usize).min(47);
+        let p = random_motion(&mut rng, n);
+        let m = Motion::new(&p).unwrap();
+        for s in &m.spherical.segments {
+            assert!(
+                s.candidate().is_some(),
+                "motion {k} ({n} keyframes), segment {}: {:?}",
+                s.segment,
+                s.status().err()
+            );
+        }
+        let norm = smallest_norm(&m);
+        assert!(norm >= 0.25, "motion {k} ({n} keyframes): |q|^2 dips to {norm}");
+        low = low.min(norm);
+        segments += m.segment_count();
+    }
+    println!("{segments} segments, all admissible; smallest |q|^2 {low:.3}");
+}
+
+fn euler_xyz(deg: [f64; 3]) -> [f64; 4] {
+    let [a, b, c] = deg.map(f64::to_radians);
+    let q = DQuat::from_euler(glam::EulerRot::XYZ, a, b, c);
+    [q.w, q.x, q.y, q.z]
+}
+
+/// Hand-typed keyframes: Euler angles a quarter turn apart, positions on the corners of a unit
+/// square, with and without times. No segment fails, no near pole, and the centre stays within
+/// the keyframes' bounding box grown by a quarter of its size.
+#[test]
+fn hand_typed_keyframes_have_no_spike() {
+    let turns =
+        [[0.0, 0.0, 0.0], [90.0, 0.0, 0.0], [90.0, 90.0, 0.0], [90.0, 90.0, 90.0], [0.0, 90.0, 90.0], [0.0, 0.0, 90.0]];
+    let square = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0], [1.0, 0.0, 0.0]];
+    for n in 3..=6 {
+        for timed in [true, false] {
+            let keyframes = (0..n)
+                .map(|i| Keyframe { time: timed.then_some(i as f64), ..Keyframe::pose(euler_xyz(turns[i]), square[i]) })
+                .collect();
+            let m = Motion::new(&Project { keyframes, ..Project::default() }).unwrap();
+            assert!(m.all_admissible(), "{n} keyframes, timed {timed}");
+            let norm = smallest_norm(&m);
+            assert!(norm >= 0.25, "{n} keyframes: |q|^2 {norm}");
+            let (lo, hi) = square[..n].iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), c| {
+                (lo.min(DVec3::from_array(*c)), hi.max(DVec3::from_array(*c)))
+            });
+            let grow = (hi - lo).max_element() * 0.25;
+            let (t0, t1) = m.time_range();
+            for i in 0..=800 {
+                let c = m.pose_at_time(t0 + (t1 - t0) * i as f64 / 800.0).translation;
+                let inside = c.cmpge(lo - grow).all() && c.cmple(hi + grow).all();
+                assert!(inside, "{n} keyframes, timed {timed}: centre {c} outside the grown box");
+            }
+        }
+    }
+}
