@@ -23,6 +23,9 @@ fn main() {
         let h = m.data.param[l] - m.data.param[l - 1];
         let spline = (m.data.spline[l - 1], m.data.spline[l]);
         let src = (m.data.sources[l - 1].u3, m.data.sources[l].u3);
+        if let Err(e) = g3motion_solver::special::solve_linear(&m.data.segment_data(l), h) {
+            println!("{l}: linear construction fails: {e}");
+        }
         match &s.analysis {
             Ok(a) => println!(
                 "{l}: {} h^2 {:.3e} spline {spline:?} u3 {src:?} choice {:?} chosen {:?} roots {:?} cand {:?} unreliable {:?} {:?}",

@@ -213,12 +213,30 @@ impl<const D: usize> QuarticSpline<D> {
             ku = ku.max(c.saturating_sub(r));
         }
         let mut kkt = Banded::zeros(m + n1, kl, ku);
-        for (r, c, v) in entries {
+        for &(r, c, v) in &entries {
             kkt.add(r, c, v);
         }
         kkt.factor()?;
-        kkt.solve(&mut rhs);
-        let coef = (0..m).map(|j| rhs[pos[j]]).collect();
+        let mut x = rhs.clone();
+        kkt.solve(&mut x);
+        // Two steps of iterative refinement: the interpolation p(t_i) = P_i must hold to
+        // rounding, since the construction takes Q_i from the keyframes and the rest of the data
+        // from p (on dense, evenly spaced keyframes the system's condition grows with N).
+        for _ in 0..2 {
+            let mut r = rhs.clone();
+            for &(row, col, v) in &entries {
+                for d in 0..D {
+                    r[row][d] -= v * x[col][d];
+                }
+            }
+            kkt.solve(&mut r);
+            for (xi, ri) in x.iter_mut().zip(&r) {
+                for d in 0..D {
+                    xi[d] += ri[d];
+                }
+            }
+        }
+        let coef = (0..m).map(|j| x[pos[j]]).collect();
         Ok(QuarticSpline { breaks: breaks.to_vec(), knots, coef })
     }
 

@@ -78,22 +78,25 @@ impl RigidBody {
     }
 }
 
+/// The rotation angle between `a` and the scalar-first `q`: `2 atan2(|vec r|, |r_0|)` for
+/// `r = conj(a) q`, accurate to rounding (`2 acos |<a, q>|` cannot resolve angles below 3e-8).
 fn angle(a: DQuat, q: DVec4) -> f64 {
-    2.0 * a.dot(DQuat::from_xyzw(q.y, q.z, q.w, q.x).normalize()).abs().min(1.0).acos()
+    let r = a.conjugate() * DQuat::from_xyzw(q.y, q.z, q.w, q.x).normalize();
+    2.0 * glam::DVec3::new(r.x, r.y, r.z).length().atan2(r.w.abs())
 }
 
 fn smallest_norm(m: &Motion) -> f64 {
     m.segments().iter().filter_map(|s| s.norm_minimum()).map(|(_, v)| v).fold(f64::INFINITY, f64::min)
 }
 
-/// The rigid body at 9, 17, 33 and 65 keyframes: errors at equal times (at every sample the
+/// The rigid body at 9, 17, 33, 65 and 129 keyframes: errors at equal times (at every sample the
 /// keyframes do not contain) fall with an observed order of at least 4, and the centre error
 /// stays below 1e-3 of the path's extent.
 #[test]
 fn rigid_body_from_poses_converges_at_order_four_or_more() {
     let body = RigidBody::new();
     let mut rows = Vec::new();
-    for stride in [32, 16, 8, 4] {
+    for stride in [32, 16, 8, 4, 2] {
         let m = Motion::new(&body.project(stride)).unwrap();
         assert!(m.all_admissible(), "stride {stride}");
         assert!(smallest_norm(&m) >= 0.25, "stride {stride}: |q|^2 {}", smallest_norm(&m));
