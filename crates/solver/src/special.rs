@@ -172,7 +172,7 @@ fn solve_planar(d: &SegmentData, h: f64) -> Result<Candidate, SegmentFailure> {
 /// The candidate with the linear reparameterisation `phi = [[h, 0, 0], [h, 0, 0]]` on a general
 /// segment, when the data admit one: (3) is then linear in `lambda_{j,1..3}`, and the twelve
 /// equations (the inner control points from both ends agree) in six unknowns are solved by least
-/// squares. They are consistent exactly when the data are the derivatives of one quartic up to
+/// squares ([`least_squares`]). They are consistent exactly when the data are the derivatives of one quartic up to
 /// the `lambda` terms, as the spline estimator's are ([`crate::spline_estimator`]); the result is
 /// then the root `u = v = h^2` of (21), found here without the quartic, whose roots cluster on
 /// densely sampled data (a near-double root can turn complex under rounding).
@@ -221,9 +221,8 @@ fn solve_linear_in(d: &SegmentData, h: f64, basis: &[DVec4]) -> Result<Candidate
         let a: [[f64; 6]; 6] = core::array::from_fn(|r| core::array::from_fn(|k| columns[k][r]));
         solve_dense(a, core::array::from_fn(|r| -m0[r]))
     } else {
-        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-        let a: [[f64; 6]; 6] = core::array::from_fn(|r| core::array::from_fn(|k| dot(&columns[r], &columns[k])));
-        solve_dense(a, core::array::from_fn(|r| -dot(&columns[r], &m0)))
+        let rhs: Vec<f64> = m0.iter().map(|v| -v).collect();
+        least_squares(&columns, &rhs)
     }
     .ok_or(unreliable(f64::INFINITY))?;
     let lam = [[1.0, x[0], x[1], x[2]], [1.0, x[3], x[4], x[5]]];
@@ -252,6 +251,57 @@ fn solve_linear_in(d: &SegmentData, h: f64, basis: &[DVec4]) -> Result<Candidate
         residual,
         conditions_residual: conditions,
     })
+}
+
+/// The least-squares solution of `A x = b` for a tall `A` given by its `N` columns, by
+/// Householder QR (the normal equations would square the condition number, which grows as the
+/// keyframes get closer: at 257 keyframes of the smooth benchmark motion they met (3) only to
+/// 1e-7), with one step of iterative refinement; `None` when `A` is rank deficient.
+pub fn least_squares<const N: usize>(columns: &[Vec<f64>], b: &[f64]) -> Option<[f64; N]> {
+    let m = b.len();
+    if columns.len() != N || columns.iter().any(|c| c.len() != m) || m < N {
+        return None;
+    }
+    let solve = |rhs: &[f64]| -> Option<[f64; N]> {
+        let mut a: Vec<Vec<f64>> = columns.to_vec();
+        let mut y = rhs.to_vec();
+        let mut diag = [0.0; N];
+        for k in 0..N {
+            let norm = a[k][k..].iter().map(|v| v * v).sum::<f64>().sqrt();
+            if !(norm > 0.0) {
+                return None;
+            }
+            let alpha = if a[k][k] > 0.0 { -norm } else { norm };
+            // v = x - alpha e_k, stored in a[k][k..].
+            a[k][k] -= alpha;
+            let vnorm2 = a[k][k..].iter().map(|v| v * v).sum::<f64>();
+            diag[k] = alpha;
+            if vnorm2 == 0.0 {
+                continue;
+            }
+            let apply = |col: &mut [f64], v: &[f64]| {
+                let f = 2.0 * v.iter().zip(col.iter()).map(|(p, q)| p * q).sum::<f64>() / vnorm2;
+                for (c, vi) in col.iter_mut().zip(v) {
+                    *c -= f * vi;
+                }
+            };
+            let v: Vec<f64> = a[k][k..].to_vec();
+            for col in a.iter_mut().skip(k + 1) {
+                apply(&mut col[k..], &v);
+            }
+            apply(&mut y[k..], &v);
+        }
+        let mut x = [0.0; N];
+        for r in (0..N).rev() {
+            let s: f64 = (r + 1..N).map(|c| a[c][r] * x[c]).sum();
+            x[r] = (y[r] - s) / diag[r];
+        }
+        x.iter().all(|v| v.is_finite()).then_some(x)
+    };
+    let x = solve(b)?;
+    let residual: Vec<f64> = (0..m).map(|r| b[r] - (0..N).map(|c| columns[c][r] * x[c]).sum::<f64>()).collect();
+    let dx = solve(&residual)?;
+    Some(core::array::from_fn(|i| x[i] + dx[i]))
 }
 
 /// Solves `A x = b` for a small dense `A` by Gaussian elimination with partial pivoting and one
@@ -321,6 +371,24 @@ mod tests {
         let j0 = axis_jet(n, qs, [0.0, w, 0.0, 0.0]);
         let j1 = axis_jet(n, qs, [w * h, w, 0.0, 0.0]);
         SegmentData { q: [j0[0], j1[0]], u: [j0[1], j1[1]], u2: [j0[2], j1[2]], u3: [j0[3], j1[3]] }
+    }
+
+    /// An overdetermined consistent system with nearly dependent columns is solved to rounding,
+    /// where the normal equations lose half the digits.
+    #[test]
+    fn least_squares_solves_an_ill_conditioned_tall_system() {
+        let m = 12;
+        let e = 1e-6;
+        let col = |k: usize| -> Vec<f64> { (0..m).map(|r| ((r * (k + 2)) as f64 * 0.37 + k as f64).sin()).collect() };
+        // The third column is the first plus e times an independent one: condition about 1/e.
+        let cols = vec![col(0), col(1), col(0).iter().zip(&col(2)).map(|(a, b)| a + e * b).collect()];
+        let x = [1.0, -2.0, 0.5];
+        let b: Vec<f64> = (0..m).map(|r| (0..3).map(|c| cols[c][r] * x[c]).sum()).collect();
+        let got: [f64; 3] = least_squares(&cols, &b).unwrap();
+        for k in 0..3 {
+            assert!((got[k] - x[k]).abs() < 1e-8, "{got:?}");
+        }
+        assert_eq!(least_squares::<2>(&[vec![1.0, 2.0], vec![2.0, 4.0]], &[1.0, 2.0]), None);
     }
 
     #[test]
