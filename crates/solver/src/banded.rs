@@ -47,6 +47,26 @@ impl Banded {
         self.rows[k] += v;
     }
 
+    /// `A x` for `D` vectors at once, before [`Banded::factor`].
+    ///
+    /// # Panics
+    /// If `x` has not `n` rows.
+    pub fn mul<const D: usize>(&self, x: &[[f64; D]]) -> Vec<[f64; D]> {
+        assert!(x.len() == self.n, "mul needs n rows");
+        (0..self.n)
+            .map(|i| {
+                let mut s = [0.0; D];
+                for j in i.saturating_sub(self.kl)..=(i + self.ku).min(self.n - 1) {
+                    let a = self.rows[self.index(i, j)];
+                    for d in 0..D {
+                        s[d] += a * x[j][d];
+                    }
+                }
+                s
+            })
+            .collect()
+    }
+
     /// Factors the matrix in place (`P A = L U`).
     ///
     /// # Errors

@@ -176,23 +176,27 @@ fn jet_compose(g: [f64; 4], s: Jet) -> Jet {
 /// the last terms are below `1e-24` and the largest about 3, so the sums are accurate to a few
 /// units of `1e-16`; the series need no special case at `s = 0`.
 fn cos_sinc_sqrt(s: f64, sine: bool) -> [f64; 4] {
-    let mut out = [0.0; 4];
+    // The series' coefficients c_k = (-1)^k / (2k + sine)!, then each derivative by Horner's
+    // rule: f^(m)(s) = sum_{k >= m} c_k k (k - 1) .. (k - m + 1) s^(k - m).
+    const TERMS: usize = 30;
+    let mut c = [0.0; TERMS];
     let mut fact = 1.0;
     let first = if sine { 1.0 } else { 0.0 };
-    for k in 0..30usize {
+    for (k, ck) in c.iter_mut().enumerate() {
         if k > 0 {
             let a = (2 * k) as f64 + first;
             fact *= (a - 1.0) * a;
         }
-        let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
-        for (m, o) in out.iter_mut().enumerate() {
-            if k >= m {
-                let falling: f64 = (0..m).map(|r| (k - r) as f64).product();
-                *o += sign * falling * s.powi((k - m) as i32) / fact;
-            }
-        }
+        *ck = if k % 2 == 0 { 1.0 } else { -1.0 } / fact;
     }
-    out
+    core::array::from_fn(|m| {
+        let mut acc = 0.0;
+        for k in (m..TERMS).rev() {
+            let falling: f64 = (0..m).map(|r| (k - r) as f64).product();
+            acc = acc * s + c[k] * falling;
+        }
+        acc
+    })
 }
 
 /// The Taylor coefficients of `exp(v(t))` (a unit quaternion) from those of the pure quaternion
@@ -212,11 +216,21 @@ fn exp_jet(v: [DVec3; 4]) -> [DVec4; 4] {
 /// parameters `t`; `given_u[i]` is a pinned `U_i` (normalised and sign-aligned like `q`).
 /// Keyframes at rest get zeros.
 pub fn rotation_data(t: &[f64], q: &[DVec4], given_u: &[Option<DVec4>]) -> Vec<[DVec4; 3]> {
+    rotation_data_where(t, q, given_u, |_| true)
+}
+
+/// [`rotation_data`] at the keyframes `want` selects, zeros elsewhere.
+pub fn rotation_data_where(
+    t: &[f64],
+    q: &[DVec4],
+    given_u: &[Option<DVec4>],
+    want: impl Fn(usize) -> bool,
+) -> Vec<[DVec4; 3]> {
     let n = q.len();
     let rest = rests(n, |j| crate::special::equal_orientations(q[j - 1], q[j]));
     (0..n)
         .map(|i| {
-            if rest[i] {
+            if rest[i] || !want(i) {
                 return [DVec4::ZERO; 3];
             }
             let qi_inv = conj(q[i]);

@@ -93,11 +93,20 @@ fn project_next_to_rests(q: &[DVec4], u: &mut [DVec4], u2: &mut [DVec4], u3: &mu
 }
 
 /// The keyframes whose rotation data the spline estimator gives: every keyframe with no pinned
-/// rotation datum that touches no planar or constant segment (as classified with the log map's
-/// data `rot`, which stay there: exact on constant-speed turns, zero at rests).
+/// rotation datum that touches no planar or constant segment (as classified with the spline's
+/// data `rot`) and is neither at nor next to a rest. The others take the log map's data: exact on
+/// constant-speed turns, zero at rests.
 fn spline_keyframes(q: &[DVec4], rot: &[[DVec4; 3]], given: &[&[Option<DVec4>]; 3]) -> Vec<bool> {
     let n1 = q.len();
     let mut ok: Vec<bool> = (0..n1).map(|i| given.iter().all(|g| g[i].is_none())).collect();
+    // Rests and their neighbours: the rotating neighbour's data are projected onto its plane
+    // (`project_next_to_rests`), which the spline's are not.
+    let rest = logmap::rests(n1, |j| equal_orientations(q[j - 1], q[j]));
+    for i in 0..n1 {
+        if rest[i] || (i > 0 && rest[i - 1]) || (i + 1 < n1 && rest[i + 1]) {
+            ok[i] = false;
+        }
+    }
     for l in 1..n1 {
         let d = crate::segment::SegmentData {
             q: [q[l - 1], q[l]],
@@ -244,23 +253,28 @@ impl Prepared {
         let mut spline = vec![false; n1];
         let (mut u, mut u2, mut u3, f, f2, f3) = match project.estimator {
             Estimator::LogMap | Estimator::Spline => {
-                let mut rot = logmap::rotation_data(&param, &q, &given_u);
-                let mut cen = logmap::centre_data(&param, &c, &given_f);
-                if project.estimator == Estimator::Spline {
-                    spline = spline_keyframes(&q, &rot, &[&given_u, &given_u2, &given_u3]);
+                let (rot, cen) = if project.estimator == Estimator::Spline {
                     let fitted = spline_estimator::rotation_data(&param, &q);
-                    for i in 0..n1 {
-                        match fitted[i] {
-                            Some(d) if spline[i] => rot[i] = d,
-                            _ => spline[i] = false,
-                        }
+                    let zero_or: Vec<[DVec4; 3]> = fitted.iter().map(|d| d.unwrap_or([DVec4::ZERO; 3])).collect();
+                    spline = spline_keyframes(&q, &zero_or, &[&given_u, &given_u2, &given_u3]);
+                    for (s, d) in spline.iter_mut().zip(&fitted) {
+                        *s &= d.is_some();
                     }
-                    for (i, d) in spline_estimator::centre_data(&param, &c).into_iter().enumerate() {
-                        if let Some(d) = d {
-                            cen[i] = d;
-                        }
-                    }
-                }
+                    // The log map where the spline's data are not taken (planar segments, rests
+                    // and their neighbours, pinned rotation data).
+                    let log = logmap::rotation_data_where(&param, &q, &given_u, |i| !spline[i]);
+                    let rot: Vec<[DVec4; 3]> = (0..n1).map(|i| if spline[i] { zero_or[i] } else { log[i] }).collect();
+                    let fitted_c = spline_estimator::centre_data(&param, &c);
+                    let cen = if fitted_c.iter().all(Option::is_some) {
+                        fitted_c.into_iter().map(|d| d.unwrap_or([DVec3::ZERO; 3])).collect()
+                    } else {
+                        let log_c = logmap::centre_data(&param, &c, &given_f);
+                        fitted_c.into_iter().zip(log_c).map(|(d, l)| d.unwrap_or(l)).collect()
+                    };
+                    (rot, cen)
+                } else {
+                    (logmap::rotation_data(&param, &q, &given_u), logmap::centre_data(&param, &c, &given_f))
+                };
                 let pick4 = |g: &[Option<DVec4>], k: usize| -> Vec<DVec4> {
                     (0..n1).map(|i| g[i].unwrap_or(rot[i][k])).collect()
                 };

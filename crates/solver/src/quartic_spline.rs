@@ -62,6 +62,26 @@ pub enum FitError {
     Singular(#[from] Singular),
 }
 
+/// `[N_{s-4}, .., N_s]` at `x` in the span `s` (values only: The NURBS Book, A2.2).
+fn basis_values(knots: &[f64], s: usize, x: f64) -> [f64; P + 1] {
+    let mut n = [0.0; P + 1];
+    let mut left = [0.0; P + 1];
+    let mut right = [0.0; P + 1];
+    n[0] = 1.0;
+    for j in 1..=P {
+        left[j] = x - knots[s + 1 - j];
+        right[j] = knots[s + j] - x;
+        let mut saved = 0.0;
+        for r in 0..j {
+            let temp = n[r] / (right[r + 1] + left[j - r]);
+            n[r] = saved + right[r + 1] * temp;
+            saved = left[j - r] * temp;
+        }
+        n[j] = saved;
+    }
+    n
+}
+
 /// `[N_{s-4}, .., N_s]` and their first three derivatives at `x` in the span `s`
 /// (`knots[s] <= x <= knots[s + 1]`): `ders[k][j]` is the `k`-th derivative of `N_{s-4+j}`.
 fn basis(knots: &[f64], s: usize, x: f64) -> [[f64; P + 1]; 4] {
@@ -156,7 +176,7 @@ impl<const D: usize> QuarticSpline<D> {
         let touch = |i: usize| -> (usize, [f64; P + 1]) {
             // Segment i + 1's span for i < n, segment n's for the last knot.
             let s = if i < n { i + P } else { n + P - 1 };
-            (s - P, basis(&knots, s, breaks[i])[0])
+            (s - P, basis_values(&knots, s, breaks[i]))
         };
         for i in 0..n1 {
             let (first, _) = touch(i);
@@ -177,45 +197,57 @@ impl<const D: usize> QuarticSpline<D> {
         for (p, &(_, v)) in keys.iter().enumerate() {
             pos[v] = p;
         }
-        // Entries: G (coefficient pairs of one span) and A (knot i against its coefficients).
-        let mut entries: Vec<(usize, usize, f64)> = Vec::with_capacity(25 * n + 10 * n1);
+        // The band: G couples the coefficients of one span, A knot i with the ones it touches.
+        let (mut kl, mut ku) = (0usize, 0usize);
+        let mut widen = |r: usize, c: usize| {
+            kl = kl.max(r.saturating_sub(c));
+            ku = ku.max(c.saturating_sub(r));
+        };
+        for s in P..P + n {
+            for a in s - P..=s {
+                for c in s - P..=s {
+                    widen(pos[a], pos[c]);
+                }
+            }
+        }
+        let knot_basis: Vec<(usize, [f64; P + 1])> = (0..n1).map(touch).collect();
+        for (i, (first, b)) in knot_basis.iter().enumerate() {
+            for (a, &v) in b.iter().enumerate() {
+                if v != 0.0 {
+                    widen(pos[m + i], pos[first + a]);
+                    widen(pos[first + a], pos[m + i]);
+                }
+            }
+        }
+        let mut kkt = Banded::zeros(m + n1, kl, ku);
         let mut rhs = vec![[0.0; D]; m + n1];
         for l in 1..=n {
             let s = l + P - 1;
             let h = breaks[l] - breaks[l - 1];
             for &(g, w) in &GAUSS {
-                let x = breaks[l - 1] + h * g;
-                let b = basis(&knots, s, x)[0];
+                let b = basis_values(&knots, s, breaks[l - 1] + h * g);
                 let r = reference(l, g);
                 for a in 0..=P {
+                    let row = pos[s - P + a];
                     for c in 0..=P {
-                        entries.push((pos[s - P + a], pos[s - P + c], w * b[a] * b[c]));
+                        kkt.add(row, pos[s - P + c], w * b[a] * b[c]);
                     }
                     for d in 0..D {
-                        rhs[pos[s - P + a]][d] += w * b[a] * r[d];
+                        rhs[row][d] += w * b[a] * r[d];
                     }
                 }
             }
         }
-        for (i, point) in points.iter().enumerate() {
-            let (first, b) = touch(i);
+        for (i, (first, b)) in knot_basis.iter().enumerate() {
             for (a, &v) in b.iter().enumerate() {
                 if v != 0.0 {
-                    entries.push((pos[m + i], pos[first + a], v));
-                    entries.push((pos[first + a], pos[m + i], v));
+                    kkt.add(pos[m + i], pos[first + a], v);
+                    kkt.add(pos[first + a], pos[m + i], v);
                 }
             }
-            rhs[pos[m + i]] = *point;
+            rhs[pos[m + i]] = points[i];
         }
-        let (mut kl, mut ku) = (0usize, 0usize);
-        for &(r, c, _) in &entries {
-            kl = kl.max(r.saturating_sub(c));
-            ku = ku.max(c.saturating_sub(r));
-        }
-        let mut kkt = Banded::zeros(m + n1, kl, ku);
-        for &(r, c, v) in &entries {
-            kkt.add(r, c, v);
-        }
+        let original = kkt.clone();
         kkt.factor()?;
         let mut x = rhs.clone();
         kkt.solve(&mut x);
@@ -223,10 +255,10 @@ impl<const D: usize> QuarticSpline<D> {
         // rounding, since the construction takes Q_i from the keyframes and the rest of the data
         // from p (on dense, evenly spaced keyframes the system's condition grows with N).
         for _ in 0..2 {
-            let mut r = rhs.clone();
-            for &(row, col, v) in &entries {
+            let mut r = original.mul(&x);
+            for (ri, bi) in r.iter_mut().zip(&rhs) {
                 for d in 0..D {
-                    r[row][d] -= v * x[col][d];
+                    ri[d] = bi[d] - ri[d];
                 }
             }
             kkt.solve(&mut r);
@@ -289,6 +321,8 @@ mod tests {
             let s = l + P - 1;
             let b = basis(&spline.knots, s, x);
             assert!((b[0].iter().sum::<f64>() - 1.0).abs() < 1e-15);
+            let v = basis_values(&spline.knots, s, x);
+            assert!(v.iter().zip(&b[0]).all(|(a, c)| (a - c).abs() < 1e-15));
             let e = 1e-5;
             let (bp, bm) = (basis(&spline.knots, s, x + e), basis(&spline.knots, s, x - e));
             for k in 1..4 {

@@ -31,7 +31,6 @@
 //! keyframes are left to the caller ([`crate::prepare`] gives them the log map's data, like the
 //! keyframes of planar segments, where the log map is exact on constant-speed turns).
 
-use crate::estimate::taylor_at_zero;
 use crate::logmap::{exp, log, rests};
 use crate::quartic_spline::QuarticSpline;
 use crate::quat::{conj, mul};
@@ -89,12 +88,19 @@ fn window_stopping(
     (lo, hi)
 }
 
-/// The value at `x` of the polynomial through `(t_j, x_j)`, `j` in `lo..=hi`.
+/// The value at `at` of the polynomial through `(t_j, x(j))`, `j` in `lo..=hi` (at most
+/// [`WINDOW`] nodes), by Neville's scheme.
 fn lagrange<P: crate::bezier::Point>(t: &[f64], x: impl Fn(usize) -> P, (lo, hi): (usize, usize), at: f64) -> P {
-    let h = t[hi] - t[lo];
-    let z: Vec<f64> = (lo..=hi).map(|j| (t[j] - at) / h).collect();
-    let d: Vec<P> = (lo..=hi).map(x).collect();
-    taylor_at_zero(&z, &d, 1)[0]
+    let n = hi - lo + 1;
+    debug_assert!(n <= WINDOW);
+    let mut p: [P; WINDOW] = core::array::from_fn(|k| x(lo + k.min(n - 1)));
+    for m in 1..n {
+        for i in 0..n - m {
+            let (a, b) = (t[lo + i], t[lo + i + m]);
+            p[i] = (p[i] * (at - b) + p[i + 1] * (a - at)) * (1.0 / (a - b));
+        }
+    }
+    p[0]
 }
 
 /// The maximal runs `a..=b` of consecutive keyframes with no rest between them (`same(j)`:
