@@ -1,4 +1,5 @@
-//! The smooth motion of the paper's Example 1, with exact derivatives.
+//! Reference motions: the smooth motion of the paper's Example 1 with exact derivatives, the
+//! benchmark motion, and a rigid body integrated from Euler's equations.
 
 use crate::quat::normalized_derivatives;
 use glam::DVec4;
@@ -82,4 +83,66 @@ pub fn smooth_motion_project(n: usize, h: f64, gamma: f64) -> crate::Project {
         })
         .collect();
     crate::Project { gamma, u3_rule: crate::prepare::U3Mode::Bisector, keyframes, ..crate::Project::default() }
+}
+
+/// A torque-free asymmetric rigid body: principal moments of inertia `(1, 2, 3.2)`, body angular
+/// velocity `(1.5, 0.3, 1.1)` rad/s and the identity orientation at `t = 0`; Euler's equations
+/// `I w' = (I w) x w` with `q' = q (0, w) / 2` (body frame, scalar-first quaternions), integrated
+/// by the classical Runge–Kutta method with steps of at most `1e-4` s (global error about `1e-14`
+/// over 4 s, far below the interpolation errors measured with it). The centre follows the
+/// ballistic parabola [`TorqueFreeBody::centre`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct TorqueFreeBody {
+    /// Unit orientations at `t = i dt`.
+    pub q: Vec<DVec4>,
+    /// The sample spacing.
+    pub dt: f64,
+}
+
+impl TorqueFreeBody {
+    /// Integrates the body over `[0, samples * dt]`, recording every `dt`.
+    pub fn new(samples: usize, dt: f64) -> Self {
+        let inertia = glam::DVec3::new(1.0, 2.0, 3.2);
+        let f = |w: glam::DVec3, q: DVec4| -> (glam::DVec3, DVec4) {
+            ((inertia * w).cross(w) / inertia, crate::quat::mul(q, DVec4::new(0.0, w.x, w.y, w.z)) * 0.5)
+        };
+        let (mut w, mut q) = (glam::DVec3::new(1.5, 0.3, 1.1), DVec4::new(1.0, 0.0, 0.0, 0.0));
+        let steps = (dt / 1e-4).ceil().max(1.0) as usize;
+        let h = dt / steps as f64;
+        let mut out = Vec::with_capacity(samples + 1);
+        out.push(q);
+        for _ in 0..samples {
+            for _ in 0..steps {
+                let (k1w, k1q) = f(w, q);
+                let (k2w, k2q) = f(w + k1w * (h / 2.0), q + k1q * (h / 2.0));
+                let (k3w, k3q) = f(w + k2w * (h / 2.0), q + k2q * (h / 2.0));
+                let (k4w, k4q) = f(w + k3w * h, q + k3q * h);
+                w += (k1w + k2w * 2.0 + k3w * 2.0 + k4w) * (h / 6.0);
+                q += (k1q + k2q * 2.0 + k3q * 2.0 + k4q) * (h / 6.0);
+            }
+            out.push(q / q.length());
+        }
+        TorqueFreeBody { q: out, dt }
+    }
+
+    /// The centre at time `t`: `(t, t / 2, 4 t - g t^2 / 8)` with `g = 9.81`.
+    pub fn centre(t: f64) -> glam::DVec3 {
+        glam::DVec3::new(t, 0.5 * t, 4.0 * t - 0.5 * 9.81 * 0.25 * t * t)
+    }
+
+    /// Poses and times only, every `stride`-th sample: the project a user with sampled poses
+    /// would make.
+    pub fn project(&self, stride: usize) -> crate::Project {
+        let keyframes = (0..self.q.len())
+            .step_by(stride.max(1))
+            .map(|i| {
+                let t = i as f64 * self.dt;
+                crate::Keyframe {
+                    time: Some(t),
+                    ..crate::Keyframe::pose(self.q[i].to_array(), Self::centre(t).to_array())
+                }
+            })
+            .collect();
+        crate::Project { keyframes, ..crate::Project::default() }
+    }
 }

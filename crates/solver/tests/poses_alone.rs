@@ -5,6 +5,7 @@
 
 mod verify_common;
 
+use g3motion_solver::examples::TorqueFreeBody as RigidBody;
 use g3motion_solver::{Keyframe, Motion, Project};
 use glam::{DQuat, DVec3, DVec4};
 use verify_common::Rng;
@@ -17,65 +18,6 @@ fn mul(a: DVec4, b: DVec4) -> DVec4 {
         a.x * b.z - a.y * b.w + a.z * b.x + a.w * b.y,
         a.x * b.w + a.y * b.z - a.z * b.y + a.w * b.x,
     )
-}
-
-/// A torque-free asymmetric rigid body (principal moments 1, 2, 3.2, body angular velocity
-/// (1.5, 0.3, 1.1) at t = 0): Euler's equations `I w' = (I w) x w` and `q' = q (0, w) / 2`,
-/// integrated by classical Runge–Kutta with step 1e-4 (global error about 1e-14 here, far below
-/// what is measured), sampled every `1/64` s over 4 s. The centre follows a ballistic parabola.
-struct RigidBody {
-    q: Vec<DVec4>,
-    dt: f64,
-}
-
-impl RigidBody {
-    fn new() -> Self {
-        let inertia = DVec3::new(1.0, 2.0, 3.2);
-        let f = |w: DVec3, q: DVec4| -> (DVec3, DVec4) {
-            let dw = (inertia * w).cross(w) / inertia;
-            (dw, mul(q, DVec4::new(0.0, w.x, w.y, w.z)) * 0.5)
-        };
-        let (mut w, mut q) = (DVec3::new(1.5, 0.3, 1.1), DVec4::new(1.0, 0.0, 0.0, 0.0));
-        let step = 1e-4;
-        let samples = 4 * 64;
-        // 1/64 s = 156 steps of 1e-4 and a remainder step.
-        let sub = 10_000 / 64;
-        let mut out = vec![q];
-        for _ in 0..samples {
-            let mut left = 1.0 / 64.0;
-            for k in 0..=sub {
-                let h = if k < sub { step } else { left };
-                left -= step;
-                if h <= 0.0 {
-                    break;
-                }
-                let (k1w, k1q) = f(w, q);
-                let (k2w, k2q) = f(w + k1w * (h / 2.0), q + k1q * (h / 2.0));
-                let (k3w, k3q) = f(w + k2w * (h / 2.0), q + k2q * (h / 2.0));
-                let (k4w, k4q) = f(w + k3w * h, q + k3q * h);
-                w += (k1w + k2w * 2.0 + k3w * 2.0 + k4w) * (h / 6.0);
-                q += (k1q + k2q * 2.0 + k3q * 2.0 + k4q) * (h / 6.0);
-            }
-            out.push(q / q.length());
-        }
-        RigidBody { q: out, dt: 1.0 / 64.0 }
-    }
-
-    fn centre(t: f64) -> DVec3 {
-        DVec3::new(t, 0.5 * t, 4.0 * t - 0.5 * 9.81 * 0.25 * t * t)
-    }
-
-    /// Poses only, every `stride` samples.
-    fn project(&self, stride: usize) -> Project {
-        let keyframes = (0..self.q.len())
-            .step_by(stride)
-            .map(|i| {
-                let t = i as f64 * self.dt;
-                Keyframe { time: Some(t), ..Keyframe::pose(self.q[i].to_array(), Self::centre(t).to_array()) }
-            })
-            .collect();
-        Project { keyframes, ..Project::default() }
-    }
 }
 
 /// The rotation angle between `a` and the scalar-first `q`: `2 atan2(|vec r|, |r_0|)` for
@@ -94,7 +36,7 @@ fn smallest_norm(m: &Motion) -> f64 {
 /// stays below 1e-3 of the path's extent.
 #[test]
 fn rigid_body_from_poses_converges_at_order_four_or_more() {
-    let body = RigidBody::new();
+    let body = RigidBody::new(256, 1.0 / 64.0);
     let mut rows = Vec::new();
     for stride in [32, 16, 8, 4, 2] {
         let m = Motion::new(&body.project(stride)).unwrap();
