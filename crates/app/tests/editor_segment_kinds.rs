@@ -164,3 +164,38 @@ fn a_rest_with_rotation_data_fails_and_names_its_kind() {
         "{note}"
     );
 }
+
+/// A segment whose `|q|^2` dips is a warning in the segment list and the status bar, never
+/// green: the rigid body of Euler's equations at 33 keyframes with the log-map estimator and
+/// Algorithm 1 dips to about 0.06 (the default, the spline estimator, does not).
+#[test]
+fn a_dip_of_the_norm_is_a_warning_not_green() {
+    use g3motion_solver::Estimator;
+    use g3motion_solver::examples::TorqueFreeBody;
+    let dir = tempfile::tempdir().unwrap();
+    let body = TorqueFreeBody::new(256, 1.0 / 64.0);
+    let path = dir.path().join("tumble.json");
+    let mut project = body.project(8);
+    project.name = "tumble, log map".into();
+    project.estimator = Estimator::LogMap;
+    std::fs::write(&path, project.to_json().unwrap()).unwrap();
+    let mut h = harness(config(dir.path()));
+    h.state_mut().open_path(&path).unwrap();
+    h.run_steps(3);
+    let doc = h.state().document();
+    assert_eq!(doc.failing_count(), 0);
+    let low = doc.low_norm_segments();
+    assert!(!low.is_empty(), "the log-map tumble no longer dips: pick another project");
+    let summary = doc.low_norm_summary().unwrap();
+    assert!(h.query_by_label("all segments admissible").is_none(), "green despite {summary}");
+    assert!(h.query_by_label(&format!("all segments admissible, but {summary}")).is_some(), "{summary}");
+    let (l, r) = low[0];
+    assert!(h.query_by_label(&format!("Segment {l}: admissible, |q|² dips to {r:.1e}")).is_some(), "segment {l}");
+    // The default estimator on the same poses: green, nothing dips.
+    project.estimator = Estimator::Spline;
+    std::fs::write(&path, project.to_json().unwrap()).unwrap();
+    h.state_mut().open_path(&path).unwrap();
+    h.run_steps(3);
+    assert!(h.state().document().low_norm_segments().is_empty());
+    assert!(h.query_by_label("all segments admissible").is_some());
+}

@@ -59,6 +59,6 @@ pub mod trajectory;
 pub mod translation;
 
 pub use motion::{Motion, Pose, PoseVelocity};
-pub use project::{InputError, Keyframe, Project, ProjectError};
+pub use project::{Estimator, InputError, Keyframe, Project, ProjectError};
 pub use segment::{Candidate, Precision, RootChoice, SegmentAnalysis, SegmentData, SegmentFailure, solve_segment};
 pub use solution::Solution;

@@ -493,6 +493,12 @@ pub fn norm_minimum(q: &TwoSidedPower<DVec4, 5>) -> (f64, f64) {
 /// mode treats such a segment like a failing one.
 pub const NORM_WARNING: f64 = 1e-2;
 
+/// Below this smallest `|q|^2` on a segment the centre `w / |q|^2` and the point trajectories are
+/// amplified more than 4 times there, and the motion bends away from the keyframes: the editor
+/// and `g3motion check` warn (never green). The default pipeline from poses keeps every segment
+/// above it (`tests/poses_alone.rs`).
+pub const NORM_CAUTION: f64 = 0.25;
+
 /// Whether a solved segment needs the repair: no admissible candidate, or one that nears a pole.
 /// The Bernstein coefficients of `|q|^2` bound it from below, so the search of [`norm_minimum`]
 /// runs only where that bound falls under [`NORM_WARNING`].

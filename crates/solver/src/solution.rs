@@ -122,7 +122,7 @@ pub struct NormMinimum {
     pub value: f64,
 }
 
-pub use crate::motion::NORM_WARNING;
+pub use crate::motion::{NORM_CAUTION, NORM_WARNING};
 
 /// An admissible candidate as reported: its fields and its length (the paper's criterion).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]

@@ -166,8 +166,55 @@ fn solve_constant(d: &SegmentData, h: f64) -> Result<Candidate, SegmentFailure> 
 /// The planar construction of the module documentation.
 fn solve_planar(d: &SegmentData, h: f64) -> Result<Candidate, SegmentFailure> {
     let basis = plane_basis(d.q[0], d.q[1]).ok_or(SegmentFailure::Unreliable { u: h * h, residual: f64::INFINITY })?;
-    solve_linear_in(d, h, &basis)
+    let at_rest = |j: usize| [d.u[j], d.u2[j], d.u3[j]].iter().all(|x| *x == DVec4::ZERO);
+    match (at_rest(0), at_rest(1)) {
+        (false, false) | (true, true) => solve_linear_in(d, &basis, linear_phi(h)),
+        (r0, _) => rest_adjacent(d, h, &basis, usize::from(r0)),
+    }
 }
+
+/// The planar construction next to a rest, where the data at one end vanish. There `(3)` reads
+/// `q^(k)(j) = lambda_{j,k} Q_j`, whatever `phi_{j,k}`: the quartic is `Q_rest a(t) + Q_moving
+/// b(t)` with `a` and `b` fixed by the moving end, and with the linear reparameterisation it
+/// dips towards the origin (to `|q|^2 = 0.06` for a quarter turn out of a rest). The moving end's
+/// `phi_{m,1}` is free (each segment has its own reparameterisation; G^3 at the knot holds for
+/// any), so it is taken as close to the linear map's `h` as keeps `|q|^2 >=` [`REST_NORM`] (on
+/// 33 points): the smallest `|ln(phi_{m,1} / h)|` on a grid of 49 values in `[h/4, 4h]`, or the
+/// value with the largest smallest `|q|^2` when none reaches it; `phi_{m,2} = phi_{m,3} = 0`.
+fn rest_adjacent(d: &SegmentData, h: f64, basis: &[DVec4], moving: usize) -> Result<Candidate, SegmentFailure> {
+    let solve = |s: f64| {
+        let mut phi = linear_phi(h);
+        phi[moving][0] = h * s;
+        solve_linear_in(d, basis, phi)
+    };
+    let low = |c: &Candidate| -> f64 {
+        (0..=32)
+            .map(|i| crate::bezier::eval(&c.control_points, i as f64 / 32.0).length_squared())
+            .fold(f64::INFINITY, f64::min)
+    };
+    let linear = solve(1.0);
+    if linear.as_ref().is_ok_and(|c| low(c) >= REST_NORM) {
+        return linear;
+    }
+    let mut grid: Vec<f64> = (-24..=24).map(|k| (f64::from(k) / 24.0 * 4f64.ln()).exp()).collect();
+    grid.sort_by(|a, b| a.ln().abs().total_cmp(&b.ln().abs()));
+    let mut best: Option<(f64, Candidate)> = None;
+    for s in grid {
+        let Ok(c) = solve(s) else { continue };
+        let m = low(&c);
+        if m >= REST_NORM {
+            return Ok(c);
+        }
+        if best.as_ref().is_none_or(|(b, _)| m > *b) {
+            best = Some((m, c));
+        }
+    }
+    best.map(|(_, c)| c)
+        .ok_or_else(|| linear.err().unwrap_or(SegmentFailure::Unreliable { u: h * h, residual: f64::INFINITY }))
+}
+
+/// The smallest `|q|^2` that [`rest_adjacent`] keeps on a segment next to a rest, where it can.
+pub const REST_NORM: f64 = 0.5;
 
 /// The candidate with the linear reparameterisation `phi = [[h, 0, 0], [h, 0, 0]]` on a general
 /// segment, when the data admit one: (3) is then linear in `lambda_{j,1..3}`, and the twelve
@@ -182,22 +229,23 @@ fn solve_planar(d: &SegmentData, h: f64) -> Result<Candidate, SegmentFailure> {
 /// (3) to [`crate::segment::MAX_CONDITIONS_RESIDUAL`] (data that no linear reparameterisation
 /// fits).
 pub fn solve_linear(d: &SegmentData, h: f64) -> Result<Candidate, SegmentFailure> {
-    solve_linear_in(d, h, &[DVec4::X, DVec4::Y, DVec4::Z, DVec4::W])
+    solve_linear_in(d, &[DVec4::X, DVec4::Y, DVec4::Z, DVec4::W], linear_phi(h))
 }
 
 /// (3) with the linear reparameterisation, in the coordinates of an orthonormal `basis` of a
 /// subspace holding every datum (the data are projected onto it): `2 x 3` control-point
 /// equations per basis vector in the six `lambda`, solved directly when square (the plane),
 /// by the normal equations otherwise.
-fn solve_linear_in(d: &SegmentData, h: f64, basis: &[DVec4]) -> Result<Candidate, SegmentFailure> {
-    let unreliable = |residual: f64| SegmentFailure::Unreliable { u: h * h, residual };
+fn solve_linear_in(d: &SegmentData, basis: &[DVec4], phi: [[f64; 3]; 2]) -> Result<Candidate, SegmentFailure> {
+    let (u, v) = (phi[0][0] * phi[1][0], phi[0][0].powi(3) / phi[1][0]);
+    let unreliable = |residual: f64| SegmentFailure::Unreliable { u, residual };
     let p = |x: DVec4| basis.iter().fold(DVec4::ZERO, |acc, e| acc + *e * e.dot(x)).to_array();
     let data: [[[f64; 4]; 4]; 2] = [0, 1].map(|j| [d.q[j], d.u[j], d.u2[j], d.u3[j]].map(|x| x.to_array()));
     let data = [data[0], data[1]].map(|e| {
         let [q, u, u2, u3] = e;
         [q, p(DVec4::from_array(u)), p(DVec4::from_array(u2)), p(DVec4::from_array(u3))]
     });
-    let phi_rows = [[0.0, h, 0.0, 0.0], [0.0, h, 0.0, 0.0]];
+    let phi_rows = phi.map(|p| [0.0, p[0], p[1], p[2]]);
     // B_1..B_3 from the left minus from the right, in the basis' coordinates: affine in x.
     let mismatch = |x: &[f64; 6]| -> Vec<f64> {
         let lam = [[1.0, x[0], x[1], x[2]], [1.0, x[3], x[4], x[5]]];
@@ -243,9 +291,9 @@ fn solve_linear_in(d: &SegmentData, h: f64, basis: &[DVec4]) -> Result<Candidate
         return Err(unreliable(residual.max(conditions)));
     }
     Ok(Candidate {
-        u: h * h,
-        v: h * h,
-        phi: linear_phi(h),
+        u,
+        v,
+        phi,
         lambda: [[x[0], x[1], x[2]], [x[3], x[4], x[5]]],
         control_points: b,
         residual,

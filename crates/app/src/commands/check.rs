@@ -78,6 +78,19 @@ pub fn report(solution: &Solution) -> String {
             }
         }
         if let Some(m) = s.norm_minimum
+            && m.value < g3motion_solver::solution::NORM_CAUTION
+            && m.value >= g3motion_solver::solution::NORM_WARNING
+        {
+            let _ = writeln!(
+                out,
+                "  warning: |q|^2 dips to {:.2e} at t = {:.3}: the centre w/|q|^2 and the point trajectories are \
+                 amplified {:.1} times there",
+                m.value,
+                m.t,
+                1.0 / m.value
+            );
+        }
+        if let Some(m) = s.norm_minimum
             && m.value < g3motion_solver::solution::NORM_WARNING
         {
             let _ = writeln!(

@@ -886,9 +886,16 @@ impl EditorApp {
             if f == 0 {
                 // Planar and constant segments are counted by kind ("all segments admissible (4 planar)").
                 let kinds = self.doc.kinds_summary().map_or(String::new(), |k| format!(" ({k})"));
-                ui.label(
-                    RichText::new(format!("all segments admissible{kinds}")).color(Color32::from_rgb(30, 140, 60)),
-                );
+                // A dip of |q|^2 is a warning, never green.
+                match self.doc.low_norm_summary() {
+                    None => ui.label(
+                        RichText::new(format!("all segments admissible{kinds}")).color(Color32::from_rgb(30, 140, 60)),
+                    ),
+                    Some(w) => ui.label(
+                        RichText::new(format!("all segments admissible{kinds}, but {w}"))
+                            .color(Color32::from_rgb(200, 120, 20)),
+                    ),
+                };
             } else {
                 let which = self.doc.failing_summary();
                 let text = if f == 1 { format!("segment {which} fails") } else { format!("segments {which} fail") };

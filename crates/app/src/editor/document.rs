@@ -214,6 +214,38 @@ impl Document {
         self.segments.iter().filter(|s| s.error.is_some()).count()
     }
 
+    /// The admissible segments whose `|q|^2` dips below
+    /// [`g3motion_solver::solution::NORM_CAUTION`], with that smallest value, in order.
+    pub fn low_norm_segments(&self) -> Vec<(usize, f64)> {
+        self.segments
+            .iter()
+            .filter(|s| s.error.is_none())
+            .filter_map(|s| s.norm_minimum.map(|(_, v)| (s.segment, v)))
+            .filter(|&(_, v)| v < g3motion_solver::solution::NORM_CAUTION)
+            .collect()
+    }
+
+    /// The status bar's warning for [`Document::low_norm_segments`], `None` when there are none:
+    /// "|q|² dips to 5.6e-2 on segments 2, 3 (the centre is amplified 18×)".
+    pub fn low_norm_summary(&self) -> Option<String> {
+        const SHOWN: usize = 5;
+        let low = self.low_norm_segments();
+        let worst = low.iter().map(|x| x.1).fold(f64::INFINITY, f64::min);
+        if low.is_empty() {
+            return None;
+        }
+        let mut list: Vec<String> = low.iter().take(SHOWN).map(|x| x.0.to_string()).collect();
+        if low.len() > SHOWN {
+            list.push(format!("and {} more", low.len() - SHOWN));
+        }
+        let which = if low.len() == 1 { "segment" } else { "segments" };
+        Some(format!(
+            "|q|² dips to {worst:.1e} on {which} {} (the centre is amplified {:.0}×)",
+            list.join(", "),
+            1.0 / worst.max(f64::MIN_POSITIVE)
+        ))
+    }
+
     /// How many segments are planar and constant, e.g. "3 planar, 1 constant (rest)"; `None`
     /// when every segment is general.
     pub fn kinds_summary(&self) -> Option<String> {

@@ -407,8 +407,11 @@ fn rule_name(r: U3Mode) -> &'static str {
 fn segments(ui: &mut Ui, doc: &Document) -> Edit {
     let mut edit: Edit = None;
     let failing = doc.failing_count();
-    if failing == 0 {
+    let low = doc.low_norm_segments();
+    if failing == 0 && low.is_empty() {
         ui.label(RichText::new("All segments admissible").color(GOOD));
+    } else if failing == 0 {
+        ui.label(RichText::new(format!("All segments admissible; |q|² dips on {} of them", low.len())).color(WARN));
     } else {
         ui.label(RichText::new(format!("{failing} of {} segments fail", doc.segments.len())).color(BAD));
     }
@@ -418,9 +421,14 @@ fn segments(ui: &mut Ui, doc: &Document) -> Edit {
         // A planar or constant segment is named by its kind ("Segment 2: planar, admissible").
         let kind = s.kind_name().map_or(String::new(), |k| format!(" {k},"));
         match &s.error {
-            None => {
-                ui.label(RichText::new(format!("Segment {l}:{kind} admissible")).color(GOOD));
-            }
+            None => match low.iter().find(|x| x.0 == l) {
+                None => {
+                    ui.label(RichText::new(format!("Segment {l}:{kind} admissible")).color(GOOD));
+                }
+                Some(&(_, r)) => {
+                    ui.label(RichText::new(format!("Segment {l}:{kind} admissible, |q|² dips to {r:.1e}")).color(WARN));
+                }
+            },
             Some(e) => {
                 let cond = s.condition.map_or(String::new(), |c| format!(" — {c}"));
                 ui.label(RichText::new(format!("Segment {l}:{kind} FAILS{cond}")).color(BAD).strong());
