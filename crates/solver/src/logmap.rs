@@ -141,7 +141,8 @@ fn jet<P: crate::bezier::Point>(
         let s = (t[j] - t[i]) / h;
         z.push(s);
         d.push(x(j));
-        let derivative = if j == i { di.map(|v| v * h) } else { None }.or((rest[j] && j != i).then_some(zero));
+        let derivative =
+            if j == i { di.map(|v| v * h) } else { None }.or((rest[j] && j.abs_diff(i) == 1).then_some(zero));
         if let Some(v) = derivative {
             z.push(s);
             d.push(v);

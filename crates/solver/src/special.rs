@@ -167,24 +167,40 @@ fn solve_constant(d: &SegmentData, h: f64) -> Result<Candidate, SegmentFailure> 
 fn solve_planar(d: &SegmentData, h: f64) -> Result<Candidate, SegmentFailure> {
     let basis = plane_basis(d.q[0], d.q[1]).ok_or(SegmentFailure::Unreliable { u: h * h, residual: f64::INFINITY })?;
     let at_rest = |j: usize| [d.u[j], d.u2[j], d.u3[j]].iter().all(|x| *x == DVec4::ZERO);
-    match (at_rest(0), at_rest(1)) {
-        (false, false) | (true, true) => solve_linear_in(d, &basis, linear_phi(h)),
-        (r0, _) => rest_adjacent(d, h, &basis, usize::from(r0)),
+    let ends: &[usize] = match (at_rest(0), at_rest(1)) {
+        (true, true) => &[],
+        (true, false) => &[1],
+        (false, true) => &[0],
+        (false, false) => &[0, 1],
+    };
+    let mut c = stretched(d, h, &basis, ends)?;
+    if let [m] = ends {
+        // At the rest end phi_{r,1} multiplies vanishing data in (3): it shapes only the time
+        // map (and w of (4) between the knots, not its data). Taken so that the two end slopes
+        // of the time map average h, which keeps its degree-7 form increasing.
+        let r = 1 - m;
+        c.phi[r][0] = (2.0 * h - c.phi[*m][0]).clamp(h / 4.0, 4.0 * h);
+        (c.u, c.v) = (c.phi[0][0] * c.phi[1][0], c.phi[0][0].powi(3) / c.phi[1][0]);
     }
+    Ok(c)
 }
 
-/// The planar construction next to a rest, where the data at one end vanish. There `(3)` reads
-/// `q^(k)(j) = lambda_{j,k} Q_j`, whatever `phi_{j,k}`: the quartic is `Q_rest a(t) + Q_moving
-/// b(t)` with `a` and `b` fixed by the moving end, and with the linear reparameterisation it
-/// dips towards the origin (to `|q|^2 = 0.06` for a quarter turn out of a rest). The moving end's
-/// `phi_{m,1}` is free (each segment has its own reparameterisation; G^3 at the knot holds for
-/// any), so it is taken as close to the linear map's `h` as keeps `|q|^2 >=` [`REST_NORM`] (on
-/// 33 points): the smallest `|ln(phi_{m,1} / h)|` on a grid of 49 values in `[h/4, 4h]`, or the
-/// value with the largest smallest `|q|^2` when none reaches it; `phi_{m,2} = phi_{m,3} = 0`.
-fn rest_adjacent(d: &SegmentData, h: f64, basis: &[DVec4], moving: usize) -> Result<Candidate, SegmentFailure> {
-    let solve = |s: f64| {
+/// The planar construction with the reparameterisation closest to the linear one that keeps
+/// `|q|^2 >=` [`REST_NORM`] (on 33 points). With the linear map a planar quartic can dip towards
+/// the origin where the data's speeds disagree with the spacing: next to a rest, where (3) reads
+/// `q^(k)(j) = lambda_{j,k} Q_j` whatever `phi_{j,k}` (the quartic is `Q_rest a(t) + Q_moving
+/// b(t)`, down to `|q|^2 = 0.06` for a quarter turn out of a rest), or where the estimated speed
+/// changes within a segment. Each segment has its own reparameterisation and G^3 at a knot holds
+/// for any, so `phi_{j,1}` at the `ends` given (the ends whose data do not vanish) is taken on a
+/// grid of `h 4^(k/12)`, `k = -12..12`, in order of the total `|ln(phi_{j,1} / h)|`, the first
+/// that reaches the bound, or the one with the largest smallest `|q|^2` when none does;
+/// `phi_{j,2} = phi_{j,3} = 0`.
+fn stretched(d: &SegmentData, h: f64, basis: &[DVec4], ends: &[usize]) -> Result<Candidate, SegmentFailure> {
+    let solve = |s: [f64; 2]| {
         let mut phi = linear_phi(h);
-        phi[moving][0] = h * s;
+        for &j in ends {
+            phi[j][0] = h * s[j];
+        }
         solve_linear_in(d, basis, phi)
     };
     let low = |c: &Candidate| -> f64 {
@@ -192,15 +208,21 @@ fn rest_adjacent(d: &SegmentData, h: f64, basis: &[DVec4], moving: usize) -> Res
             .map(|i| crate::bezier::eval(&c.control_points, i as f64 / 32.0).length_squared())
             .fold(f64::INFINITY, f64::min)
     };
-    let linear = solve(1.0);
-    if linear.as_ref().is_ok_and(|c| low(c) >= REST_NORM) {
+    let linear = solve([1.0, 1.0]);
+    if ends.is_empty() || linear.as_ref().is_ok_and(|c| low(c) >= REST_NORM) {
         return linear;
     }
-    let mut grid: Vec<f64> = (-24..=24).map(|k| (f64::from(k) / 24.0 * 4f64.ln()).exp()).collect();
-    grid.sort_by(|a, b| a.ln().abs().total_cmp(&b.ln().abs()));
+    let steps: Vec<i32> = (-12..=12).collect();
+    let mut grid: Vec<[i32; 2]> = Vec::new();
+    for &a in if ends.contains(&0) { &steps[..] } else { &[0][..] } {
+        for &b in if ends.contains(&1) { &steps[..] } else { &[0][..] } {
+            grid.push([a, b]);
+        }
+    }
+    grid.sort_by_key(|k| k[0].abs() + k[1].abs());
     let mut best: Option<(f64, Candidate)> = None;
-    for s in grid {
-        let Ok(c) = solve(s) else { continue };
+    for k in grid {
+        let Ok(c) = solve(k.map(|x| 4f64.powf(f64::from(x) / 12.0))) else { continue };
         let m = low(&c);
         if m >= REST_NORM {
             return Ok(c);
@@ -213,7 +235,7 @@ fn rest_adjacent(d: &SegmentData, h: f64, basis: &[DVec4], moving: usize) -> Res
         .ok_or_else(|| linear.err().unwrap_or(SegmentFailure::Unreliable { u: h * h, residual: f64::INFINITY }))
 }
 
-/// The smallest `|q|^2` that [`rest_adjacent`] keeps on a segment next to a rest, where it can.
+/// The smallest `|q|^2` that [`stretched`] keeps on a planar segment, where it can.
 pub const REST_NORM: f64 = 0.5;
 
 /// The candidate with the linear reparameterisation `phi = [[h, 0, 0], [h, 0, 0]]` on a general

@@ -538,6 +538,10 @@ struct SweepRow {
     admissible: usize,
     /// Largest rotation distance to the unperturbed motion at 201 equal times.
     distance: f64,
+    /// The largest angular speed.
+    speed: f64,
+    /// The smallest `|q|^2`.
+    min_norm: f64,
 }
 
 /// Prints the sweep's table for projects made by `setup` from the tilted turntable.
@@ -590,7 +594,7 @@ fn sweep(setup: impl Fn(&mut Project), title: &str) -> Vec<SweepRow> {
             min_norm(&m),
             per_segment.join(" ")
         );
-        rows.push(SweepRow { eps, planar, admissible, distance });
+        rows.push(SweepRow { eps, planar, admissible, distance, speed, min_norm: min_norm(&m) });
     }
     rows
 }
@@ -600,12 +604,18 @@ fn near_planar_sweep() {
     let rows = sweep(|_| {}, "Default settings (Algorithm 1 in the repair mode):");
     // For diagnosis: the same data without Algorithm 1 (the estimated U^[3] everywhere).
     let _ = sweep(|p| p.algorithm1 = false, "Algorithm 1 off:");
-    // What holds robustly: well below PLANAR_TOLERANCE every segment is planar and admissible,
-    // and the motion is the unperturbed one to within a few eps.
+    // Well below PLANAR_TOLERANCE every segment is planar and admissible, and the motion is the
+    // unperturbed one to within a few eps. Above it the segments are general, with the spline
+    // estimator's data: admissible, no near pole, no spin, and as close to the unperturbed
+    // motion as the spline is to a constant-speed turn at 90° per segment (1.64e-4 rad) plus eps.
     for r in &rows {
         assert!(r.distance.is_finite(), "eps {:e}: {}", r.eps, r.distance);
+        assert_eq!(r.admissible, 4, "eps {:e}", r.eps);
+        assert!(r.min_norm >= 0.25, "eps {:e}: |q|^2 {}", r.eps, r.min_norm);
+        assert!(r.speed <= 1.01 * 0.5 * PI, "eps {:e}: angular speed {}", r.eps, r.speed);
+        assert!(r.distance <= 2e-4 + r.eps, "eps {:e}: distance {:e}", r.eps, r.distance);
         if r.eps <= 1e-10 {
-            assert_eq!((r.planar, r.admissible), (4, 4), "eps {:e}", r.eps);
+            assert_eq!(r.planar, 4, "eps {:e}", r.eps);
             assert!(r.distance <= 10.0 * r.eps + 1e-13, "eps {:e}: distance {:e}", r.eps, r.distance);
         }
     }
