@@ -199,3 +199,45 @@ fn a_dip_of_the_norm_is_a_warning_not_green() {
     assert!(h.state().document().low_norm_segments().is_empty());
     assert!(h.query_by_label("all segments admissible").is_some());
 }
+
+/// Example 1 as given pins every datum, and segment 3 fails (21). The segment's repair button
+/// unpins as little as needed (its keyframes' U^[3], with Algorithm 1 turned on in the repair
+/// mode to compute them), the segment becomes admissible, every other pinned datum stays, and
+/// undo restores the project.
+#[test]
+fn repair_button_unpins_only_what_segment_3_of_example_1_needs() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = harness(config(dir.path()));
+    h.state_mut().load_example(0);
+    h.run_steps(3);
+    let before = h.state().project().clone();
+    assert!(before.name.starts_with("Example 1"), "{}", before.name);
+    assert!(h.state().document().segments[2].error.is_some(), "segment 3 of Example 1 no longer fails");
+    h.get_by_label("Repair segment 3").scroll_to_me();
+    h.run_steps(2);
+    h.get_by_label("Repair segment 3").click_accesskit();
+    h.run_steps(3);
+    let after = h.state().project().clone();
+    assert!(after != before, "the repair did nothing: {:?}", h.state().message());
+    assert!(h.state().document().segments[2].error.is_none(), "segment 3 still fails");
+    assert_eq!(h.state().document().failing_count(), 0);
+    for (i, (a, b)) in before.keyframes.iter().zip(&after.keyframes).enumerate() {
+        assert_eq!(
+            (a.q, a.c, a.u, a.f, a.f2, a.f3),
+            (b.q, b.c, b.u, b.f, b.f2, b.f3),
+            "keyframe {i}: pose or velocity changed"
+        );
+        if i == 2 || i == 3 {
+            assert!(b.u3.is_none(), "keyframe {i}: U^[3] still pinned");
+        } else {
+            assert_eq!((a.u2, a.u3), (b.u2, b.u3), "keyframe {i}: pinned curvature data changed");
+        }
+    }
+    assert!(after.algorithm1);
+    // The status bar says what was done.
+    assert!(h.query_all_by_label_contains("unpinned U^[3] at keyframes 2, 3").next().is_some());
+    // One undo step restores the pinned data.
+    h.state_mut().undo();
+    h.run_steps(2);
+    assert_eq!(h.state().project(), &before);
+}

@@ -9,7 +9,7 @@
 
 use super::document::{Document, kind_meaning, source_name};
 use super::fields::{self, FieldBuffers};
-use super::keyframes::{set_root_choice, with_times};
+use super::keyframes::{repair_by_unpinning, set_root_choice, with_times};
 use super::orientation;
 use egui::{Color32, Id, RichText, Ui};
 use g3motion_solver::prepare::{Source, U3Mode};
@@ -404,6 +404,15 @@ fn rule_name(r: U3Mode) -> &'static str {
     }
 }
 
+/// The edit of a repair button: the repaired project, or the unchanged one with the reason
+/// (shown in the status bar; no undo step, nothing changes).
+fn repair_edit(doc: &Document, segments: &[usize]) -> (Project, String) {
+    match repair_by_unpinning(&doc.project, segments) {
+        Ok(done) => done,
+        Err(why) => (doc.project.clone(), format!("repair refused: {why}")),
+    }
+}
+
 fn segments(ui: &mut Ui, doc: &Document) -> Edit {
     let mut edit: Edit = None;
     let failing = doc.failing_count();
@@ -414,6 +423,17 @@ fn segments(ui: &mut Ui, doc: &Document) -> Edit {
         ui.label(RichText::new(format!("All segments admissible; |q|² dips on {} of them", low.len())).color(WARN));
     } else {
         ui.label(RichText::new(format!("{failing} of {} segments fail", doc.segments.len())).color(BAD));
+        let all: Vec<usize> = doc.segments.iter().filter(|s| s.error.is_some()).map(|s| s.segment).collect();
+        if ui
+            .button("Repair all failing segments")
+            .on_hover_text(
+                "Unpin as few of their keyframes' pinned rotation data (U^[3], then U^[2], then U) as make them \
+                 admissible; undo restores them",
+            )
+            .clicked()
+        {
+            edit = Some(repair_edit(doc, &all));
+        }
     }
     for s in &doc.segments {
         let l = s.segment;
@@ -433,6 +453,16 @@ fn segments(ui: &mut Ui, doc: &Document) -> Edit {
                 let cond = s.condition.map_or(String::new(), |c| format!(" — {c}"));
                 ui.label(RichText::new(format!("Segment {l}:{kind} FAILS{cond}")).color(BAD).strong());
                 ui.label(RichText::new(e).color(BAD).small());
+                if ui
+                    .button(format!("Repair segment {l}"))
+                    .on_hover_text(
+                        "Unpin as few of its keyframes' pinned rotation data (U^[3], then U^[2], then U) as make \
+                         it admissible; undo restores them",
+                    )
+                    .clicked()
+                {
+                    edit = Some(repair_edit(doc, &[l]));
+                }
             }
         }
         if let Some(meaning) = kind_meaning(s.kind) {

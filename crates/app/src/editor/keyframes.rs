@@ -17,6 +17,7 @@
 //!
 //! Root choices of the segments an edit touches are reset to the paper's minimal-length rule.
 
+use g3motion_solver::prepare::U3Mode;
 use g3motion_solver::quat::from_dquat;
 use g3motion_solver::{Keyframe, Motion, Project, RootChoice};
 use glam::{DQuat, DVec3};
@@ -266,6 +267,68 @@ pub fn move_down(project: &Project, selected: usize) -> Edited {
     let mut p = project.clone();
     swap_data(&mut p, selected);
     Ok((p, selected + 1))
+}
+
+/// Which pinned rotation data [`repair_by_unpinning`] releases, in order: `U^[3]`, then `U^[2]`
+/// with it, then `U` as well.
+const UNPIN_LEVELS: [(&str, [bool; 3]); 3] = [
+    ("U^[3]", [false, false, true]),
+    ("U^[2] and U^[3]", [false, true, true]),
+    ("U, U^[2] and U^[3]", [true, true, true]),
+];
+
+/// The explicit repair of segments that fail because of pinned data: at the keyframes of the
+/// `segments` (1-based), the fewest pinned rotation data are unpinned — `U^[3]`, then also
+/// `U^[2]`, then also `U` — that make every one of them admissible, and Algorithm 1 is turned
+/// on in the repair mode if it was off (it then computes only the unpinned `U^[3]`: pinned data
+/// elsewhere stay). Nothing else changes; undo restores the pinned values. Returns the project
+/// and what was done.
+///
+/// # Errors
+/// When even unpinning all three leaves a segment inadmissible, or nothing is pinned there (the
+/// pipeline already repairs unpinned data).
+pub fn repair_by_unpinning(project: &Project, segments: &[usize]) -> Result<(Project, String), String> {
+    let n1 = project.keyframes.len();
+    let mut knots: Vec<usize> = segments.iter().flat_map(|&l| [l - 1, l]).filter(|&i| i < n1).collect();
+    knots.sort_unstable();
+    knots.dedup();
+    let names = |v: &[usize]| v.iter().map(usize::to_string).collect::<Vec<_>>().join(", ");
+    let segs = names(segments);
+    let mut last = project.clone();
+    for (what, fields) in UNPIN_LEVELS {
+        let mut p = project.clone();
+        let mut changed = false;
+        for &i in &knots {
+            let k = &mut p.keyframes[i];
+            for (field, unpin) in [&mut k.u, &mut k.u2, &mut k.u3].into_iter().zip(fields) {
+                if unpin && field.is_some() {
+                    *field = None;
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            continue;
+        }
+        if !p.algorithm1 {
+            p.algorithm1 = true;
+            p.u3_rule = U3Mode::Repair;
+        }
+        let Ok(m) = Motion::new(&p) else { continue };
+        if segments.iter().all(|&l| m.segments().get(l - 1).is_some_and(|s| !s.is_fallback())) {
+            let alg = if project.algorithm1 { "" } else { "; Algorithm 1 on (repair mode)" };
+            return Ok((p, format!("segments {segs}: unpinned {what} at keyframes {}{alg}", names(&knots))));
+        }
+        last = p;
+    }
+    if last == *project {
+        Err(format!("segments {segs}: no pinned rotation data at keyframes {} to release", names(&knots)))
+    } else {
+        Err(format!(
+            "segments {segs}: still inadmissible with U, U^[2] and U^[3] unpinned at keyframes {}",
+            names(&knots)
+        ))
+    }
 }
 
 /// Sets the root choice of segment `l` (1-based).
