@@ -254,7 +254,7 @@ impl Prepared {
         let (mut u, mut u2, mut u3, f, f2, f3) = match project.estimator {
             Estimator::LogMap | Estimator::Spline => {
                 let (rot, cen) = if project.estimator == Estimator::Spline {
-                    let fitted = spline_estimator::rotation_data(&param, &q);
+                    let (fitted, fitted_c) = spline_estimator::data(&param, &q, &c);
                     let zero_or: Vec<[DVec4; 3]> = fitted.iter().map(|d| d.unwrap_or([DVec4::ZERO; 3])).collect();
                     spline = spline_keyframes(&q, &zero_or, &[&given_u, &given_u2, &given_u3]);
                     for (s, d) in spline.iter_mut().zip(&fitted) {
@@ -264,7 +264,6 @@ impl Prepared {
                     // and their neighbours, pinned rotation data).
                     let log = logmap::rotation_data_where(&param, &q, &given_u, |i| !spline[i]);
                     let rot: Vec<[DVec4; 3]> = (0..n1).map(|i| if spline[i] { zero_or[i] } else { log[i] }).collect();
-                    let fitted_c = spline_estimator::centre_data(&param, &c);
                     let cen = if fitted_c.iter().all(Option::is_some) {
                         fitted_c.into_iter().map(|d| d.unwrap_or([DVec3::ZERO; 3])).collect()
                     } else {

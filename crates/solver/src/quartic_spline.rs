@@ -251,10 +251,10 @@ impl<const D: usize> QuarticSpline<D> {
         kkt.factor()?;
         let mut x = rhs.clone();
         kkt.solve(&mut x);
-        // Two steps of iterative refinement: the interpolation p(t_i) = P_i must hold to
+        // One step of iterative refinement: the interpolation p(t_i) = P_i must hold to
         // rounding, since the construction takes Q_i from the keyframes and the rest of the data
         // from p (on dense, evenly spaced keyframes the system's condition grows with N).
-        for _ in 0..2 {
+        for _ in 0..1 {
             let mut r = original.mul(&x);
             for (ri, bi) in r.iter_mut().zip(&rhs) {
                 for d in 0..D {

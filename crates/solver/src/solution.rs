@@ -204,7 +204,8 @@ impl Solution {
             .zip(motion.segments())
             .map(|(s, m)| {
                 // alpha, beta and (21) exist only for the general construction.
-                let a: Option<&SegmentAnalysis> = s.analysis.as_ref().ok().filter(|_| s.kind == SegmentKind::General);
+                let (reported, chosen) = s.reported(d);
+                let a: Option<&SegmentAnalysis> = reported.as_ref().filter(|_| s.kind == SegmentKind::General);
                 let cand = s.candidate();
                 let failure = s.status().err();
                 SegmentOut {
@@ -223,15 +224,13 @@ impl Solution {
                     quaternion_control_points: cand.map(|c| c.control_points.map(arr4)),
                     translation_control_points: m.w_bezier.map(|w| w.map(arr3)),
                     norm_minimum: m.norm_minimum().map(|(t, value)| NormMinimum { t, value }),
-                    candidates: s
-                        .analysis
+                    candidates: reported
                         .as_ref()
-                        .ok()
                         .map(|a| {
                             a.candidates.iter().map(|&c| CandidateReport { length: c.length(), candidate: c }).collect()
                         })
                         .unwrap_or_default(),
-                    chosen: s.chosen.as_ref().ok().copied(),
+                    chosen,
                     alpha: a.map(|a| a.alpha),
                     beta: a.map(|a| a.beta),
                     quartic: a.map(|a| a.quartic),

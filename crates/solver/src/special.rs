@@ -269,30 +269,34 @@ fn solve_linear_in(d: &SegmentData, basis: &[DVec4], phi: [[f64; 3]; 2]) -> Resu
     });
     let phi_rows = phi.map(|p| [0.0, p[0], p[1], p[2]]);
     // B_1..B_3 from the left minus from the right, in the basis' coordinates: affine in x.
-    let mismatch = |x: &[f64; 6]| -> Vec<f64> {
+    // The first 3 * basis.len() entries are used (at most 12).
+    let m = 3 * basis.len();
+    let mismatch = |x: &[f64; 6]| -> [f64; 12] {
         let lam = [[1.0, x[0], x[1], x[2]], [1.0, x[3], x[4], x[5]]];
         let (left, right) = control_points(&lam, &phi_rows, &data);
-        let mut out = Vec::with_capacity(3 * basis.len());
+        let mut out = [0.0; 12];
         for i in 0..3 {
             let diff = DVec4::from_array(left[i + 1]) - DVec4::from_array(right[i + 1]);
-            out.extend(basis.iter().map(|e| e.dot(diff)));
+            for (k, e) in basis.iter().enumerate() {
+                out[i * basis.len() + k] = e.dot(diff);
+            }
         }
         out
     };
     let m0 = mismatch(&[0.0; 6]);
-    let columns: Vec<Vec<f64>> = (0..6)
-        .map(|k| {
-            let mut e = [0.0; 6];
-            e[k] = 1.0;
-            mismatch(&e).iter().zip(&m0).map(|(a, b)| a - b).collect()
-        })
-        .collect();
-    let x = if m0.len() == 6 {
-        let a: [[f64; 6]; 6] = core::array::from_fn(|r| core::array::from_fn(|k| columns[k][r]));
-        solve_dense(a, core::array::from_fn(|r| -m0[r]))
-    } else {
-        let rhs: Vec<f64> = m0.iter().map(|v| -v).collect();
-        least_squares(&columns, &rhs)
+    let columns: [[f64; 12]; 6] = core::array::from_fn(|k| {
+        let mut e = [0.0; 6];
+        e[k] = 1.0;
+        let mk = mismatch(&e);
+        core::array::from_fn(|r| mk[r] - m0[r])
+    });
+    let x = match m {
+        6 => {
+            let a: [[f64; 6]; 6] = core::array::from_fn(|r| core::array::from_fn(|k| columns[k][r]));
+            solve_dense(a, core::array::from_fn(|r| -m0[r]))
+        }
+        12 => least_squares(&columns, &m0.map(|v| -v)),
+        _ => None,
     }
     .ok_or(unreliable(f64::INFINITY))?;
     let lam = [[1.0, x[0], x[1], x[2]], [1.0, x[3], x[4], x[5]]];
@@ -326,15 +330,15 @@ fn solve_linear_in(d: &SegmentData, basis: &[DVec4], phi: [[f64; 3]; 2]) -> Resu
 /// The least-squares solution of `A x = b` for a tall `A` given by its `N` columns, by
 /// Householder QR (the normal equations would square the condition number, which grows as the
 /// keyframes get closer: at 257 keyframes of the smooth benchmark motion they met (3) only to
-/// 1e-7), with one step of iterative refinement; `None` when `A` is rank deficient.
-pub fn least_squares<const N: usize>(columns: &[Vec<f64>], b: &[f64]) -> Option<[f64; N]> {
-    let m = b.len();
-    if columns.len() != N || columns.iter().any(|c| c.len() != m) || m < N {
+/// 1e-7); `None` when `A` is rank deficient. (A step of iterative refinement changed nothing
+/// measurable on the benchmark motions and doubled the cost.)
+pub fn least_squares<const M: usize, const N: usize>(columns: &[[f64; M]; N], b: &[f64; M]) -> Option<[f64; N]> {
+    if M < N {
         return None;
     }
-    let solve = |rhs: &[f64]| -> Option<[f64; N]> {
-        let mut a: Vec<Vec<f64>> = columns.to_vec();
-        let mut y = rhs.to_vec();
+    let solve = |rhs: &[f64; M]| -> Option<[f64; N]> {
+        let mut a = *columns;
+        let mut y = *rhs;
         let mut diag = [0.0; N];
         for k in 0..N {
             let norm = a[k][k..].iter().map(|v| v * v).sum::<f64>().sqrt();
@@ -344,22 +348,22 @@ pub fn least_squares<const N: usize>(columns: &[Vec<f64>], b: &[f64]) -> Option<
             let alpha = if a[k][k] > 0.0 { -norm } else { norm };
             // v = x - alpha e_k, stored in a[k][k..].
             a[k][k] -= alpha;
-            let vnorm2 = a[k][k..].iter().map(|v| v * v).sum::<f64>();
             diag[k] = alpha;
+            let v = a[k];
+            let vnorm2 = v[k..].iter().map(|x| x * x).sum::<f64>();
             if vnorm2 == 0.0 {
                 continue;
             }
-            let apply = |col: &mut [f64], v: &[f64]| {
-                let f = 2.0 * v.iter().zip(col.iter()).map(|(p, q)| p * q).sum::<f64>() / vnorm2;
-                for (c, vi) in col.iter_mut().zip(v) {
-                    *c -= f * vi;
+            let apply = |col: &mut [f64; M]| {
+                let f = 2.0 * (k..M).map(|r| v[r] * col[r]).sum::<f64>() / vnorm2;
+                for r in k..M {
+                    col[r] -= f * v[r];
                 }
             };
-            let v: Vec<f64> = a[k][k..].to_vec();
             for col in a.iter_mut().skip(k + 1) {
-                apply(&mut col[k..], &v);
+                apply(col);
             }
-            apply(&mut y[k..], &v);
+            apply(&mut y);
         }
         let mut x = [0.0; N];
         for r in (0..N).rev() {
@@ -368,10 +372,7 @@ pub fn least_squares<const N: usize>(columns: &[Vec<f64>], b: &[f64]) -> Option<
         }
         x.iter().all(|v| v.is_finite()).then_some(x)
     };
-    let x = solve(b)?;
-    let residual: Vec<f64> = (0..m).map(|r| b[r] - (0..N).map(|c| columns[c][r] * x[c]).sum::<f64>()).collect();
-    let dx = solve(&residual)?;
-    Some(core::array::from_fn(|i| x[i] + dx[i]))
+    solve(b)
 }
 
 /// Solves `A x = b` for a small dense `A` by Gaussian elimination with partial pivoting and one
@@ -447,18 +448,18 @@ mod tests {
     /// where the normal equations lose half the digits.
     #[test]
     fn least_squares_solves_an_ill_conditioned_tall_system() {
-        let m = 12;
         let e = 1e-6;
-        let col = |k: usize| -> Vec<f64> { (0..m).map(|r| ((r * (k + 2)) as f64 * 0.37 + k as f64).sin()).collect() };
+        let col = |k: usize| -> [f64; 12] { core::array::from_fn(|r| ((r * (k + 2)) as f64 * 0.37 + k as f64).sin()) };
         // The third column is the first plus e times an independent one: condition about 1/e.
-        let cols = vec![col(0), col(1), col(0).iter().zip(&col(2)).map(|(a, b)| a + e * b).collect()];
+        let (c0, c2) = (col(0), col(2));
+        let cols = [c0, col(1), core::array::from_fn(|r| c0[r] + e * c2[r])];
         let x = [1.0, -2.0, 0.5];
-        let b: Vec<f64> = (0..m).map(|r| (0..3).map(|c| cols[c][r] * x[c]).sum()).collect();
+        let b: [f64; 12] = core::array::from_fn(|r| (0..3).map(|c| cols[c][r] * x[c]).sum());
         let got: [f64; 3] = least_squares(&cols, &b).unwrap();
         for k in 0..3 {
             assert!((got[k] - x[k]).abs() < 1e-8, "{got:?}");
         }
-        assert_eq!(least_squares::<2>(&[vec![1.0, 2.0], vec![2.0, 4.0]], &[1.0, 2.0]), None);
+        assert_eq!(least_squares(&[[1.0, 2.0], [2.0, 4.0]], &[1.0, 2.0]), None);
     }
 
     #[test]

@@ -23,6 +23,10 @@ pub struct SphericalSegment {
     pub choice: RootChoice,
     /// The chosen candidate's index, or why there is none.
     pub chosen: Result<usize, SegmentFailure>,
+    /// Solved by the linear construction on the spline estimator's data
+    /// ([`crate::special::solve_linear`]): `analysis` then holds that candidate alone, and
+    /// [`SphericalSegment::reported`] computes the rest of Section 4's analysis on demand.
+    pub linear: bool,
 }
 
 impl SphericalSegment {
@@ -36,16 +40,11 @@ impl SphericalSegment {
         let linear = (kind == SegmentKind::General && data.spline[l - 1] && data.spline[l])
             .then(|| crate::special::solve_linear(&d, h).ok())
             .flatten();
+        let solved_linear = linear.is_some();
         let analysis = match (kind, linear) {
-            // The quartic's other roots are then only reported: its f64 analysis, certified or
-            // not, without the double-double pass that certification would need on dense data.
-            (SegmentKind::General, Some(c)) => match crate::segment::solve_segment_in::<f64>(&d) {
-                Ok(mut a) => {
-                    insert_candidate(&mut a, c);
-                    Ok(a)
-                }
-                Err(_) => Ok(single(c)),
-            },
+            // The quartic's other roots are only reported, computed on demand
+            // ([`SphericalSegment::reported`]).
+            (SegmentKind::General, Some(c)) => Ok(single(c)),
             (SegmentKind::General, None) => solve_segment(&d),
             _ => solve_special(&d, kind, h).map(single),
         };
@@ -54,7 +53,28 @@ impl SphericalSegment {
             Ok(a) => a.choose(choice),
             Err(e) => Err(e.clone()),
         };
-        SphericalSegment { segment: l, kind, out_of_plane, analysis, choice, chosen }
+        SphericalSegment { segment: l, kind, out_of_plane, analysis, choice, chosen, linear: solved_linear }
+    }
+
+    /// The analysis of Section 4 to report, with the chosen candidate's index in it. For a
+    /// segment solved by the linear construction ([`SphericalSegment::linear`]) it is computed
+    /// here: the `f64` analysis of (21) (certified or not; the double-double pass that
+    /// certification would need on dense data is not run), with the linear candidate in place of
+    /// the root it is. Otherwise the stored analysis.
+    pub fn reported(&self, data: &Prepared) -> (Option<SegmentAnalysis>, Option<usize>) {
+        let stored = self.analysis.as_ref().ok();
+        if !self.linear {
+            return (stored.cloned(), self.chosen.as_ref().ok().copied());
+        }
+        let Some(&c) = self.candidate() else { return (stored.cloned(), None) };
+        match crate::segment::solve_segment_in::<f64>(&data.segment_data(self.segment)) {
+            Ok(mut a) => {
+                insert_candidate(&mut a, c);
+                let k = a.candidates.iter().position(|x| *x == c);
+                (Some(a), k)
+            }
+            Err(_) => (stored.cloned(), Some(0)),
+        }
     }
 
     /// The chosen candidate.

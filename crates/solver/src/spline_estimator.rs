@@ -123,9 +123,13 @@ fn to4(v: DVec4) -> [f64; 4] {
     v.to_array()
 }
 
-/// The C^3 quartic spline of the orientations on the run `a..=b` (module documentation).
-/// `None` when the parameters do not increase.
-fn rotation_spline(t: &[f64], q: &[DVec4], (a, b): (usize, usize)) -> Option<QuarticSpline<4>> {
+/// The reference rotation of the run `a..=b` (module documentation): `r(k, s)` on the run's
+/// segment `k` (1-based) at the local parameter `s`.
+fn rotation_reference<'a>(
+    t: &'a [f64],
+    q: &'a [DVec4],
+    (a, b): (usize, usize),
+) -> impl Fn(usize, f64) -> [f64; 4] + 'a {
     let charts: Vec<DVec4> = (a + 1..=b).map(|l| (q[l - 1] + q[l]).normalize()).collect();
     let references: Vec<((usize, usize), Vec<DVec3>)> = (a + 1..=b)
         .map(|l| {
@@ -134,31 +138,80 @@ fn rotation_spline(t: &[f64], q: &[DVec4], (a, b): (usize, usize)) -> Option<Qua
             (win, (win.0..=win.1).map(|j| log(mul(c, q[j]))).collect())
         })
         .collect();
-    let pts: Vec<[f64; 4]> = q[a..=b].iter().copied().map(to4).collect();
-    QuarticSpline::fit(&t[a..=b], &pts, |k, s| {
+    move |k, s| {
         let l = a + k;
         let (win, logs) = &references[k - 1];
         let x = t[l - 1] + (t[l] - t[l - 1]) * s;
         let v = lagrange(t, |j| logs[j - win.0], *win, x);
         to4(mul(charts[k - 1], exp(v)))
-    })
-    .ok()
+    }
+}
+
+/// The rests of the orientations and their runs.
+fn rotation_rests(q: &[DVec4]) -> (Vec<bool>, Vec<(usize, usize)>) {
+    let same = |j: usize| crate::special::equal_orientations(q[j - 1], q[j]);
+    (rests(q.len(), same), runs(q.len(), same))
+}
+
+/// The rests, runs and corners of the centres.
+fn centre_structure(c: &[DVec3]) -> (Vec<bool>, Vec<(usize, usize)>, Vec<bool>) {
+    let n = c.len();
+    let scale = c.iter().fold(0.0f64, |m, p| m.max(p.abs().max_element())).max(1.0);
+    let same = |j: usize| (c[j] - c[j - 1]).abs().max_element() <= 1e-12 * scale;
+    // A corner: the path turns by more than CORNER between the chords into and out of it.
+    let corner = (0..n)
+        .map(|i| {
+            i > 0 && i + 1 < n && {
+                let (d0, d1) = (c[i] - c[i - 1], c[i + 1] - c[i]);
+                d0.dot(d1) < CORNER.cos() * d0.length() * d1.length()
+            }
+        })
+        .collect();
+    (rests(n, same), runs(n, same), corner)
+}
+
+/// The reference centre of the run `a..=b`: the polynomial through the window's centres, the
+/// windows ending at corners.
+fn centre_reference<'a>(
+    t: &'a [f64],
+    c: &'a [DVec3],
+    (a, b): (usize, usize),
+    corner: &'a [bool],
+) -> impl Fn(usize, f64) -> [f64; 3] + 'a {
+    move |k, s| {
+        let l = a + k;
+        let win = window_stopping(WINDOW, l, (a, b), |_| true, |j| corner[j]);
+        let x = t[l - 1] + (t[l] - t[l - 1]) * s;
+        lagrange(t, |j| c[j], win, x).to_array()
+    }
+}
+
+/// The first three derivatives at every keyframe of the run `a..=b` not at rest, into `out`.
+fn store<const D: usize, V>(
+    spline: &QuarticSpline<D>,
+    (a, b): (usize, usize),
+    rest: &[bool],
+    out: &mut [Option<[V; 3]>],
+    make: impl Fn(&[f64; D]) -> V,
+) {
+    for i in a..=b {
+        if !rest[i] {
+            let j = spline.jet_at_break(i - a);
+            out[i] = Some([make(&j[1]), make(&j[2]), make(&j[3])]);
+        }
+    }
 }
 
 /// `U_i, U_i^[2], U_i^[3]` of every keyframe from unit, sign-aligned orientations `q` at the
 /// strictly increasing parameters `t` (of a run): the derivatives of the spline. `None` at
 /// rest keyframes, and everywhere when a run's parameters do not increase.
 pub fn rotation_data(t: &[f64], q: &[DVec4]) -> Vec<Option<[DVec4; 3]>> {
-    let n = q.len();
-    let mut out = vec![None; n];
-    let rest = rests(n, |j| crate::special::equal_orientations(q[j - 1], q[j]));
-    for run in runs(n, |j| crate::special::equal_orientations(q[j - 1], q[j])) {
-        let Some(spline) = rotation_spline(t, q, run) else { continue };
-        for i in run.0..=run.1 {
-            if !rest[i] {
-                let j = spline.jet_at_break(i - run.0);
-                out[i] = Some([j[1], j[2], j[3]].map(DVec4::from_array));
-            }
+    let (rest, runs) = rotation_rests(q);
+    let mut out = vec![None; q.len()];
+    for run in runs {
+        let pts: Vec<[f64; 4]> = q[run.0..=run.1].iter().copied().map(to4).collect();
+        if let Ok(spline) = QuarticSpline::fit(&t[run.0..=run.1], &pts, rotation_reference(t, q, run)) {
+            store(&spline, run, &rest, &mut out, |v| DVec4::from_array(*v));
         }
     }
     out
@@ -167,37 +220,47 @@ pub fn rotation_data(t: &[f64], q: &[DVec4]) -> Vec<Option<[DVec4; 3]>> {
 /// `f_i, f_i^[2], f_i^[3]` of every keyframe from the centres `c` (module documentation);
 /// `None` where the centre rests or a run's parameters do not increase.
 pub fn centre_data(t: &[f64], c: &[DVec3]) -> Vec<Option<[DVec3; 3]>> {
-    let n = c.len();
-    let scale = c.iter().fold(0.0f64, |m, p| m.max(p.abs().max_element())).max(1.0);
-    let same = |j: usize| (c[j] - c[j - 1]).abs().max_element() <= 1e-12 * scale;
-    let rest = rests(n, same);
-    // A corner: the path turns by more than CORNER between the chords into and out of it.
-    let corner: Vec<bool> = (0..n)
-        .map(|i| {
-            i > 0 && i + 1 < n && {
-                let (d0, d1) = (c[i] - c[i - 1], c[i + 1] - c[i]);
-                d0.dot(d1) < CORNER.cos() * d0.length() * d1.length()
-            }
-        })
-        .collect();
-    let mut out = vec![None; n];
-    for (a, b) in runs(n, same) {
-        let pts: Vec<[f64; 3]> = c[a..=b].iter().map(|p| p.to_array()).collect();
-        let fit = QuarticSpline::fit(&t[a..=b], &pts, |k, s| {
-            let l = a + k;
-            let win = window_stopping(WINDOW, l, (a, b), |_| true, |j| corner[j]);
-            let x = t[l - 1] + (t[l] - t[l - 1]) * s;
-            lagrange(t, |j| c[j], win, x).to_array()
-        });
-        let Ok(spline) = fit else { continue };
-        for i in a..=b {
-            if !rest[i] {
-                let j = spline.jet_at_break(i - a);
-                out[i] = Some([j[1], j[2], j[3]].map(DVec3::from_array));
-            }
+    let (rest, runs, corner) = centre_structure(c);
+    let mut out = vec![None; c.len()];
+    for run in runs {
+        let pts: Vec<[f64; 3]> = c[run.0..=run.1].iter().map(|p| p.to_array()).collect();
+        if let Ok(spline) = QuarticSpline::fit(&t[run.0..=run.1], &pts, centre_reference(t, c, run, &corner)) {
+            store(&spline, run, &rest, &mut out, |v| DVec3::from_array(*v));
         }
     }
     out
+}
+
+/// [`rotation_data`] and [`centre_data`] at once. Where the orientations and the centres have
+/// the same runs (no rest, or rests of both at the same keyframes), one spline with values in
+/// R^7 is fitted per run: the KKT system depends only on the parameters, so it is factored once
+/// for both (the results equal the separate fits to rounding).
+#[allow(clippy::type_complexity)]
+pub fn data(t: &[f64], q: &[DVec4], c: &[DVec3]) -> (Vec<Option<[DVec4; 3]>>, Vec<Option<[DVec3; 3]>>) {
+    let (rest_q, runs_q) = rotation_rests(q);
+    let (rest_c, runs_c, corner) = centre_structure(c);
+    if runs_q != runs_c {
+        return (rotation_data(t, q), centre_data(t, c));
+    }
+    let (mut rot, mut cen) = (vec![None; q.len()], vec![None; c.len()]);
+    for run in runs_q {
+        let pts: Vec<[f64; 7]> = (run.0..=run.1)
+            .map(|i| {
+                let (a, b) = (q[i].to_array(), c[i].to_array());
+                [a[0], a[1], a[2], a[3], b[0], b[1], b[2]]
+            })
+            .collect();
+        let (rr, cr) = (rotation_reference(t, q, run), centre_reference(t, c, run, &corner));
+        let fit = QuarticSpline::fit(&t[run.0..=run.1], &pts, |k, s| {
+            let (a, b) = (rr(k, s), cr(k, s));
+            [a[0], a[1], a[2], a[3], b[0], b[1], b[2]]
+        });
+        if let Ok(spline) = fit {
+            store(&spline, run, &rest_q, &mut rot, |v| DVec4::new(v[0], v[1], v[2], v[3]));
+            store(&spline, run, &rest_c, &mut cen, |v| DVec3::new(v[4], v[5], v[6]));
+        }
+    }
+    (rot, cen)
 }
 
 #[cfg(test)]
