@@ -11,7 +11,7 @@
 //! 3. `v = V(u)` (20); a root is admissible when `u > 0` and `v > 0`, since then
 //!    `phi_{0,1} = (u v)^(1/4) > 0` and `phi_{1,1} = u / phi_{0,1} > 0` solve (19);
 //! 4. the other ten unknowns from (16) (with the correction of `phi_{j,3}` listed in
-//!    `ERRATA.md`, item 2);
+//!    `docs/errata.md`, item 2);
 //! 5. the control quaternions from (9)–(11) at the left end and (12)–(14) at the right end.
 //!    `B_1` is taken from (9), `B_3` from (12) and `B_2` as the mean of (10) and (13); the
 //!    disagreement between the two ends, relative to the control points, is reported as the
@@ -359,7 +359,7 @@ pub(crate) fn v_parts<R: Ring>(a: &[[R; 4]; 2], b: &[[R; 4]; 2]) -> ([R; 3], R) 
 /// The ten unknowns of (16) from `phi_{0,1}, phi_{1,1}`: returns `(lambda, phi)` with
 /// `lambda[j] = [1, lambda_{j,1}, lambda_{j,2}, lambda_{j,3}]`, `phi[j] = [0, phi_{j,1}, ...]`.
 ///
-/// The last term of `phi_{j,3}` is the corrected one (`ERRATA.md`, item 2):
+/// The last term of `phi_{j,3}` is the corrected one (`docs/errata.md`, item 2):
 /// `eta_{1-j} / (6 alpha_{j,3-j} phi_{j,1}) (6 phi_{j,1} alpha_{j,2+j} - beta_{1-j,j} phi_{1-j,1}^3 - 12 (-1)^j)`.
 fn unknowns<T: Real>(a: &[[T; 4]; 2], b: &[[T; 4]; 2], p: [T; 2]) -> ([[T; 4]; 2], [[T; 4]; 2]) {
     let c = T::from_f64;

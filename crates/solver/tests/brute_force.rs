@@ -3,7 +3,7 @@
 //!
 //! The equations are derived here directly from (3) with `lambda_{0,0} = lambda_{1,0} = 1` (5):
 //! the inner control points `B_1, B_2, B_3` computed from the left end ((9)–(11)) must equal
-//! those computed from the right end ((12)–(14), with the correction of `ERRATA.md` item 1:
+//! those computed from the right end ((12)–(14), with the correction of `docs/errata.md` item 1:
 //! `phi_{1,1}^3 U_1^[3]`). Written in the frame `(Q_0, Q_1, U_0, U_1)` of (6), with the
 //! coordinates (7), (8) of `U^[2]`, `U^[3]` from an own 4x4 solve (`verify_common::frame_coords`),
 //! the three quaternion equations are twelve scalar polynomial equations in the twelve unknowns

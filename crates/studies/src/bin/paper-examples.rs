@@ -135,7 +135,7 @@ fn main() -> Result<()> {
         if n == 4 {
             let _ = writeln!(
                 md,
-                "### Estimated curvature data beside the paper's Table 3\n\n`ERRATA.md` notes that Table 3's U^[3] column mostly repeats its U^[2] column and that its U^[2] values are inconsistent with a unit-quaternion curve (`<Q, U^[2]> = -|U|^2` must hold). For each keyframe: ours, the paper's, and the consistency check `<Q, U^[2]> + |U|^2` (0 for a unit curve).\n"
+                "### Estimated curvature data beside the paper's Table 3\n\n`docs/errata.md` (item 3) notes that Table 3's U^[3] column mostly repeats its U^[2] column and that its U^[2] values are inconsistent with a unit-quaternion curve (`<Q, U^[2]> = -|U|^2` must hold). For each keyframe: ours, the paper's, and the consistency check `<Q, U^[2]> + |U|^2` (0 for a unit curve).\n"
             );
             let _ = writeln!(
                 md,
