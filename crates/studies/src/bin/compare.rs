@@ -13,7 +13,10 @@
 //! 50), keyframe `i` at time `0.5 i`. They are written to `.npy` files in a temporary directory
 //! (columns `t, x, y, z, w, dx, dy, dz, dw, wx, wy, wz`: time, unit quaternion scalar last, its
 //! time derivative, angular velocity) with the evaluation times; the Python script
-//! `tests/bench-compare/scipy_bench.py` reads them in a virtual environment made here.
+//! `tests/bench-compare/scipy_bench.py` reads them in a virtual environment made here. g3motion
+//! is also built from the same keyframes in other [`Variant`]s, among them from the poses and
+//! times alone with the default settings (the spline estimator), timed beside RotationSpline's
+//! build in every round.
 
 use anyhow::{Context, Result, anyhow, bail};
 use g3motion_solver::examples::{smooth_motion_project, smooth_motion_raw};
@@ -59,6 +62,8 @@ const SEED: u64 = 0x6733_6d6f_7469_6f6e;
 /// The issue's targets at 10,000 keyframes: solve against `RotationSpline`'s build, and evaluation.
 const TARGET_SIZE: usize = 10_000;
 const TARGET_SOLVE: f64 = 30.0;
+/// `Motion::new` from poses alone (the default pipeline) no slower than `RotationSpline`'s build.
+const TARGET_POSES: f64 = 1.0;
 const TARGET_EVAL: f64 = 70.0;
 /// Each size is measured in [`ROUNDS`] rounds, scipy then Rust, so that a drift of the machine's
 /// speed affects both sides of a ratio alike. Samples per round: Rust builds ([`REP`]; [`REP_BIG`]
@@ -178,20 +183,26 @@ impl Data {
     }
 }
 
-/// How g3motion gets `U^[3]` (the rest of the data is exact in every mode).
+/// Where g3motion's derivative data come from. In the first three variants `Q, U, U^[2]` and the
+/// centre data are exact and only `U^[3]` differs; the fourth has the poses and times alone.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 enum Variant {
     /// The benchmark's data: Algorithm 1 at every knot, bisector rule, gamma [`GAMMA`]
     /// (`smooth_motion_project`).
     Alg1,
-    /// The solver's default mode (`U3Mode::Repair`): `U^[3]` estimated by local polynomials,
-    /// Algorithm 1 (nearest rule) only at the knots of segments that are not admissible.
+    /// `U3Mode::Repair` (the default `U^[3]` mode): `U^[3]` estimated (by the log map's
+    /// polynomials, which the default estimator uses where `U` is given), Algorithm 1 (nearest rule)
+    /// only at the knots of segments that are not admissible.
     Repair,
     /// `U^[3]` exact too, Algorithm 1 off.
     Exact,
+    /// The same keyframes with only `q`, `c` and the time (no derivative data) and every setting
+    /// at `Project::default()`: the solver's default pipeline from poses alone, the spline
+    /// estimator (`spline_estimator.rs`). What scipy gets, plus the centres.
+    Poses,
 }
 
-const VARIANTS: [Variant; 3] = [Variant::Alg1, Variant::Repair, Variant::Exact];
+const VARIANTS: [Variant; 4] = [Variant::Alg1, Variant::Repair, Variant::Exact, Variant::Poses];
 
 impl Variant {
     fn project(self, n: usize, h: f64) -> Project {
@@ -205,6 +216,11 @@ impl Variant {
                     let s = k.time.unwrap_or(0.0);
                     k.u3 = Some(smooth_motion_raw(s).0[3].to_array());
                 }
+            }
+            Variant::Poses => {
+                let keyframes =
+                    p.keyframes.iter().map(|k| Keyframe { time: k.time, ..Keyframe::pose(k.q, k.c) }).collect();
+                return Project { keyframes, ..Project::default() };
             }
         }
         p
@@ -350,6 +366,8 @@ struct G3Acc {
 struct Round {
     scipy: ScipyCase,
     solve: Timing,
+    /// `Motion::new` of [`Variant::Poses`] (poses alone, the default pipeline).
+    solve_poses: Timing,
     poses_uniform: Timing,
     poses_random: Timing,
     by_time_uniform: Timing,
@@ -364,6 +382,7 @@ struct SizeResult {
     rounds: Vec<Round>,
     /// The rounds combined (medians of the rounds' medians).
     solve: Timing,
+    solve_poses: Timing,
     poses_uniform: Timing,
     poses_random: Timing,
     by_time_uniform: Timing,
@@ -371,7 +390,7 @@ struct SizeResult {
     splines: Vec<Alt>,
     scipy: ScipyCase,
     breakdown: Breakdown,
-    /// `Motion::new` in the other modes (`Repair`, `Exact`).
+    /// `Motion::new` in the other modes (`Repair`, `Exact`, `Poses`), timed with the breakdown.
     mode_solves: Vec<Timing>,
     acc_samples: usize,
     /// By [`VARIANTS`].
@@ -385,6 +404,8 @@ struct SizeResult {
 /// medians (other tool / g3motion).
 struct Ratios {
     rs_build: f64,
+    /// RotationSpline's build over `Motion::new` from poses alone.
+    rs_build_poses: f64,
     slerp_build: f64,
     /// Indexed by `random as usize`.
     rs_poses: [f64; 2],
@@ -412,6 +433,7 @@ impl SizeResult {
         let both = |f: &dyn Fn(bool) -> f64| [f(false), f(true)];
         Ratios {
             rs_build: self.ratio(|r| rs(r).map_or(f64::NAN, |x| x.build.median), |r| r.solve.median),
+            rs_build_poses: self.ratio(|r| rs(r).map_or(f64::NAN, |x| x.build.median), |r| r.solve_poses.median),
             slerp_build: self.ratio(|r| sl(r).map_or(f64::NAN, |x| x.build.median), |r| r.solve.median),
             rs_poses: both(&|b| self.ratio(|r| ev(rs(r), b), |r| pick([&r.poses_uniform, &r.poses_random], b))),
             rs_by_time: both(&|b| self.ratio(|r| ev(rs(r), b), |r| pick([&r.by_time_uniform, &r.by_time_random], b))),
@@ -562,6 +584,7 @@ fn measure_size(
     let acc_case = case.clone();
     let p = &data.project;
     let m = Motion::new(p)?;
+    let pp = Variant::Poses.project(n, H);
     let keys = data.keys();
     let built = [Mode::CatmullRom, Mode::Hermite].map(|mode| (mode, SplinesQuat::build(&keys, mode)));
     let mut out = vec![Pose::default(); evals];
@@ -582,6 +605,7 @@ fn measure_size(
         rounds.push(Round {
             scipy,
             solve: time(r, || Motion::new(black_box(p))),
+            solve_poses: time(r, || Motion::new(black_box(&pp))),
             poses_uniform: time(er, || m.poses(black_box(&s_uni), &mut out)),
             poses_random: time(er, || m.poses(black_box(&s_rnd), &mut out)),
             by_time_uniform: time(tr, || by_time(black_box(&t_uni), &mut out)),
@@ -661,6 +685,7 @@ fn measure_size(
         keyframes: k,
         segments: n,
         solve: c(|r| r.solve),
+        solve_poses: c(|r| r.solve_poses),
         poses_uniform: c(|r| r.poses_uniform),
         poses_random: c(|r| r.poses_random),
         by_time_uniform: c(|r| r.by_time_uniform),
@@ -1007,6 +1032,14 @@ fn summary(md: &mut String, run: &Run) {
     );
     let _ = writeln!(
         md,
+        "| build from poses alone (g3motion: `Motion::new`, default pipeline, the spline estimator) | {} | {} | {} | ≥ {TARGET_POSES:.0}× (no slower): {} |",
+        dur(s.solve_poses.median),
+        dur(rsb),
+        fmt_ratio(q.rs_build_poses),
+        verdict(q.rs_build_poses, TARGET_POSES)
+    );
+    let _ = writeln!(
+        md,
         "| {} evaluations, equally spaced (g3motion: `poses` at spline parameters) | {} | {} | {} | ≥ {TARGET_EVAL:.0}×: {} |",
         kf(run.evals),
         dur(s.poses_uniform.median),
@@ -1025,7 +1058,8 @@ fn summary(md: &mut String, run: &Run) {
     );
     let _ = writeln!(
         md,
-        "| largest rotation error, h = {H} | {} (timed data); {} (default mode); {} (exact U^[3], admissible segments; {} over all) | {} | | |",
+        "| largest rotation error, h = {H} | {} (poses alone, default pipeline); {} (timed data); {} (repair mode); {} (exact U^[3], admissible segments; {} over all) | {} | | |",
+        sci(e(3).rot),
         sci(e(0).rot),
         sci(e(1).rot),
         sci(e(2).rot_adm),
@@ -1064,6 +1098,22 @@ fn summary(md: &mut String, run: &Run) {
         sci(e(0).rot),
         sci(s.err_slerp),
     );
+    let poses_orders: Vec<String> =
+        orders(&run.fixed.iter().map(|r| r.g3[3].rot).collect::<Vec<_>>()).into_iter().skip(1).collect();
+    let _ = writeln!(
+        md,
+        "From the poses and times alone — the same data RotationSpline gets — the default pipeline (the \
+         spline estimator) is {} from the motion against RotationSpline's {} at h = {H}, with {} of {} \
+         segments admissible (observed orders on the fixed interval below: {}); its `Motion::new` is {}: \
+         the issue's cost target (no slower) is {}.\n",
+        sci(e(3).rot),
+        sci(s.err_rs),
+        kf(e(3).admissible),
+        kf(s.segments),
+        poses_orders.join(", "),
+        speed(q.rs_build_poses, "RotationSpline's build"),
+        verdict_plain(q.rs_build_poses, TARGET_POSES),
+    );
     let bound = eval_bounds(run.lim).iter().map(|b| b.2).fold(0.0, f64::max);
     if let Some(small) = run.sizes.iter().find(|s| s.keyframes == 1_000) {
         let tp = small.poses_uniform.median / run.evals as f64 * 1e9;
@@ -1100,7 +1150,8 @@ fn method(md: &mut String, run: &Run) {
          the value of the solver's own benches). The keyframes (times, unit quaternions scalar-last \
          `x y z w`, their time derivatives, angular velocities) go to `.npy` files that the Python script \
          reads. scipy and Catmull-Rom use times and orientations only; the `splines` Hermite spline also the \
-         velocities; g3motion everything up to third order.",
+         velocities; g3motion everything up to third order, except in its poses-alone variant (below), which \
+         gets what scipy gets and the centres.",
         run.sizes.iter().map(|s| kf(s.keyframes)).collect::<Vec<_>>().join(", ")
     );
     let _ = writeln!(
@@ -1109,11 +1160,17 @@ fn method(md: &mut String, run: &Run) {
          segment's spherical solve (`f64` with error bounds, again in double-double where they cannot \
          certify it), the translational part `w` (degree 7), the time maps. *Evaluation* = \
          `motion.poses(&params, &mut out)`, {ev} poses (rotation *and* translation) at spline parameters \
-         `s` in `[0, N]`, equally spaced or uniformly random; and `motion.poses_at_times(&times, &mut out)` (each time map inverted by safeguarded Newton) at the \
-         same {ev} *times* the other tools get (it inverts the segment's time map, a degree-7 polynomial, by \
-         safeguarded Newton). Two more modes of `U^[3]` are solved for comparison: the solver's default \
-         (`U3Mode::Repair`: `U^[3]` estimated by local polynomials, Algorithm 1 only where a segment is not \
-         admissible) and exact `U^[3]` (Algorithm 1 off).",
+         `s` in `[0, N]`, equally spaced or uniformly random; and `motion.poses_at_times(&times, &mut out)` at \
+         the same {ev} *times* the other tools get (it inverts the segment's time map, a degree-7 polynomial, \
+         by safeguarded Newton). Three more variants are solved for comparison. Two change only `U^[3]`: \
+         *repair mode* (`U3Mode::Repair`, the default `U^[3]` mode: `U^[3]` estimated — by the log map's \
+         polynomials, which the default estimator uses where `U` is given — and Algorithm 1 only where a \
+         segment is not admissible) and exact `U^[3]` (Algorithm 1 off). The third, **poses alone (default \
+         estimator)**, keeps only `q`, `c` and the time of each keyframe, with every setting at \
+         `Project::default()`: the solver's default pipeline for such keyframes, where all derivative data \
+         are the jets of one C^3 quartic spline through the keyframes (`spline_estimator.rs`), so that every \
+         segment is admissible. Its `Motion::new` is timed in every round beside the timed data's, against \
+         RotationSpline's build.",
         ev = kf(run.evals)
     );
     let _ = writeln!(
@@ -1141,11 +1198,12 @@ fn method(md: &mut String, run: &Run) {
          one untimed warm-up call, then samples of at least 20 ms (fast routines are called repeatedly \
          within a sample), results freed after the clock stops. Each size is measured in {rounds} round{}, \
          each running scipy and then the Rust side, so that a drift of the machine's speed reaches both \
-         sides of a ratio alike. Samples per round: Rust builds {REP} ({REP_BIG} at 100,000 keyframes), \
+         sides of a ratio alike. Samples per round: Rust builds (`Motion::new` of the timed data and of the \
+         poses alone, the `splines` builds) {REP} ({REP_BIG} at 100,000 keyframes), \
          `poses` {REP_POSES}, `poses_at_times` and `splines` evaluations {REP_SLOW} ({REP_SLOW_BIG}); Python \
          builds {PY_BUILD} ({PY_BUILD_BIG}), evaluations {PY_EVAL} ({PY_EVAL_BIG}). A time quoted is the median of the rounds' \
          medians; **a ratio is the median of the rounds' ratios, the other tool's time over g3motion's** \
-         (above 1, g3motion is faster). The solve's breakdown and the other g3motion modes are measured once \
+         (above 1, g3motion is faster). The solve's breakdown and the other g3motion variants are measured once \
          per size after the rounds, all parts in turn sample by sample together with `Motion::new` itself \
          ({REP_PARTS} samples each; {REP_BIG} at 100,000 keyframes).\n",
         if run.rounds == 1 { "" } else { "s" },
@@ -1158,20 +1216,22 @@ fn build(md: &mut String, run: &Run) {
     line(md, "## Build: g3motion's full solve against the others' construction\n");
     line(
         md,
-        "| keyframes | g3motion `Motion::new` | RotationSpline build | ratio | Slerp build | ratio | splines Catmull-Rom | splines Hermite | double-double segments | admissible segments |",
+        "| keyframes | g3motion `Motion::new` (timed data) | g3motion `Motion::new`, poses alone (default) | RotationSpline build | ratio to timed data | ratio to poses alone | Slerp build | ratio | splines Catmull-Rom | splines Hermite | double-double segments | admissible segments |",
     );
-    line(md, "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    line(md, "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for s in sizes {
         let rs = rs_build(s);
         let sl = slerp_of(s).map_or(0.0, |x| x.build.median);
         let q = s.ratios();
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} of {} | {} of {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} of {} | {} of {} |",
             kf(s.keyframes),
             dur(s.solve.median),
+            dur(s.solve_poses.median),
             dur(rs),
             fmt_ratio(q.rs_build),
+            fmt_ratio(q.rs_build_poses),
             dur(sl),
             fmt_ratio(q.slerp_build),
             dur(s.splines[0].build.median),
@@ -1186,16 +1246,19 @@ fn build(md: &mut String, run: &Run) {
         let rs = rs_of(s);
         let _ = writeln!(
             md,
-            "\nAt {} keyframes: g3motion {} per segment, RotationSpline {} per keyframe, Slerp {} per keyframe; \
-             `Rotation.from_quat` of the keyframes (not in the builds) {}. Spread of the samples (min–max): \
-             g3motion {}–{}, RotationSpline {}–{}.\n",
+            "\nAt {} keyframes: g3motion {} per segment ({} from poses alone), RotationSpline {} per keyframe, \
+             Slerp {} per keyframe; `Rotation.from_quat` of the keyframes (not in the builds) {}. Spread of the \
+             samples (min–max): g3motion {}–{} ({}–{} from poses alone), RotationSpline {}–{}.\n",
             kf(s.keyframes),
             dur(s.solve.median / s.segments as f64),
+            dur(s.solve_poses.median / s.segments as f64),
             dur(rs_build(s) / s.keyframes as f64),
             dur(slerp_of(s).map_or(0.0, |x| x.build.median) / s.keyframes as f64),
             dur(s.scipy.from_quat.map_or(0.0, |x| x.median)),
             dur(s.solve.min),
             dur(s.solve.max),
+            dur(s.solve_poses.min),
+            dur(s.solve_poses.max),
             dur(rs.map_or(0.0, |x| x.build.min)),
             dur(rs.map_or(0.0, |x| x.build.max)),
         );
@@ -1241,13 +1304,13 @@ fn build(md: &mut String, run: &Run) {
     );
     line(
         md,
-        "| keyframes | Algorithm 1 (the timed data) | double-double | default mode (repair) | double-double | admissible | exact U^[3] | double-double | admissible |",
+        "| keyframes | Algorithm 1 (the timed data) | double-double | repair mode | double-double | admissible | exact U^[3] | double-double | admissible | poses alone (default estimator) | double-double | admissible |",
     );
-    line(md, "|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    line(md, "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for s in sizes {
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {} of {} | {} | {} | {} of {} |",
+            "| {} | {} | {} | {} | {} | {} of {} | {} | {} | {} of {} | {} | {} | {} of {} |",
             kf(s.keyframes),
             dur(s.breakdown.total.median),
             kf(s.g3[0].dd),
@@ -1258,6 +1321,10 @@ fn build(md: &mut String, run: &Run) {
             dur(s.mode_solves[1].median),
             kf(s.g3[2].dd),
             kf(s.g3[2].admissible),
+            kf(s.segments),
+            dur(s.mode_solves[2].median),
+            kf(s.g3[3].dd),
+            kf(s.g3[3].admissible),
             kf(s.segments),
         );
     }
@@ -1314,15 +1381,18 @@ fn accuracy(md: &mut String, run: &Run) {
     );
     line(
         md,
-        "| keyframes | samples | g3motion, Algorithm 1 (timed) | g3motion, default mode | g3motion, exact U^[3], all | exact U^[3], adm. | RotationSpline | Slerp | splines Catmull-Rom | splines Hermite |",
+        "| keyframes | samples | g3motion, poses alone (default estimator) | adm. segments | g3motion, Algorithm 1 (timed) | g3motion, repair mode | g3motion, exact U^[3], all | exact U^[3], adm. | RotationSpline | Slerp | splines Catmull-Rom | splines Hermite |",
     );
-    line(md, "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    line(md, "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for s in run.sizes {
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} of {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             kf(s.keyframes),
             kf(s.acc_samples),
+            sci(s.g3[3].rot),
+            kf(s.g3[3].admissible),
+            kf(s.segments),
             sci(s.g3[0].rot),
             sci(s.g3[1].rot),
             sci(s.g3[2].rot),
@@ -1339,13 +1409,17 @@ fn accuracy(md: &mut String, run: &Run) {
          motion that never repeats.\n",
     );
     line(md, "g3motion also interpolates the centre; its largest centre error (distance; the helix has radius 3):\n");
-    line(md, "| keyframes | Algorithm 1 (timed) | default mode | exact U^[3], all | exact U^[3], adm. |");
-    line(md, "|---:|---:|---:|---:|---:|");
+    line(
+        md,
+        "| keyframes | poses alone (default estimator) | Algorithm 1 (timed) | repair mode | exact U^[3], all | exact U^[3], adm. |",
+    );
+    line(md, "|---:|---:|---:|---:|---:|---:|");
     for s in run.sizes {
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} |",
             kf(s.keyframes),
+            sci(s.g3[3].centre),
             sci(s.g3[0].centre),
             sci(s.g3[1].centre),
             sci(s.g3[2].centre),
@@ -1369,19 +1443,22 @@ fn accuracy(md: &mut String, run: &Run) {
     let fixed = run.fixed;
     let g =
         |i: usize, adm: bool| fixed.iter().map(|r| if adm { r.g3[i].rot_adm } else { r.g3[i].rot }).collect::<Vec<_>>();
-    let gcols = [g(0, false), g(1, false), g(2, false), g(2, true)];
+    let gcols = [g(0, false), g(1, false), g(2, false), g(2, true), g(3, false)];
     let gords: Vec<Vec<String>> = gcols.iter().map(|c| orders(c)).collect();
     line(
         md,
-        "| N | h | Algorithm 1 | order | adm. segments | default mode | order | adm. segments | exact U^[3], all | order | exact U^[3], adm. | order | adm. segments |",
+        "| N | h | poses alone (default estimator) | order | adm. segments | Algorithm 1 | order | adm. segments | repair mode | order | adm. segments | exact U^[3], all | order | exact U^[3], adm. | order | adm. segments |",
     );
-    line(md, "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    line(md, "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for (i, r) in fixed.iter().enumerate() {
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             r.segments,
             r.h,
+            sci(gcols[4][i]),
+            gords[4][i],
+            r.g3[3].admissible,
             sci(gcols[0][i]),
             gords[0][i],
             r.g3[0].admissible,
@@ -1698,6 +1775,27 @@ fn targets(md: &mut String, run: &Run) {
             dur(rsb / TARGET_SOLVE / s.segments as f64),
         );
     }
+    let _ = writeln!(
+        md,
+        "**`Motion::new` from poses alone (the default pipeline) no slower than `RotationSpline`'s build at {} \
+         keyframes: {}.** The same keyframes with only `q`, `c` and the time, every setting at its default; \
+         timed in the same rounds as RotationSpline's build. Measured: {}, the median of the rounds' ratios {} \
+         (medians over the rounds: g3motion {}, {} per segment; RotationSpline {}). {} of {} segments are \
+         admissible, {} of them solved again in double-double.\n",
+        kf(TARGET_SIZE),
+        verdict_plain(q.rs_build_poses, TARGET_POSES),
+        fmt_ratio(q.rs_build_poses),
+        s.round_ratios(
+            |r| r.scipy.rotation_spline.as_ref().map_or(f64::NAN, |x| x.build.median),
+            |r| r.solve_poses.median
+        ),
+        dur(s.solve_poses.median),
+        dur(s.solve_poses.median / s.segments as f64),
+        dur(rsb),
+        kf(s.g3[3].admissible),
+        kf(s.segments),
+        kf(s.g3[3].dd),
+    );
     let rs = rs_of(s);
     let rse = |random: bool| move |r: &Round| eval_of(r.scipy.rotation_spline.as_ref(), random);
     let rows = [
@@ -1827,6 +1925,7 @@ fn plots(dir: &Path, sizes: &[SizeResult], fixed: &[FixedRow], evals: usize, lim
         "seconds",
         &[
             series("g3motion Motion::new (full solve)", red, pts(&|s| s.solve.median)),
+            series("g3motion Motion::new, poses alone (default)", brown, pts(&|s| s.solve_poses.median)),
             series("scipy RotationSpline", blue, pts(&rs_build)),
             series("scipy Slerp", green, pts(&|s| slerp_of(s).map_or(0.0, |x| x.build.median))),
             series("splines Catmull-Rom", purple, pts(&|s| s.splines[0].build.median)),
@@ -1857,8 +1956,9 @@ fn plots(dir: &Path, sizes: &[SizeResult], fixed: &[FixedRow], evals: usize, lim
         "spacing h",
         "max angle (rad)",
         &[
+            series("g3motion, poses alone (default estimator)", RGBColor(0, 0, 0), fp(&|r| r.g3[3].rot)),
             series("g3motion, U^[3] by Algorithm 1", red, fp(&|r| r.g3[0].rot)),
-            series("g3motion, default mode", brown, fp(&|r| r.g3[1].rot)),
+            series("g3motion, repair mode", brown, fp(&|r| r.g3[1].rot)),
             series("g3motion, exact U^[3] (all)", orange, fp(&|r| r.g3[2].rot)),
             series("g3motion, exact U^[3] (admissible segments)", RGBColor(250, 200, 0), fp(&|r| r.g3[2].rot_adm)),
             series("scipy RotationSpline", blue, fp(&|r| r.rs)),

@@ -65,3 +65,86 @@ pub fn run(python: &Path, manifest: &Path) -> Result<serde_json::Value> {
     }
     serde_json::from_slice(&out.stdout).context("parsing the script's JSON")
 }
+
+/// scipy's `RotationSpline` and `Slerp` through given keyframes, evaluated at given times.
+pub struct ScipyAt {
+    /// `RotationSpline` at the evaluation times, unit quaternions scalar first.
+    pub rotation_spline: Vec<glam::DVec4>,
+    /// `Slerp` at the evaluation times, likewise.
+    pub slerp: Vec<glam::DVec4>,
+}
+
+/// The versions of Python, numpy and scipy that a run of the script reported.
+pub struct Versions {
+    /// Python's.
+    pub python: String,
+    /// numpy's.
+    pub numpy: String,
+    /// scipy's.
+    pub scipy: String,
+}
+
+/// Keyframes for [`interpolate`] and the times to evaluate at.
+pub struct Keyed {
+    /// A name for the files, unique in the run.
+    pub name: String,
+    /// Keyframe times, increasing.
+    pub times: Vec<f64>,
+    /// Unit quaternions, scalar first.
+    pub q: Vec<glam::DVec4>,
+    /// The evaluation times.
+    pub at: Vec<f64>,
+}
+
+/// Evaluates scipy's `RotationSpline` and `Slerp` through each case's keyframes (times and unit
+/// quaternions, scalar first) at the case's evaluation times, in one run of the script; the files
+/// go to `dir`. Only times and orientations reach scipy: the derivative columns of the keyframe
+/// array are written as zeros (the script does not read them).
+///
+/// # Errors
+/// When a file cannot be written or read, or the script fails.
+pub fn interpolate(python: &Path, dir: &Path, cases: &[Keyed]) -> Result<(Vec<ScipyAt>, Versions)> {
+    use super::npy;
+    use anyhow::anyhow;
+    std::fs::create_dir_all(dir)?;
+    let mut manifest = Vec::new();
+    for Keyed { name, times, q, at } in cases {
+        let mut v = Vec::with_capacity(12 * times.len());
+        for (t, q) in times.iter().zip(q) {
+            v.extend_from_slice(&[*t, q.y, q.z, q.w, q.x, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        }
+        npy::write_f64(&dir.join(format!("{name}.npy")), &[times.len(), 12], &v)?;
+        npy::write_f64(&dir.join(format!("{name}-acc.npy")), &[at.len()], at)?;
+        manifest.push(serde_json::json!({
+            "name": name,
+            "keyframes": format!("{name}.npy"),
+            "accuracy_times": format!("{name}-acc.npy"),
+            "accuracy_out": {
+                "rotation_spline": format!("{name}-acc-rs.npy"),
+                "slerp": format!("{name}-acc-slerp.npy"),
+            },
+        }));
+    }
+    let path = dir.join("manifest.json");
+    std::fs::write(&path, serde_json::to_vec_pretty(&serde_json::json!({ "cases": manifest }))?)?;
+    let out = run(python, &path)?;
+    let text = |k: &str| out[k].as_str().unwrap_or("unknown").to_string();
+    let versions = Versions { python: text("python"), numpy: text("numpy"), scipy: text("scipy") };
+    let read = |f: String, m: usize| -> Result<Vec<glam::DVec4>> {
+        let (shape, v) = npy::read_f64(&dir.join(&f))?;
+        if shape != [m, 4] {
+            return Err(anyhow!("{f}: shape {shape:?}, expected [{m}, 4]"));
+        }
+        Ok(v.chunks_exact(4).map(|c| glam::DVec4::new(c[0], c[1], c[2], c[3])).collect())
+    };
+    let results = cases
+        .iter()
+        .map(|Keyed { name, at, .. }| {
+            Ok(ScipyAt {
+                rotation_spline: read(format!("{name}-acc-rs.npy"), at.len())?,
+                slerp: read(format!("{name}-acc-slerp.npy"), at.len())?,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok((results, versions))
+}
