@@ -254,7 +254,18 @@ impl Prepared {
         let (mut u, mut u2, mut u3, f, f2, f3) = match project.estimator {
             Estimator::LogMap | Estimator::Spline => {
                 let (rot, cen) = if project.estimator == Estimator::Spline {
-                    let (fitted, fitted_c) = spline_estimator::data(&param, &q, &c);
+                    // Fit only what some keyframe takes: rotations where no rotation datum is
+                    // pinned, centres where a centre datum is missing.
+                    let need_q =
+                        (0..n1).any(|i| given_u[i].is_none() && given_u2[i].is_none() && given_u3[i].is_none());
+                    let need_c =
+                        (0..n1).any(|i| given_f[i].is_none() || given_f2[i].is_none() || given_f3[i].is_none());
+                    let (fitted, fitted_c) = match (need_q, need_c) {
+                        (true, true) => spline_estimator::data(&param, &q, &c),
+                        (true, false) => (spline_estimator::rotation_data(&param, &q), vec![None; n1]),
+                        (false, true) => (vec![None; n1], spline_estimator::centre_data(&param, &c)),
+                        (false, false) => (vec![None; n1], vec![None; n1]),
+                    };
                     let zero_or: Vec<[DVec4; 3]> = fitted.iter().map(|d| d.unwrap_or([DVec4::ZERO; 3])).collect();
                     spline = spline_keyframes(&q, &zero_or, &[&given_u, &given_u2, &given_u3]);
                     for (s, d) in spline.iter_mut().zip(&fitted) {
@@ -264,7 +275,10 @@ impl Prepared {
                     // and their neighbours, pinned rotation data).
                     let log = logmap::rotation_data_where(&param, &q, &given_u, |i| !spline[i]);
                     let rot: Vec<[DVec4; 3]> = (0..n1).map(|i| if spline[i] { zero_or[i] } else { log[i] }).collect();
-                    let cen = if fitted_c.iter().all(Option::is_some) {
+                    let cen = if !need_c {
+                        // Every centre datum is given: nothing estimated is taken.
+                        vec![[DVec3::ZERO; 3]; n1]
+                    } else if fitted_c.iter().all(Option::is_some) {
                         fitted_c.into_iter().map(|d| d.unwrap_or([DVec3::ZERO; 3])).collect()
                     } else {
                         let log_c = logmap::centre_data(&param, &c, &given_f);
