@@ -240,10 +240,12 @@ fn check_warns_where_the_quaternion_norm_dips() {
     let text = String::from_utf8_lossy(&out.stdout);
     let seg1 = text.split("segment 2:").next().unwrap_or("");
     assert!(seg1.contains("segment 1: admissible") && seg1.contains("warning: |q|^2 dips to"), "{text}");
-    // The paper's Examples 2 and 3 dip no lower than 0.02: no warning.
+    // The paper's Examples 2 and 3 dip to about 0.02: below the caution level 0.25 (a
+    // warning), above the near-pole level 1e-2.
     for k in [2, 3] {
         let out = run(&["check", example(k).to_str().unwrap()]);
         let text = String::from_utf8_lossy(&out.stdout);
-        assert!(!text.contains("warning: |q|^2"), "example {k}: {text}");
+        assert!(text.contains("warning: |q|^2 dips to"), "example {k}: {text}");
+        assert!(!text.contains("near a pole"), "example {k}: {text}");
     }
 }

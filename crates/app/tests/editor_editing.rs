@@ -19,7 +19,8 @@ fn gamma_changes_a_segments_status() {
     h.run_steps(3);
     assert_eq!(h.state().project().gamma, 230.0);
     assert!(h.state().document().segments.iter().all(|s| s.error.is_none()));
-    assert!(h.query_by_label("Segment 2: admissible").is_some());
+    // Admissible (Example 2 dips below |q|^2 = 0.25, so the label carries an amber warning).
+    assert!(h.query_all_by_label_contains("Segment 2: admissible").next().is_some());
     h.get_by_role_and_label(Role::TextInput, "Gamma").set_text_value_accesskit("1e-6");
     h.run_steps(3);
     assert_eq!(h.state().project().gamma, 1e-6);
