@@ -92,6 +92,11 @@ fn project_next_to_rests(q: &[DVec4], u: &mut [DVec4], u2: &mut [DVec4], u3: &mu
     }
 }
 
+/// Whether keyframe `i`'s orientation equals a neighbour's (a rest).
+fn rests_at(q: &[DVec4], i: usize) -> bool {
+    (i > 0 && equal_orientations(q[i - 1], q[i])) || (i + 1 < q.len() && equal_orientations(q[i], q[i + 1]))
+}
+
 /// The keyframes whose rotation data the spline estimator gives: every keyframe with no pinned
 /// rotation datum that touches no planar or constant segment (as classified with the spline's
 /// data `rot`) and is neither at nor next to a rest. The others take the log map's data: exact on
@@ -274,7 +279,20 @@ impl Prepared {
                     // The log map where the spline's data are not taken (planar segments, rests
                     // and their neighbours, pinned rotation data).
                     let log = logmap::rotation_data_where(&param, &q, &given_u, |i| !spline[i]);
-                    let rot: Vec<[DVec4; 3]> = (0..n1).map(|i| if spline[i] { zero_or[i] } else { log[i] }).collect();
+                    let mut rot: Vec<[DVec4; 3]> =
+                        (0..n1).map(|i| if spline[i] { zero_or[i] } else { log[i] }).collect();
+                    // Where U is pinned, the paper's local polynomials through the given
+                    // velocities (Example 4's estimator) give U^[2] and U^[3]: on curve (38) with
+                    // exact U they are within 1.5e-3 rad at every spacing, the log map's windows
+                    // 2.8 rad at h = 1 and 3e-3 at h = 1/32.
+                    let u_all: Vec<DVec4> = (0..n1).map(|i| given_u[i].unwrap_or(rot[i][0])).collect();
+                    for i in 0..n1 {
+                        if given_u[i].is_some() && !rests_at(&q, i) {
+                            let (e2, e3) = estimate::curvature_quaternions(&param, &q, &u_all, i);
+                            rot[i][1] = e2;
+                            rot[i][2] = e3;
+                        }
+                    }
                     let cen = if !need_c {
                         // Every centre datum is given: nothing estimated is taken.
                         vec![[DVec3::ZERO; 3]; n1]

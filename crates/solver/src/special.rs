@@ -235,7 +235,8 @@ fn stretched(d: &SegmentData, h: f64, basis: &[DVec4], ends: &[usize]) -> Result
         .ok_or_else(|| linear.err().unwrap_or(SegmentFailure::Unreliable { u: h * h, residual: f64::INFINITY }))
 }
 
-/// The smallest `|q|^2` that [`stretched`] keeps on a planar segment, where it can.
+/// The smallest `|q|^2` that the planar construction keeps by stretching `phi` (`stretched`),
+/// where it can.
 pub const REST_NORM: f64 = 0.5;
 
 /// The candidate with the linear reparameterisation `phi = [[h, 0, 0], [h, 0, 0]]` on a general

@@ -396,8 +396,9 @@ fn main() -> Result<()> {
          the largest rotation angle (radians) between each interpolant and the original. *G^3 geometric*: \
          the distance from points of the G^3 spline (exact data `Q, U, U^[2], U^[3]`) to the original curve; \
          *G^3 at equal time*: the spline through its time map against the original at the same parameter; \
-         *G^3 from Q, U*: `U` given, `U^[2]`, `U^[3]` estimated (by the log map's polynomials: the spline \
-         estimator takes only keyframes without given rotation data), Algorithm 1 where needed (repair mode). \
+         *G^3 from Q, U*: `U` given, `U^[2]`, `U^[3]` estimated (by the paper's local polynomials through the \
+         given velocities: the spline estimator takes only keyframes without given rotation data), Algorithm 1 \
+         where needed (repair mode). \
          These three are measured on the admissible segments only (the counts are given), {} samples per \
          segment.\n",
         SAMPLES_PER_SEGMENT - 1
