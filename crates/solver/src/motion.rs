@@ -204,11 +204,10 @@ impl Motion {
         let (t0, t1) = (data.times[0], data.times[n]);
         let time_scale = if p1 > p0 { (t1 - t0) / (p1 - p0) } else { 1.0 };
         let time_offset = t0 - time_scale * p0;
-        let mut segments = Vec::with_capacity(n);
-        for seg in &spherical.segments {
+        let one = |seg: &crate::spline::SphericalSegment| -> MotionSegment {
             let l = seg.segment;
             let (s0, s1) = (data.param[l - 1], data.param[l]);
-            let ms = match seg.candidate() {
+            match seg.candidate() {
                 Some(cand) => {
                     let ends = [l - 1, l].map(|i| [data.c[i], data.f[i], data.f2[i], data.f3[i]]);
                     let w = translation_control_points(cand, &ends);
@@ -225,9 +224,15 @@ impl Motion {
                     }
                 }
                 None => fallback(&data, l, seg.status().err()),
-            };
-            segments.push(ms);
-        }
+            }
+        };
+        // Independent per segment: on all cores for long motions (see spline::PARALLEL_FROM).
+        let segments: Vec<MotionSegment> = if n >= crate::spline::PARALLEL_FROM {
+            use rayon::prelude::*;
+            spherical.segments.par_iter().map(one).collect()
+        } else {
+            spherical.segments.iter().map(one).collect()
+        };
         let kernels = segments
             .iter()
             .map(|s| match &s.curve {

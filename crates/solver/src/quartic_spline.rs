@@ -153,7 +153,7 @@ impl<const D: usize> QuarticSpline<D> {
     pub fn fit(
         breaks: &[f64],
         points: &[[f64; D]],
-        reference: impl Fn(usize, f64) -> [f64; D],
+        reference: impl Fn(usize, f64) -> [f64; D] + Sync,
     ) -> Result<Self, FitError> {
         let n1 = breaks.len();
         if n1 < 2 || points.len() != n1 {
@@ -221,12 +221,21 @@ impl<const D: usize> QuarticSpline<D> {
         }
         let mut kkt = Banded::zeros(m + n1, kl, ku);
         let mut rhs = vec![[0.0; D]; m + n1];
+        // The reference at the Gauss points, on all cores for long runs (the costly part: a
+        // polynomial and an exponential per point).
+        let at = |l: usize| GAUSS.map(|(g, _)| reference(l, g));
+        let refs: Vec<[[f64; D]; 5]> = if n >= crate::spline::PARALLEL_FROM {
+            use rayon::prelude::*;
+            (1..=n).into_par_iter().map(at).collect()
+        } else {
+            (1..=n).map(at).collect()
+        };
         for l in 1..=n {
             let s = l + P - 1;
             let h = breaks[l] - breaks[l - 1];
-            for &(g, w) in &GAUSS {
+            for (k, &(g, w)) in GAUSS.iter().enumerate() {
                 let b = basis_values(&knots, s, breaks[l - 1] + h * g);
-                let r = reference(l, g);
+                let r = refs[l - 1][k];
                 for a in 0..=P {
                     let row = pos[s - P + a];
                     for c in 0..=P {

@@ -100,7 +100,6 @@ impl SphericalSegment {
     }
 }
 
-/// The analysis of a planar or constant segment: its one candidate.
 /// Adds `c` to the admissible candidates in order of `u`, in place of any within a relative
 /// `1e-6` of its `u` (the same root, as (21) found it).
 fn insert_candidate(a: &mut SegmentAnalysis, c: Candidate) {
@@ -118,6 +117,8 @@ fn insert_candidate(a: &mut SegmentAnalysis, c: Candidate) {
     a.candidates.insert(at, c);
 }
 
+/// The analysis of a planar or constant segment (or of one solved by the linear construction):
+/// its one candidate.
 fn single(c: Candidate) -> SegmentAnalysis {
     let mut candidates = arrayvec::ArrayVec::new();
     candidates.push(c);
@@ -136,6 +137,11 @@ fn single(c: Candidate) -> SegmentAnalysis {
     }
 }
 
+/// From this many segments on, [`SphericalSpline::solve`] and [`crate::motion::Motion::from_parts`]
+/// spread the segments over the threads of rayon's pool (below it the threads' start-up costs
+/// more than it saves).
+pub const PARALLEL_FROM: usize = 256;
+
 /// All segments of the spherical part.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SphericalSpline {
@@ -145,9 +151,17 @@ pub struct SphericalSpline {
 
 impl SphericalSpline {
     /// Solves every segment; `choice(l)` gives the root choice of segment `l`.
-    pub fn solve(data: &Prepared, choice: impl Fn(usize) -> RootChoice) -> Self {
+    ///
+    /// The segments are independent (Section 3: the construction is local once the data are
+    /// given), so long splines are solved on all cores ([`PARALLEL_FROM`] segments and more);
+    /// the result does not depend on the number of threads.
+    pub fn solve(data: &Prepared, choice: impl Fn(usize) -> RootChoice + Sync) -> Self {
+        use rayon::prelude::*;
         let n = data.len() - 1;
-        SphericalSpline { segments: (1..=n).map(|l| SphericalSegment::solve(data, l, choice(l))).collect() }
+        let one = |l: usize| SphericalSegment::solve(data, l, choice(l));
+        let segments =
+            if n >= PARALLEL_FROM { (1..=n).into_par_iter().map(one).collect() } else { (1..=n).map(one).collect() };
+        SphericalSpline { segments }
     }
 
     /// The number of segments `N`.

@@ -131,13 +131,21 @@ fn rotation_reference<'a>(
     (a, b): (usize, usize),
 ) -> impl Fn(usize, f64) -> [f64; 4] + 'a {
     let charts: Vec<DVec4> = (a + 1..=b).map(|l| (q[l - 1] + q[l]).normalize()).collect();
-    let references: Vec<((usize, usize), Vec<DVec3>)> = (a + 1..=b)
-        .map(|l| {
-            let c = conj(charts[l - a - 1]);
-            let win = window(l, (a, b), |j| log(mul(c, q[j])).length() <= MAX_HALF_ANGLE);
-            (win, (win.0..=win.1).map(|j| log(mul(c, q[j]))).collect())
-        })
-        .collect();
+    let one = |l: usize| {
+        let c = conj(charts[l - a - 1]);
+        let win = window(l, (a, b), |j| log(mul(c, q[j])).length() <= MAX_HALF_ANGLE);
+        let mut logs = [DVec3::ZERO; WINDOW];
+        for j in win.0..=win.1 {
+            logs[j - win.0] = log(mul(c, q[j]));
+        }
+        (win, logs)
+    };
+    let references: Vec<((usize, usize), [DVec3; WINDOW])> = if b - a >= crate::spline::PARALLEL_FROM {
+        use rayon::prelude::*;
+        (a + 1..=b).into_par_iter().map(one).collect()
+    } else {
+        (a + 1..=b).map(one).collect()
+    };
     move |k, s| {
         let l = a + k;
         let (win, logs) = &references[k - 1];
@@ -177,7 +185,7 @@ fn centre_reference<'a>(
     c: &'a [DVec3],
     (a, b): (usize, usize),
     corner: &'a [bool],
-) -> impl Fn(usize, f64) -> [f64; 3] + 'a {
+) -> impl Fn(usize, f64) -> [f64; 3] + Sync + 'a {
     move |k, s| {
         let l = a + k;
         let win = window_stopping(WINDOW, l, (a, b), |_| true, |j| corner[j]);
