@@ -109,6 +109,10 @@ pub struct SegmentOut {
     pub certified: Option<bool>,
     /// Condition number of the frame (6).
     pub frame_condition: Option<f64>,
+    /// Solved by the linear construction on the spline estimator's data
+    /// ([`crate::special::solve_linear`]); `precision` and `certified` then describe the
+    /// report-only `f64` analysis of (21).
+    pub linear_construction: bool,
     /// The time map used.
     pub time_map: TimeMapKind,
 }
@@ -238,6 +242,7 @@ impl Solution {
                     precision: a.map(|a| a.precision),
                     certified: a.map(|a| a.certified),
                     frame_condition: a.map(|a| a.frame_condition),
+                    linear_construction: s.linear,
                     time_map: m.time_map.kind,
                 }
             })
