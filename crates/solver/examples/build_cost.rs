@@ -25,10 +25,25 @@ fn main() {
         }
         best = best.min(t.elapsed().as_secs_f64());
     }
-    let t = Instant::now();
-    let prepared = g3motion_solver::prepare::Prepared::new(&project);
-    let prep = t.elapsed().as_secs_f64();
-    println!("of which the data (estimation, Prepared::new): {:.1} ms", prep * 1e3);
-    drop(prepared);
+    let (mut prep, mut solve, mut parts) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
+    for _ in 0..5 {
+        let t = Instant::now();
+        let Ok(prepared) = g3motion_solver::prepare::Prepared::new(&project) else { return };
+        prep = prep.min(t.elapsed().as_secs_f64());
+        let t = Instant::now();
+        let choices: Vec<_> = (1..prepared.len()).map(|l| prepared.root_choice(l)).collect();
+        let spherical = g3motion_solver::spline::SphericalSpline::solve(&prepared, |l| choices[l - 1]);
+        solve = solve.min(t.elapsed().as_secs_f64());
+        let t = Instant::now();
+        let m = Motion::from_parts(prepared, spherical);
+        parts = parts.min(t.elapsed().as_secs_f64());
+        drop(m);
+    }
+    println!(
+        "parts (fastest of 5 each): data (Prepared::new) {:.1} ms, spherical solve {:.1} ms, assembly (Motion::from_parts) {:.1} ms",
+        prep * 1e3,
+        solve * 1e3,
+        parts * 1e3
+    );
     println!("{n} keyframes, h = {h}: Motion::new {:.1} ms (fastest of 5), all admissible: {admissible}", best * 1e3);
 }

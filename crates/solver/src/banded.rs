@@ -97,15 +97,22 @@ impl Banded {
             }
             self.pivots.push(p);
             let pivot = self.rows[self.index(k, k)];
+            let w = self.width();
+            // Columns k + 1 ..= last_col are contiguous in every row's storage.
+            let len = last_col - k;
+            let start_k = self.index(k, k) + 1;
             for i in k + 1..=last_row {
                 let ik = self.index(i, k);
                 let m = self.rows[ik] / pivot;
                 self.rows[ik] = m;
                 if m != 0.0 {
-                    for j in k + 1..=last_col {
-                        let kj = self.rows[self.index(k, j)];
-                        let ij = self.index(i, j);
-                        self.rows[ij] -= m * kj;
+                    let start_i = ik + 1;
+                    // Row k lies before row i in the storage.
+                    let (head, tail) = self.rows.split_at_mut(i * w);
+                    let src = &head[start_k..start_k + len];
+                    let dst = &mut tail[start_i - i * w..start_i - i * w + len];
+                    for (d, s) in dst.iter_mut().zip(src) {
+                        *d -= m * s;
                     }
                 }
             }
@@ -132,13 +139,15 @@ impl Banded {
         }
         for k in (0..n).rev() {
             let mut s = b[k];
-            for j in k + 1..=(k + ku + kl).min(n - 1) {
-                let a = self.rows[self.index(k, j)];
+            let last = (k + ku + kl).min(n - 1);
+            let start = self.index(k, k);
+            let row = &self.rows[start + 1..start + 1 + (last - k)];
+            for (a, bj) in row.iter().zip(&b[k + 1..=last]) {
                 for d in 0..D {
-                    s[d] -= a * b[j][d];
+                    s[d] -= a * bj[d];
                 }
             }
-            let pivot = self.rows[self.index(k, k)];
+            let pivot = self.rows[start];
             b[k] = s.map(|v| v / pivot);
         }
     }
@@ -171,6 +180,11 @@ mod tests {
         let x: Vec<[f64; 2]> = (0..n).map(|i| [i as f64, 1.0 - i as f64 * 0.5]).collect();
         let mut b: Vec<[f64; 2]> =
             (0..n).map(|i| core::array::from_fn(|d| (0..n).map(|j| dense[i][j] * x[j][d]).sum())).collect();
+        // The product before factoring is the dense one.
+        let mb = m.mul(&x);
+        for (got, want) in mb.iter().zip(&b) {
+            assert!((got[0] - want[0]).abs() < 1e-12 && (got[1] - want[1]).abs() < 1e-12);
+        }
         m.factor().unwrap();
         m.solve(&mut b);
         for (got, want) in b.iter().zip(&x) {

@@ -12,7 +12,7 @@
 //! reference inside the segments is what determines `p`, and its accuracy is the reference's.
 //!
 //! The equality-constrained least-squares problem is solved through its KKT system, ordered so
-//! that it is banded (half-bandwidths about 8), by [`crate::banded`]: linear in `N`.
+//! that it is banded (half-bandwidths 8), by [`crate::banded`]: linear in `N`.
 //!
 //! Basis functions and their derivatives follow Piegl and Tiller, *The NURBS Book* (1997),
 //! algorithm A2.3.
@@ -256,27 +256,13 @@ impl<const D: usize> QuarticSpline<D> {
             }
             rhs[pos[m + i]] = points[i];
         }
-        let original = kkt.clone();
         kkt.factor()?;
-        let mut x = rhs.clone();
+        let mut x = rhs;
+        // No refinement step: the interpolation p(t_i) = P_i, which the construction needs to
+        // rounding (it takes Q_i from the keyframes and the rest of the data from p), holds to
+        // 1e-13 without it on 400 even breakpoints (the test below), and one step changed none
+        // of the benchmark errors while it cost a sixth of the fit.
         kkt.solve(&mut x);
-        // One step of iterative refinement: the interpolation p(t_i) = P_i must hold to
-        // rounding, since the construction takes Q_i from the keyframes and the rest of the data
-        // from p (on dense, evenly spaced keyframes the system's condition grows with N).
-        for _ in 0..1 {
-            let mut r = original.mul(&x);
-            for (ri, bi) in r.iter_mut().zip(&rhs) {
-                for d in 0..D {
-                    ri[d] = bi[d] - ri[d];
-                }
-            }
-            kkt.solve(&mut r);
-            for (xi, ri) in x.iter_mut().zip(&r) {
-                for d in 0..D {
-                    xi[d] += ri[d];
-                }
-            }
-        }
         let coef = (0..m).map(|j| x[pos[j]]).collect();
         Ok(QuarticSpline { breaks: breaks.to_vec(), knots, coef })
     }
