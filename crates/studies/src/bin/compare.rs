@@ -190,8 +190,9 @@ enum Variant {
     /// The benchmark's data: Algorithm 1 at every knot, bisector rule, gamma [`GAMMA`]
     /// (`smooth_motion_project`).
     Alg1,
-    /// `U3Mode::Repair` (the default `U^[3]` mode): `U^[3]` estimated (by the log map's
-    /// polynomials, which the default estimator uses where `U` is given), Algorithm 1 (nearest rule)
+    /// `U3Mode::Repair` (the default `U^[3]` mode): `U^[3]` estimated (by the paper's local
+    /// polynomials through the given `U`, which the default estimator uses where `U` is given),
+    /// Algorithm 1 (nearest rule)
     /// only at the knots of segments that are not admissible.
     Repair,
     /// `U^[3]` exact too, Algorithm 1 off.
@@ -1163,8 +1164,9 @@ fn method(md: &mut String, run: &Run) {
          `s` in `[0, N]`, equally spaced or uniformly random; and `motion.poses_at_times(&times, &mut out)` at \
          the same {ev} *times* the other tools get (it inverts the segment's time map, a degree-7 polynomial, \
          by safeguarded Newton). Three more variants are solved for comparison. Two change only `U^[3]`: \
-         *repair mode* (`U3Mode::Repair`, the default `U^[3]` mode: `U^[3]` estimated — by the log map's \
-         polynomials, which the default estimator uses where `U` is given — and Algorithm 1 only where a \
+         *repair mode* (`U3Mode::Repair`, the default `U^[3]` mode: `U^[3]` estimated — by the paper's local \
+         polynomials through the given `U`, which the default estimator uses where `U` is given — and \
+         Algorithm 1 only where a \
          segment is not admissible) and exact `U^[3]` (Algorithm 1 off). The third, **poses alone (default \
          estimator)**, keeps only `q`, `c` and the time of each keyframe, with every setting at \
          `Project::default()`: the solver's default pipeline for such keyframes, where all derivative data \
