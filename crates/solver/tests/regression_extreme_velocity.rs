@@ -25,16 +25,18 @@ fn segment_with_extreme_velocity_ratio_reports_only_verified_candidates() {
     };
     // |U_0| / |U_1| is about 1.6e4: the candidates' control points are large and the
     // derivatives at t = 1 carry much rounding. Whatever the solver reports must verify from
-    // the control points alone (and it may withhold a candidate, but never report a wrong one).
-    match solve_segment(&d) {
-        Ok(a) => {
-            for c in &a.candidates {
-                let v = verify_common::verify_candidate(&d, c);
-                if let Err(why) = v.check(c) {
-                    panic!("candidate u = {} does not verify: {why}", c.u);
-                }
-            }
+    // the control points alone; it may withhold a candidate, but never report a wrong one.
+    // Measured: four real roots, two admissible candidates that verify, one withheld as
+    // unreliable. A change that loses the verified candidates, or stops withholding the
+    // unreliable one, fails here.
+    let a = solve_segment(&d).expect("this segment has real roots and a frame");
+    assert_eq!(a.roots.len(), 4, "roots {:?}", a.roots);
+    assert!(!a.candidates.is_empty(), "no candidate left: {:?}", a.unreliable);
+    for c in &a.candidates {
+        let v = verify_common::verify_candidate(&d, c);
+        if let Err(why) = v.check(c) {
+            panic!("candidate u = {} does not verify: {why}", c.u);
         }
-        Err(e) => println!("typed error (acceptable): {e}"),
     }
+    assert!(a.candidates.len() + a.unreliable.len() <= 4);
 }
