@@ -37,17 +37,19 @@ pub fn report(solution: &Solution) -> String {
     for s in &solution.segments {
         let roots: Vec<String> = s.roots.iter().map(|r| format!("{r:.6e}")).collect();
         // A planar or constant segment has no quartic (21), so no u and no roots to report: its
-        // kind and its reparameterisation (linear, of the segment's length h) instead.
+        // kind and its reparameterisation instead — linear (phi_{j,1} = h at both ends), or
+        // stretched at one end to keep |q|^2 up (next to a rest, special::stretched).
         let kind = kind_words(s.kind);
         match s.status {
             Status::Admissible if kind.is_some() => {
-                let h = s.phi.map_or(String::from("?"), |p| short(p[0][0]));
-                let _ = writeln!(
-                    out,
-                    "segment {}: {}, admissible; phi linear, h = {h}",
-                    s.segment,
-                    kind.unwrap_or_default()
-                );
+                let phi = s.phi.map_or(String::from("?"), |p| {
+                    if p[0][0] == p[1][0] {
+                        format!("phi linear, h = {}", short(p[0][0]))
+                    } else {
+                        format!("phi_0,1 = {}, phi_1,1 = {}", short(p[0][0]), short(p[1][0]))
+                    }
+                });
+                let _ = writeln!(out, "segment {}: {}, admissible; {phi}", s.segment, kind.unwrap_or_default());
             }
             Status::Admissible => {
                 let _ = writeln!(
