@@ -47,26 +47,6 @@ impl Banded {
         self.rows[k] += v;
     }
 
-    /// `A x` for `D` vectors at once, before [`Banded::factor`].
-    ///
-    /// # Panics
-    /// If `x` has not `n` rows.
-    pub fn mul<const D: usize>(&self, x: &[[f64; D]]) -> Vec<[f64; D]> {
-        assert!(x.len() == self.n, "mul needs n rows");
-        (0..self.n)
-            .map(|i| {
-                let mut s = [0.0; D];
-                for j in i.saturating_sub(self.kl)..=(i + self.ku).min(self.n - 1) {
-                    let a = self.rows[self.index(i, j)];
-                    for d in 0..D {
-                        s[d] += a * x[j][d];
-                    }
-                }
-                s
-            })
-            .collect()
-    }
-
     /// Factors the matrix in place (`P A = L U`).
     ///
     /// # Errors
@@ -180,11 +160,6 @@ mod tests {
         let x: Vec<[f64; 2]> = (0..n).map(|i| [i as f64, 1.0 - i as f64 * 0.5]).collect();
         let mut b: Vec<[f64; 2]> =
             (0..n).map(|i| core::array::from_fn(|d| (0..n).map(|j| dense[i][j] * x[j][d]).sum())).collect();
-        // The product before factoring is the dense one.
-        let mb = m.mul(&x);
-        for (got, want) in mb.iter().zip(&b) {
-            assert!((got[0] - want[0]).abs() < 1e-12 && (got[1] - want[1]).abs() < 1e-12);
-        }
         m.factor().unwrap();
         m.solve(&mut b);
         for (got, want) in b.iter().zip(&x) {

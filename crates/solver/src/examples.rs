@@ -95,6 +95,8 @@ pub fn smooth_motion_project(n: usize, h: f64, gamma: f64) -> crate::Project {
 pub struct TorqueFreeBody {
     /// Unit orientations at `t = i dt`.
     pub q: Vec<DVec4>,
+    /// The body angular velocities `w` at the same times.
+    pub w: Vec<glam::DVec3>,
     /// The sample spacing.
     pub dt: f64,
 }
@@ -110,7 +112,9 @@ impl TorqueFreeBody {
         let steps = (dt / 1e-4).ceil().max(1.0) as usize;
         let h = dt / steps as f64;
         let mut out = Vec::with_capacity(samples + 1);
+        let mut rates = Vec::with_capacity(samples + 1);
         out.push(q);
+        rates.push(w);
         for _ in 0..samples {
             for _ in 0..steps {
                 let (k1w, k1q) = f(w, q);
@@ -121,8 +125,14 @@ impl TorqueFreeBody {
                 q += (k1q + k2q * 2.0 + k3q * 2.0 + k4q) * (h / 6.0);
             }
             out.push(q / q.length());
+            rates.push(w);
         }
-        TorqueFreeBody { q: out, dt }
+        TorqueFreeBody { q: out, w: rates, dt }
+    }
+
+    /// The exact time derivatives `q' = q (0, w) / 2` of the unit orientations at the samples.
+    pub fn velocities(&self) -> Vec<DVec4> {
+        self.q.iter().zip(&self.w).map(|(q, w)| crate::quat::mul(*q, DVec4::new(0.0, w.x, w.y, w.z)) * 0.5).collect()
     }
 
     /// The centre at time `t`: `(t, t / 2, 4 t - g t^2 / 8)` with `g = 9.81`.

@@ -92,11 +92,6 @@ fn project_next_to_rests(q: &[DVec4], u: &mut [DVec4], u2: &mut [DVec4], u3: &mu
     }
 }
 
-/// Whether keyframe `i`'s orientation equals a neighbour's (a rest).
-fn rests_at(q: &[DVec4], i: usize) -> bool {
-    (i > 0 && equal_orientations(q[i - 1], q[i])) || (i + 1 < q.len() && equal_orientations(q[i], q[i + 1]))
-}
-
 /// The keyframes whose rotation data the spline estimator gives: every keyframe with no pinned
 /// rotation datum that touches no planar or constant segment (as classified with the spline's
 /// data `rot`) and is neither at nor next to a rest. The others take the log map's data: exact on
@@ -286,8 +281,9 @@ impl Prepared {
                     // exact U they are within 1.5e-3 rad at every spacing, the log map's windows
                     // 2.8 rad at h = 1 and 3e-3 at h = 1/32.
                     let u_all: Vec<DVec4> = (0..n1).map(|i| given_u[i].unwrap_or(rot[i][0])).collect();
+                    let rest = logmap::rests(n1, |j| equal_orientations(q[j - 1], q[j]));
                     for i in 0..n1 {
-                        if given_u[i].is_some() && !rests_at(&q, i) {
+                        if given_u[i].is_some() && !rest[i] {
                             let (e2, e3) = estimate::curvature_quaternions(&param, &q, &u_all, i);
                             rot[i][1] = e2;
                             rot[i][2] = e3;

@@ -57,24 +57,18 @@ pub const MAX_HALF_ANGLE: f64 = 0.375 * core::f64::consts::PI;
 /// The keyframes `lo..=hi` of segment `l`'s reference: at most [`WINDOW`], within the run
 /// `a..=b`, as centred as the run allows, and only keyframes `j` with `ok(j)`.
 fn window(l: usize, run: (usize, usize), ok: impl Fn(usize) -> bool) -> (usize, usize) {
-    window_of(WINDOW, l, run, ok)
+    window_stopping(l, run, ok, |_| false)
 }
 
-/// [`window`] of at most `size` keyframes.
-fn window_of(size: usize, l: usize, run: (usize, usize), ok: impl Fn(usize) -> bool) -> (usize, usize) {
-    window_stopping(size, l, run, ok, |_| false)
-}
-
-/// [`window_of`], not extending past a keyframe `j` with `stop(j)` (which it may end at).
+/// [`window`], not extending past a keyframe `j` with `stop(j)` (which it may end at).
 fn window_stopping(
-    size: usize,
     l: usize,
     (a, b): (usize, usize),
     ok: impl Fn(usize) -> bool,
     stop: impl Fn(usize) -> bool,
 ) -> (usize, usize) {
     let (mut lo, mut hi) = (l - 1, l);
-    while hi - lo + 1 < size {
+    while hi - lo + 1 < WINDOW {
         let can_left = lo > a && !stop(lo) && ok(lo - 1);
         let can_right = hi < b && !stop(hi) && ok(hi + 1);
         if can_left && ((l - 1 - lo) <= (hi - l) || !can_right) {
@@ -188,7 +182,7 @@ fn centre_reference<'a>(
 ) -> impl Fn(usize, f64) -> [f64; 3] + Sync + 'a {
     move |k, s| {
         let l = a + k;
-        let win = window_stopping(WINDOW, l, (a, b), |_| true, |j| corner[j]);
+        let win = window_stopping(l, (a, b), |_| true, |j| corner[j]);
         let x = t[l - 1] + (t[l] - t[l - 1]) * s;
         lagrange(t, |j| c[j], win, x).to_array()
     }

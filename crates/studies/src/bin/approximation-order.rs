@@ -34,7 +34,7 @@ use g3motion_solver::{Keyframe, Motion, Project};
 use g3motion_studies::compare::python::{self, Keyed, ScipyAt, Versions};
 use g3motion_studies::interpolants::{Squad, hermite};
 use g3motion_studies::plot::{Series, loglog};
-use g3motion_studies::{rotation_angle, torque_free_velocities};
+use g3motion_studies::rotation_angle;
 use glam::DVec4;
 use plotters::style::RGBColor;
 use std::fmt::Write as _;
@@ -217,7 +217,7 @@ struct Body {
 impl Body {
     fn new() -> Result<Self> {
         let coarse = TorqueFreeBody::new(BODY_SAMPLES, BODY_DT);
-        let velocity = torque_free_velocities(&coarse)?;
+        let velocity = coarse.velocities();
         let fine = TorqueFreeBody::new(BODY_SAMPLES * BODY_FINE, BODY_DT / BODY_FINE as f64);
         let discrepancy = max_angle(&coarse.q, &fine.q.iter().step_by(BODY_FINE).copied().collect::<Vec<_>>());
         let t_end = BODY_SAMPLES as f64 * BODY_DT;
@@ -479,7 +479,7 @@ fn main() -> Result<()> {
          at equal time; the two integrations differ by {} rad at their common times (the truth's own error is \
          far below every figure here). *G^3 from poses (default)*: `Motion::pose_at_time`, over all segments; \
          *Hermite C^1*: with the exact velocities `q (0, w) / 2` (`w` from the same integration, \
-         `g3motion_studies::torque_free_velocities`); *centre / extent*: the default's largest centre error \
+         `TorqueFreeBody::velocities`); *centre / extent*: the default's largest centre error \
          relative to `|c({t_end}) - c(0)|` = {:.3}.\n",
         (1.0 / BODY_DT).round(),
         body.fine.q.len(),
