@@ -7,7 +7,7 @@ use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, 
 use g3motion_solver::examples::{curve38, smooth_motion_project};
 use g3motion_solver::prepare::Prepared;
 use g3motion_solver::spline::SphericalSpline;
-use g3motion_solver::{Motion, Pose, SegmentData, solve_segment};
+use g3motion_solver::{Keyframe, Motion, Pose, Project, SegmentData, solve_segment};
 use std::hint::black_box;
 
 fn segment_data(h: f64, k: usize) -> SegmentData {
@@ -79,6 +79,17 @@ fn poses(c: &mut Criterion) {
     g.throughput(Throughput::Elements(1));
     g.bench_function("single", |b| b.iter(|| m.pose(black_box(437.25))));
     g.bench_function("single-by-time", |b| b.iter(|| m.pose_at_time(black_box(218.6))));
+    // The default pipeline from poses alone: affine time maps, inverted with no iteration.
+    let alone = Project {
+        keyframes: p.keyframes.iter().map(|k| Keyframe { time: k.time, ..Keyframe::pose(k.q, k.c) }).collect(),
+        ..Project::default()
+    };
+    let ma = Motion::new(&alone).unwrap();
+    g.throughput(Throughput::Elements(n as u64));
+    g.bench_function("poses-alone-batch-1e6-sorted", |b| b.iter(|| ma.poses(black_box(&sorted), &mut out)));
+    g.bench_function("poses-alone-batch-by-time-1e6-sorted", |b| {
+        b.iter(|| ma.poses_at_times(black_box(&times), &mut out))
+    });
     g.finish();
 }
 

@@ -372,7 +372,8 @@ impl Motion {
         self.poses_at_times_with(
             times,
             out,
-            |seg, s| seg.time_map.invert_fma(s),
+            // Inlined here, where FMA is enabled.
+            |seg, s| seg.time_map.invert_fused_inline(s),
             |l, t| match &self.kernels[l - 1] {
                 Some(k) => k.pose_fma(t),
                 None => self.segments[l - 1].pose(t),
@@ -402,7 +403,11 @@ impl Motion {
                 *o = pose(n, 1.0);
                 continue;
             }
-            l = self.segment_of(s, l);
+            // Times in order stay in one segment for many poses: that test is inlined, the search
+            // is not.
+            if !(p[l - 1] <= s && s < p[l]) {
+                l = self.segment_of(s, l);
+            }
             *o = pose(l, invert(&self.segments[l - 1], s));
         }
     }

@@ -57,6 +57,13 @@ struct Inverse {
     /// three multiply-adds, twice each without FMA: at most about 10 roundings; Higham §5.1),
     /// and the residual at which the iteration stops.
     tolerance: f64,
+    /// `1 / sigma'` when `sigma` is affine (every power coefficient of degree 2 to 7 at most
+    /// `64 u (sigma'(0) + max(|s0|, |s1|))`, the rounding of the Bernstein coefficients: the map
+    /// of a segment solved with the linear reparameterisation, as every segment of the spline
+    /// estimator is), `0` otherwise. The inverse is then `(s - sigma(0)) / sigma'` with no
+    /// iteration; the neglected terms move `sigma` by at most `6 * 64 u` of that scale on
+    /// `[0, 1]`, the order of the rounding of `s` itself.
+    affine_inverse: f64,
 }
 
 impl Inverse {
@@ -81,7 +88,13 @@ impl Inverse {
             [s0, inv_ds, c[0], c[1], c[2]]
         });
         let tolerance = 12.0 * f64::EPSILON * value.iter().map(|v| v.abs()).sum::<f64>();
-        Inverse { value, slope, panels, tolerance }
+        // The coefficients of degree 2 to 7 of an affine map are rounding: of `bezier`, whose
+        // entries are rounded to their own magnitude (up to `max(|s0|, |s1|)`), not to the
+        // segment's length.
+        let scale = value[1] + bezier[0].abs().max(bezier[7].abs());
+        let affine = value[1] > 0.0 && value[2..].iter().all(|v| v.abs() <= 64.0 * f64::EPSILON * scale);
+        let affine_inverse = if affine { 1.0 / value[1] } else { 0.0 };
+        Inverse { value, slope, panels, tolerance, affine_inverse }
     }
 }
 
@@ -204,6 +217,14 @@ impl TimeMap {
         self.invert_with::<true>(s).0
     }
 
+    /// [`TimeMap::invert`] with fused multiply-adds, inlined into its caller, which must be
+    /// compiled with the `fma` target feature (a `#[target_feature]` function cannot be
+    /// `#[inline(always)]`, and [`TimeMap::invert_fma`] called per pose costs a call).
+    #[inline(always)]
+    pub(crate) fn invert_fused_inline(&self, s: f64) -> f64 {
+        self.invert_with::<true>(s).0
+    }
+
     /// [`TimeMap::invert`] and the number of Newton steps it took.
     pub fn invert_counting(&self, s: f64) -> (f64, usize) {
         self.invert_with::<false>(s)
@@ -220,6 +241,9 @@ impl TimeMap {
         }
         let target = s - lo_s;
         let inv = &self.inverse;
+        if inv.affine_inverse > 0.0 {
+            return ((target * inv.affine_inverse).min(1.0), 0);
+        }
         // The panel [t_i, t_{i+1}] holding the target brackets the root (the map increases);
         // the Hermite interpolant of the inverse on it is the first guess.
         let i = (1..INVERSE_PANELS).filter(|&k| target >= inv.panels[k][0]).count();

@@ -430,6 +430,40 @@ fn time_map_inversion_steps() {
     }
 }
 
+/// From poses alone every segment of the smooth motion is solved with the linear
+/// reparameterisation, so its time map is affine: it is inverted with no Newton step, and the
+/// result is the inverse to rounding (the same check as `time_map_inversion_steps`).
+#[test]
+fn poses_alone_time_maps_invert_without_iteration() {
+    let keyframes = (0..200)
+        .map(|i| {
+            let s = i as f64 * 0.5;
+            let (q, c) = g3motion_solver::examples::smooth_motion_raw(s);
+            Keyframe { time: Some(s), ..Keyframe::pose(q[0].to_array(), c[0].to_array()) }
+        })
+        .collect();
+    let m = Motion::new(&Project { keyframes, ..Project::default() }).unwrap();
+    assert!(m.all_admissible());
+    let mut worst = 0.0f64;
+    for seg in m.segments() {
+        let tm = &seg.time_map;
+        for i in 0..=200 {
+            let t = i as f64 / 200.0;
+            let (s, _) = tm.eval(t);
+            let (back, steps) = tm.invert_counting(s);
+            assert_eq!(steps, 0, "segment {}: {steps} Newton steps on an affine map", seg.segment);
+            let span = (tm.bezier[7] - tm.bezier[0]).abs();
+            worst = worst.max((back - t).abs());
+            assert!(
+                (back - t).abs() <= 64.0 * f64::EPSILON * (1.0 + s.abs() / span),
+                "segment {}: t {t} -> {back}",
+                seg.segment
+            );
+        }
+    }
+    println!("affine time maps: largest |t - invert(sigma(t))| = {worst:.2e}");
+}
+
 /// `MotionSegment::norm_minimum` finds the smallest `|q|^2` of every solved segment of the
 /// examples, checked against 20,000 samples of de Casteljau's algorithm per segment.
 #[test]
