@@ -13,7 +13,7 @@ Regenerate (from the workspace root, /work/main):
 third segment; the JSON is complete all the same.) Without the CLI, the same documents come from
 the solver crate alone:
 
-    G3_SOLUTION_DIR=/tmp cargo test -p g3motion-solver --test paper_examples -- --ignored
+    cargo run -q -p g3motion-solver --example write_solutions -- /tmp
 
 (requires mpmath: `pip install mpmath`; the run takes a few seconds.) The result is written to
 tests/reference/examples_reference.json, which crates/solver/tests/paper_examples.rs reads.

@@ -173,7 +173,7 @@ impl MulAssign for DoubleDouble {
 
 impl Real for DoubleDouble {
     const UNIT_ROUNDOFF: f64 = 7.888_609_052_210_118e-31; // 2^-100
-    const NAME: &'static str = "double-double";
+    const PRECISION: crate::real::Precision = crate::real::Precision::DoubleDouble;
 
     #[inline(always)]
     fn from_f64(x: f64) -> Self {

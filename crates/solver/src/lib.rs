@@ -31,6 +31,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod algorithm1;
+pub mod arc_length;
 pub mod banded;
 pub mod bezier;
 pub mod bound;
@@ -49,6 +50,7 @@ pub mod quartic_spline;
 pub mod quat;
 pub mod real;
 pub mod regions;
+pub mod repair;
 pub mod segment;
 pub mod solution;
 pub mod special;

@@ -18,7 +18,7 @@ use crate::quat::{angular_velocity, to_dquat};
 use crate::segment::SegmentFailure;
 use crate::spline::{SphericalSpline, locate};
 use crate::timing::TimeMap;
-use crate::trajectory::{RationalBezier8, norm_squared_bernstein};
+use crate::trajectory::RationalBezier8;
 use crate::translation::translation_control_points;
 use glam::{DQuat, DVec3, DVec4};
 
@@ -192,7 +192,7 @@ impl Motion {
         let choice = |l: usize| choices[l - 1];
         let mut spherical = SphericalSpline::solve(&data, choice);
         if project.algorithm1 && project.u3_rule == U3Mode::Repair {
-            repair(&mut data, &mut spherical, choice);
+            crate::repair::repair(&mut data, &mut spherical, choice);
         }
         Ok(Self::from_parts(data, spherical))
     }
@@ -508,58 +508,6 @@ pub const NORM_WARNING: f64 = 1e-2;
 /// and `g3motion check` warn (never green). The default pipeline from poses keeps every segment
 /// above it (`tests/poses_alone.rs`).
 pub const NORM_CAUTION: f64 = 0.25;
-
-/// Whether a solved segment needs the repair: no admissible candidate, or one that nears a pole.
-/// The Bernstein coefficients of `|q|^2` bound it from below, so the search of [`norm_minimum`]
-/// runs only where that bound falls under [`NORM_WARNING`].
-fn needs_repair(s: &crate::spline::SphericalSegment) -> bool {
-    if s.kind != crate::special::SegmentKind::General {
-        // Algorithm 1 cannot act on planar and constant segments (their frames are singular).
-        return false;
-    }
-    match s.candidate() {
-        None => true,
-        Some(c) => {
-            let bound = norm_squared_bernstein(&c.control_points).into_iter().fold(f64::INFINITY, f64::min);
-            bound < NORM_WARNING && norm_minimum(&TwoSidedPower::from_bezier(&c.control_points)).1 < NORM_WARNING
-        }
-    }
-}
-
-/// The repair mode of [`U3Mode::Repair`]: Algorithm 1 at the knots of failing segments — no
-/// admissible candidate, or one whose `|q|^2` dips below [`NORM_WARNING`] (a near pole) — the
-/// set of knots growing until no segment fails or no knot is left to add. Only the segments
-/// next to a knot whose data changed are solved again.
-fn repair(data: &mut Prepared, spherical: &mut SphericalSpline, choice: impl Fn(usize) -> crate::segment::RootChoice) {
-    let n1 = data.len();
-    let mut mask = vec![false; n1];
-    loop {
-        let mut grew = false;
-        for s in &spherical.segments {
-            if needs_repair(s) {
-                for i in [s.segment - 1, s.segment] {
-                    grew |= !mask[i];
-                    mask[i] = true;
-                }
-            }
-        }
-        if !grew {
-            return;
-        }
-        let (u2, u3) = (data.u2.clone(), data.u3.clone());
-        data.apply_algorithm1(Some(&mask));
-        if matches!(data.algorithm1, Some(Err(_))) {
-            return;
-        }
-        let changed: Vec<bool> = (0..n1).map(|i| data.u2[i] != u2[i] || data.u3[i] != u3[i]).collect();
-        for seg in &mut spherical.segments {
-            let l = seg.segment;
-            if changed[l - 1] || changed[l] {
-                *seg = crate::spline::SphericalSegment::solve(data, l, choice(l));
-            }
-        }
-    }
-}
 
 /// The display fallback of segment `l`: cubic Hermite curves with the data's first derivatives,
 /// scaled to the segment's data-parameter length.

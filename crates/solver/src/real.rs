@@ -8,6 +8,16 @@
 use core::fmt::Debug;
 use core::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
 
+/// Which arithmetic produced a result.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Precision {
+    /// `f64`, certified by its error bounds.
+    F64,
+    /// Double-double, after `f64` could not be certified.
+    DoubleDouble,
+}
+
 /// A real number type: `f64`, or a double-double.
 ///
 /// Every operation is assumed to be correctly rounded up to a relative error of
@@ -27,8 +37,8 @@ pub trait Real:
 {
     /// A bound on the relative error of one arithmetic operation (`u` in Higham's notation).
     const UNIT_ROUNDOFF: f64;
-    /// The name shown in diagnostics ("f64", "double-double").
-    const NAME: &'static str;
+    /// Which arithmetic this is, as results report it.
+    const PRECISION: Precision;
 
     /// The exact value of an `f64` (every `f64` is representable).
     fn from_f64(x: f64) -> Self;
@@ -52,7 +62,7 @@ pub trait Real:
 
 impl Real for f64 {
     const UNIT_ROUNDOFF: f64 = f64::EPSILON / 2.0;
-    const NAME: &'static str = "f64";
+    const PRECISION: Precision = Precision::F64;
 
     #[inline(always)]
     fn from_f64(x: f64) -> Self {

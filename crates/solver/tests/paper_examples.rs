@@ -8,9 +8,9 @@
 
 mod verify_common;
 
-use g3motion_solver::{Motion, Project, RootChoice, Solution};
+use g3motion_solver::RootChoice;
 use serde_json::Value;
-use verify_common::{example_motion, example_path, rel_diff};
+use verify_common::{example_motion, rel_diff};
 
 const TOL: f64 = 1e-9;
 
@@ -141,23 +141,4 @@ fn candidate_lengths_match_the_mpmath_reference() {
         println!("MISMATCH {f}");
     }
     assert!(failures.is_empty(), "{} candidate lengths differ from the mpmath reference", failures.len());
-}
-
-/// Writes the solved documents the reference script reads, exactly as `g3motion solve` prints
-/// them, for when the CLI is not at hand:
-/// `G3_SOLUTION_DIR=/tmp cargo test -p g3motion-solver --test paper_examples -- --ignored`
-/// writes `/tmp/example{1,2,3}.solution.json`.
-#[test]
-#[ignore]
-fn write_solution_documents() {
-    let dir = std::env::var("G3_SOLUTION_DIR").unwrap_or_else(|_| std::env::temp_dir().display().to_string());
-    for k in 1..=3 {
-        let text = std::fs::read_to_string(example_path(&format!("example{k}.json"))).unwrap();
-        let project = Project::from_json(&text).unwrap();
-        let motion = Motion::new(&project).unwrap();
-        let solution = Solution::new(&motion, project.gamma);
-        let out = format!("{dir}/example{k}.solution.json");
-        std::fs::write(&out, g3motion_solver::json::to_string(&solution).unwrap()).unwrap();
-        println!("wrote {out}");
-    }
 }
