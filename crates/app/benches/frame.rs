@@ -3,6 +3,7 @@
 //! whatever adapter `WGPU_BACKEND` selects).
 //!
 //! `WGPU_BACKEND=vulkan cargo bench -p g3motion --bench frame`
+#![allow(missing_docs, clippy::unwrap_used)] // criterion_group! makes an undocumented `pub fn`; benchmarks unwrap their setup
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use g3motion::scene::{SceneOptions, StaticScene};

@@ -1,4 +1,5 @@
 //! The command line, run as a user runs it: exit codes, one-line errors, and the files written.
+#![allow(clippy::unwrap_used)] // helpers outside #[test] functions unwrap too: this is test code
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

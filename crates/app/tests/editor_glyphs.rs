@@ -1,6 +1,7 @@
 //! The editor's labels use only glyphs of egui's default fonts (kittest has no others, and a
 //! missing glyph would be drawn as a box). The characters checked are every non-ASCII character
 //! inside a string literal of the editor's sources, so a new label is checked as it is written.
+#![allow(clippy::unwrap_used)] // helpers outside #[test] functions unwrap too: this is test code
 
 /// Every non-ASCII character between double quotes on the non-comment lines of `src/`.
 fn label_characters() -> Vec<char> {

@@ -1,5 +1,6 @@
 //! The paper's Example 2 rendered headless (Mesa lavapipe here) to a PNG: the moving cuboid's
 //! colour where it projects, the background in the corners, the trajectory's colour on it.
+#![allow(clippy::unwrap_used)] // helpers outside #[test] functions unwrap too: this is test code
 
 use g3motion::scene::{SceneOptions, StaticScene};
 use g3motion_render::palette;

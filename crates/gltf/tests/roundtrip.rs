@@ -1,5 +1,6 @@
 //! Round trips through the `gltf` crate's importer (which validates the document), for the GLB
 //! and the single-file .gltf, and the file-writing API.
+#![allow(clippy::unwrap_used)] // helpers outside #[test] functions unwrap too: this is test code
 
 mod common;
 

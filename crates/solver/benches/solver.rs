@@ -2,6 +2,7 @@
 //! motion (estimation, translation, time), and pose evaluation.
 //!
 //! `cargo bench -p g3motion-solver --bench solver`
+#![allow(missing_docs, clippy::unwrap_used)] // criterion_group! makes an undocumented `pub fn`; benchmarks unwrap their setup
 
 use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use g3motion_solver::examples::{curve38, smooth_motion_project};

@@ -16,6 +16,7 @@
 //! The solver (`solve_segment`) must report the same admissible set, `u` and `v` to `1e-9`
 //! relative. The naive `f64` evaluation (`solve_segment_in::<f64>`) is counted too, to show that
 //! the comparison is meaningful.
+#![allow(clippy::unwrap_used)] // helpers outside #[test] functions unwrap too: this is test code
 
 mod verify_common;
 

@@ -1,5 +1,6 @@
 //! The whole motion: (4) on every solved segment, point trajectories as exact rational Bézier
 //! curves, G^3 at the knots, motions from poses alone, time, and typed errors for bad poses.
+#![allow(clippy::unwrap_used)] // helpers outside #[test] functions unwrap too: this is test code
 
 mod verify_common;
 

@@ -5,6 +5,7 @@
 //! Per segment: the same real roots of (21) (to `1e-9` relative), the same admissible set
 //! (`u`, `v` to `1e-9`), the same minimal-length choice. The interpolated data are checked
 //! first, so that a stale reference is reported as such.
+#![allow(clippy::unwrap_used)] // helpers outside #[test] functions unwrap too: this is test code
 
 mod verify_common;
 

@@ -6,6 +6,7 @@
 //! of a non-planar rotation.
 //!
 //! Run with `--nocapture` to see the numbers quoted in `docs/special-motions.md`.
+#![allow(clippy::unwrap_used)] // helpers outside #[test] functions unwrap too: this is test code
 
 mod verify_common;
 

@@ -4,7 +4,7 @@
 //! Nothing here reuses the solver's formulas: a solved segment is checked against the defining
 //! conditions (3) of the paper from its control points alone ([`verify_candidate`]), and the
 //! frame coordinates (7), (8) are computed by an own 4x4 elimination ([`frame_coords`]).
-
+#![allow(clippy::unwrap_used)] // helpers outside #[test] functions unwrap too: this is test code
 #![allow(dead_code)]
 
 use g3motion_solver::examples::curve38;
