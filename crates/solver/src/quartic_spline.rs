@@ -36,6 +36,10 @@ const GAUSS: [(f64, f64); 5] = {
     ]
 };
 
+/// The local parameters in `[0, 1]` at which [`QuarticSpline::fit_at_nodes`] reads the reference
+/// on each segment (the 5-point Gauss–Legendre nodes).
+pub const GAUSS_NODES: [f64; 5] = [GAUSS[0].0, GAUSS[1].0, GAUSS[2].0, GAUSS[3].0, GAUSS[4].0];
+
 /// A C^3 quartic spline with values in `R^D`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct QuarticSpline<const D: usize> {
@@ -155,6 +159,21 @@ impl<const D: usize> QuarticSpline<D> {
         points: &[[f64; D]],
         reference: impl Fn(usize, f64) -> [f64; D] + Sync,
     ) -> Result<Self, FitError> {
+        Self::fit_at_nodes(breaks, points, |l| GAUSS.map(|(g, _)| reference(l, g)))
+    }
+
+    /// [`QuarticSpline::fit`] with the reference given at the nodes only: `reference(l)[k]` at
+    /// the local parameter [`GAUSS_NODES`]`[k]` of segment `l` (1-based), the only points where
+    /// the fit reads it (a caller can then share work between the five, e.g. one set of
+    /// interpolation weights).
+    ///
+    /// # Errors
+    /// As [`QuarticSpline::fit`].
+    pub fn fit_at_nodes(
+        breaks: &[f64],
+        points: &[[f64; D]],
+        reference: impl Fn(usize) -> [[f64; D]; 5] + Sync,
+    ) -> Result<Self, FitError> {
         let n1 = breaks.len();
         if n1 < 2 || points.len() != n1 {
             return Err(FitError::TooFew);
@@ -223,12 +242,11 @@ impl<const D: usize> QuarticSpline<D> {
         let mut rhs = vec![[0.0; D]; m + n1];
         // The reference at the Gauss points, on all cores for long runs (the costly part: a
         // polynomial and an exponential per point).
-        let at = |l: usize| GAUSS.map(|(g, _)| reference(l, g));
         let refs: Vec<[[f64; D]; 5]> = if n >= crate::spline::PARALLEL_FROM {
             use rayon::prelude::*;
-            (1..=n).into_par_iter().map(at).collect()
+            (1..=n).into_par_iter().map(&reference).collect()
         } else {
-            (1..=n).map(at).collect()
+            (1..=n).map(&reference).collect()
         };
         for l in 1..=n {
             let s = l + P - 1;

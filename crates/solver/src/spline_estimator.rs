@@ -32,7 +32,7 @@
 //! keyframes of planar segments, where the log map is exact on constant-speed turns).
 
 use crate::logmap::{exp, log, rests};
-use crate::quartic_spline::QuarticSpline;
+use crate::quartic_spline::{GAUSS_NODES, QuarticSpline};
 use crate::quat::{conj, mul};
 use glam::{DVec3, DVec4};
 
@@ -82,19 +82,51 @@ fn window_stopping(
     (lo, hi)
 }
 
-/// The value at `at` of the polynomial through `(t_j, x(j))`, `j` in `lo..=hi` (at most
-/// [`WINDOW`] nodes), by Neville's scheme.
-fn lagrange<P: crate::bezier::Point>(t: &[f64], x: impl Fn(usize) -> P, (lo, hi): (usize, usize), at: f64) -> P {
+/// The values at the five `at` of the polynomial through `(t_j, x(j))`, `j` in `lo..=hi` (at
+/// most [`WINDOW`] nodes), in Lagrange's form `sum_j x(j) w_j prod_{k != j} (at - t_k)` with the
+/// weights `w_j = 1 / prod_{k != j} (t_j - t_k)` computed once for the five points (Higham,
+/// *Accuracy and Stability of Numerical Algorithms*, §5.4: as accurate as Neville's scheme, which
+/// would take a division per step and per point; the products from both sides avoid dividing by
+/// `at - t_j`).
+fn lagrange5<P: crate::bezier::Point>(
+    t: &[f64],
+    x: impl Fn(usize) -> P,
+    (lo, hi): (usize, usize),
+    at: [f64; 5],
+) -> [P; 5] {
     let n = hi - lo + 1;
     debug_assert!(n <= WINDOW);
-    let mut p: [P; WINDOW] = core::array::from_fn(|k| x(lo + k.min(n - 1)));
-    for m in 1..n {
-        for i in 0..n - m {
-            let (a, b) = (t[lo + i], t[lo + i + m]);
-            p[i] = (p[i] * (at - b) + p[i + 1] * (a - at)) * (1.0 / (a - b));
+    let tj = |j: usize| t[lo + j];
+    let mut w = [0.0; WINDOW];
+    for (j, wj) in w.iter_mut().enumerate().take(n) {
+        let mut d = 1.0;
+        for k in 0..n {
+            if k != j {
+                d *= tj(j) - tj(k);
+            }
         }
+        *wj = 1.0 / d;
     }
-    p[0]
+    let values: [P; WINDOW] = core::array::from_fn(|j| x(lo + j.min(n - 1)));
+    at.map(|y| {
+        // before[j] = prod_{k < j} (y - t_k), after[j] = prod_{k > j} (y - t_k).
+        let mut before = [1.0; WINDOW];
+        for j in 1..n {
+            before[j] = before[j - 1] * (y - tj(j - 1));
+        }
+        let mut after = 1.0;
+        let mut sum = values[n - 1] * (w[n - 1] * before[n - 1]);
+        for j in (0..n - 1).rev() {
+            after *= y - tj(j + 1);
+            sum = sum + values[j] * (w[j] * before[j] * after);
+        }
+        sum
+    })
+}
+
+/// The five local parameters of `GAUSS_NODES` on segment `l` as values of `t`.
+fn nodes_on(t: &[f64], l: usize) -> [f64; 5] {
+    GAUSS_NODES.map(|s| t[l - 1] + (t[l] - t[l - 1]) * s)
 }
 
 /// The maximal runs `a..=b` of consecutive keyframes with no rest between them (`same(j)`:
@@ -117,13 +149,13 @@ fn to4(v: DVec4) -> [f64; 4] {
     v.to_array()
 }
 
-/// The reference rotation of the run `a..=b` (module documentation): `r(k, s)` on the run's
-/// segment `k` (1-based) at the local parameter `s`.
+/// The reference rotation of the run `a..=b` (module documentation): `r(k)[g]` on the run's
+/// segment `k` (1-based) at the local parameter `GAUSS_NODES[g]`.
 fn rotation_reference<'a>(
     t: &'a [f64],
     q: &'a [DVec4],
     (a, b): (usize, usize),
-) -> impl Fn(usize, f64) -> [f64; 4] + 'a {
+) -> impl Fn(usize) -> [[f64; 4]; 5] + 'a {
     let charts: Vec<DVec4> = (a + 1..=b).map(|l| (q[l - 1] + q[l]).normalize()).collect();
     let one = |l: usize| {
         let c = conj(charts[l - a - 1]);
@@ -140,12 +172,10 @@ fn rotation_reference<'a>(
     } else {
         (a + 1..=b).map(one).collect()
     };
-    move |k, s| {
+    move |k| {
         let l = a + k;
         let (win, logs) = &references[k - 1];
-        let x = t[l - 1] + (t[l] - t[l - 1]) * s;
-        let v = lagrange(t, |j| logs[j - win.0], *win, x);
-        to4(mul(charts[k - 1], exp(v)))
+        lagrange5(t, |j| logs[j - win.0], *win, nodes_on(t, l)).map(|v| to4(mul(charts[k - 1], exp(v))))
     }
 }
 
@@ -173,18 +203,17 @@ fn centre_structure(c: &[DVec3]) -> (Vec<bool>, Vec<(usize, usize)>, Vec<bool>) 
 }
 
 /// The reference centre of the run `a..=b`: the polynomial through the window's centres, the
-/// windows ending at corners.
+/// windows ending at corners; at the nodes like [`rotation_reference`].
 fn centre_reference<'a>(
     t: &'a [f64],
     c: &'a [DVec3],
     (a, b): (usize, usize),
     corner: &'a [bool],
-) -> impl Fn(usize, f64) -> [f64; 3] + Sync + 'a {
-    move |k, s| {
+) -> impl Fn(usize) -> [[f64; 3]; 5] + Sync + 'a {
+    move |k| {
         let l = a + k;
         let win = window_stopping(l, (a, b), |_| true, |j| corner[j]);
-        let x = t[l - 1] + (t[l] - t[l - 1]) * s;
-        lagrange(t, |j| c[j], win, x).to_array()
+        lagrange5(t, |j| c[j], win, nodes_on(t, l)).map(|v| v.to_array())
     }
 }
 
@@ -212,7 +241,7 @@ pub fn rotation_data(t: &[f64], q: &[DVec4]) -> Vec<Option<[DVec4; 3]>> {
     let mut out = vec![None; q.len()];
     for run in runs {
         let pts: Vec<[f64; 4]> = q[run.0..=run.1].iter().copied().map(to4).collect();
-        if let Ok(spline) = QuarticSpline::fit(&t[run.0..=run.1], &pts, rotation_reference(t, q, run)) {
+        if let Ok(spline) = QuarticSpline::fit_at_nodes(&t[run.0..=run.1], &pts, rotation_reference(t, q, run)) {
             store(&spline, run, &rest, &mut out, |v| DVec4::from_array(*v));
         }
     }
@@ -226,7 +255,7 @@ pub fn centre_data(t: &[f64], c: &[DVec3]) -> Vec<Option<[DVec3; 3]>> {
     let mut out = vec![None; c.len()];
     for run in runs {
         let pts: Vec<[f64; 3]> = c[run.0..=run.1].iter().map(|p| p.to_array()).collect();
-        if let Ok(spline) = QuarticSpline::fit(&t[run.0..=run.1], &pts, centre_reference(t, c, run, &corner)) {
+        if let Ok(spline) = QuarticSpline::fit_at_nodes(&t[run.0..=run.1], &pts, centre_reference(t, c, run, &corner)) {
             store(&spline, run, &rest, &mut out, |v| DVec3::from_array(*v));
         }
     }
@@ -253,9 +282,12 @@ pub fn data(t: &[f64], q: &[DVec4], c: &[DVec3]) -> (Vec<Option<[DVec4; 3]>>, Ve
             })
             .collect();
         let (rr, cr) = (rotation_reference(t, q, run), centre_reference(t, c, run, &corner));
-        let fit = QuarticSpline::fit(&t[run.0..=run.1], &pts, |k, s| {
-            let (a, b) = (rr(k, s), cr(k, s));
-            [a[0], a[1], a[2], a[3], b[0], b[1], b[2]]
+        let fit = QuarticSpline::fit_at_nodes(&t[run.0..=run.1], &pts, |k| {
+            let (a, b) = (rr(k), cr(k));
+            core::array::from_fn(|g| {
+                let (a, b) = (a[g], b[g]);
+                [a[0], a[1], a[2], a[3], b[0], b[1], b[2]]
+            })
         });
         if let Ok(spline) = fit {
             store(&spline, run, &rest_q, &mut rot, |v| DVec4::new(v[0], v[1], v[2], v[3]));

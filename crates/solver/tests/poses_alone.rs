@@ -97,13 +97,13 @@ fn random_motion(rng: &mut Rng, n: usize) -> Project {
     Project { keyframes, ..Project::default() }
 }
 
-/// Random smooth motions, 3 to 50 keyframes at random spacings, poses only: every segment
+/// 1,000 random smooth motions (the bar), 3 to 50 keyframes at random spacings, poses only: every segment
 /// admissible and no near pole.
 #[test]
 fn random_motions_from_poses_are_admissible_without_near_poles() {
     let mut rng = Rng::new(31);
     let (mut segments, mut low) = (0, f64::INFINITY);
-    for k in 0..300 {
+    for k in 0..1000 {
         let n = 3 + (rng.range(0.0, 48.0) as usize).min(47);
         let p = random_motion(&mut rng, n);
         let m = Motion::new(&p).unwrap();
