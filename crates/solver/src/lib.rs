@@ -42,6 +42,7 @@ pub mod frame;
 pub mod json;
 pub mod logmap;
 pub mod motion;
+pub mod near_planar;
 pub mod poly;
 pub mod pose_kernel;
 pub mod prepare;

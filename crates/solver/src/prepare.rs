@@ -122,6 +122,53 @@ fn spline_keyframes(q: &[DVec4], rot: &[[DVec4; 3]], given: &[&[Option<DVec4>]; 
     ok
 }
 
+/// The near-planar construction ([`crate::near_planar`]) on every run of keyframes with no rest
+/// and no pinned rotation datum whose keyframes lie within [`crate::near_planar::NEAR_PLANAR`] of
+/// one plane: its data replace `rot` there (the keyframes are then not the spline's), and its
+/// `phi` go to `phi`. Runs of exactly planar keyframes are left to the planar construction (the
+/// near-planar one gives them the same motion).
+fn near_planar_runs(
+    t: &[f64],
+    q: &[DVec4],
+    given: &[&[Option<DVec4>]; 3],
+    rot: &mut [[DVec4; 3]],
+    spline: &mut [bool],
+    phi: &mut [Option<[[f64; 3]; 2]>],
+) {
+    let n1 = q.len();
+    let rest = logmap::rests(n1, |j| equal_orientations(q[j - 1], q[j]));
+    let free = |i: usize| !rest[i] && given.iter().all(|g| g[i].is_none());
+    let mut a = 0;
+    while a < n1 {
+        if !free(a) {
+            a += 1;
+            continue;
+        }
+        let mut b = a;
+        while b + 1 < n1 && free(b + 1) {
+            b += 1;
+        }
+        if b > a {
+            let run = &q[a..=b];
+            let planar = crate::near_planar::plane_of(run).is_some_and(|(_, _, d)| d <= 1e-14);
+            if !planar {
+                let none = vec![None; b - a + 1];
+                let log = logmap::rotation_data(&t[a..=b], run, &none);
+                if let Some(np) = crate::near_planar::construct(&t[a..=b], run, &log) {
+                    for (k, d) in np.data.into_iter().enumerate() {
+                        rot[a + k] = d;
+                        spline[a + k] = false;
+                    }
+                    for (k, f) in np.phi.into_iter().enumerate() {
+                        phi[a + k] = Some(f);
+                    }
+                }
+            }
+        }
+        a = b + 1;
+    }
+}
+
 /// The complete data of every keyframe, as interpolated.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Prepared {
@@ -166,6 +213,10 @@ pub struct Prepared {
     /// [`crate::spline_estimator`] (then a segment with such data at both ends has the spline
     /// itself as the candidate with `u = h^2`, which [`Prepared::root_choice`] picks).
     pub spline: Vec<bool>,
+    /// The reparameterisation `[[phi_{0,1..3}], [phi_{1,1..3}]]` fixed for segment `l` at
+    /// `phi[l - 1]` by the near-planar construction ([`crate::near_planar`]), whose data are
+    /// solved by the linear construction with it; `None` elsewhere.
+    pub phi: Vec<Option<[[f64; 3]; 2]>>,
     /// Algorithm 1's options, `None` when it is off.
     pub options: Option<Algorithm1Options>,
 }
@@ -251,6 +302,7 @@ impl Prepared {
         let given_f3: Vec<Option<DVec3>> = kf.iter().map(|k| k.f3.map(v3)).collect();
         // Step 4: velocities, then curvature data.
         let mut spline = vec![false; n1];
+        let mut fixed_phi = vec![None; n1 - 1];
         let (mut u, mut u2, mut u3, f, f2, f3) = match project.estimator {
             Estimator::LogMap | Estimator::Spline => {
                 let (rot, cen) = if project.estimator == Estimator::Spline {
@@ -276,6 +328,14 @@ impl Prepared {
                     let log = logmap::rotation_data_where(&param, &q, &given_u, |i| !spline[i]);
                     let mut rot: Vec<[DVec4; 3]> =
                         (0..n1).map(|i| if spline[i] { zero_or[i] } else { log[i] }).collect();
+                    near_planar_runs(
+                        &param,
+                        &q,
+                        &[&given_u, &given_u2, &given_u3],
+                        &mut rot,
+                        &mut spline,
+                        &mut fixed_phi,
+                    );
                     // Where U is pinned, the paper's local polynomials through the given
                     // velocities (Example 4's estimator) give U^[2] and U^[3]: on curve (38) with
                     // exact U they are within 1.5e-3 rad at every spacing, the log map's windows
@@ -372,6 +432,7 @@ impl Prepared {
             input_norm,
             sources_input: sources.clone(),
             spline,
+            phi: fixed_phi,
             sources,
             u3_given: given_u3.iter().map(Option::is_some).collect(),
             algorithm1: None,

@@ -252,7 +252,17 @@ pub const REST_NORM: f64 = 0.5;
 /// (3) to [`crate::segment::MAX_CONDITIONS_RESIDUAL`] (data that no linear reparameterisation
 /// fits).
 pub fn solve_linear(d: &SegmentData, h: f64) -> Result<Candidate, SegmentFailure> {
-    solve_linear_in(d, &[DVec4::X, DVec4::Y, DVec4::Z, DVec4::W], linear_phi(h))
+    solve_linear_with(d, linear_phi(h))
+}
+
+/// [`solve_linear`] with a given reparameterisation `phi = [[phi_{0,1..3}], [phi_{1,1..3}]]`
+/// (the near-planar construction's, [`crate::near_planar`]): (3) is linear in
+/// `lambda_{j,1..3}` for any fixed `phi`.
+///
+/// # Errors
+/// As [`solve_linear`].
+pub fn solve_linear_with(d: &SegmentData, phi: [[f64; 3]; 2]) -> Result<Candidate, SegmentFailure> {
+    solve_linear_in(d, &[DVec4::X, DVec4::Y, DVec4::Z, DVec4::W], phi)
 }
 
 /// (3) with the linear reparameterisation, in the coordinates of an orthonormal `basis` of a

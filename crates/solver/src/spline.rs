@@ -37,9 +37,16 @@ impl SphericalSegment {
         let h = data.param[l] - data.param[l - 1];
         // On the spline's own segments, the linear construction gives the spline itself: the
         // root u = h^2 of (21), which the quartic may have lost to rounding in a root cluster.
-        let linear = (kind == SegmentKind::General && data.spline[l - 1] && data.spline[l])
-            .then(|| crate::special::solve_linear(&d, h).ok())
-            .flatten();
+        let linear = if kind != SegmentKind::General {
+            None
+        } else if let Some(phi) = data.phi.get(l - 1).copied().flatten() {
+            // The near-planar construction's data, with its reparameterisation.
+            crate::special::solve_linear_with(&d, phi).ok()
+        } else if data.spline[l - 1] && data.spline[l] {
+            crate::special::solve_linear(&d, h).ok()
+        } else {
+            None
+        };
         let solved_linear = linear.is_some();
         let analysis = match (kind, linear) {
             // The quartic's other roots are only reported, computed on demand

@@ -71,7 +71,13 @@ fn rigid_body_from_poses_converges_at_order_four_or_more() {
 /// (amplitudes up to 0.6 rad, frequencies 0.3–1 rad/s), the centre on a random curve; keyframes
 /// at random spacings of 0.2–1 s.
 fn random_motion(rng: &mut Rng, n: usize) -> Project {
-    let axis = |rng: &mut Rng| DVec3::new(rng.range(-0.6, 0.6), rng.range(-0.6, 0.6), rng.range(-0.6, 0.6));
+    random_motion_scaled(rng, n, 1.0).0
+}
+
+/// [`random_motion`] with the rotation's amplitudes scaled by `scale`, and the exact
+/// orientation as a function of time.
+fn random_motion_scaled(rng: &mut Rng, n: usize, scale: f64) -> (Project, impl Fn(f64) -> DVec4) {
+    let axis = |rng: &mut Rng| DVec3::new(rng.range(-0.6, 0.6), rng.range(-0.6, 0.6), rng.range(-0.6, 0.6)) * scale;
     let a = [axis(rng), axis(rng), axis(rng)];
     let w = [rng.range(0.3, 1.0), rng.range(0.3, 1.0), rng.range(0.3, 1.0)];
     let phase = [rng.range(0.0, 6.3), rng.range(0.0, 6.3), rng.range(0.0, 6.3)];
@@ -79,7 +85,7 @@ fn random_motion(rng: &mut Rng, n: usize) -> Project {
         DVec4::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)).normalize();
     let b: Vec<DVec3> =
         (0..3).map(|_| DVec3::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0), rng.range(-2.0, 2.0))).collect();
-    let q_at = |t: f64| {
+    let q_at = move |t: f64| {
         let v = (0..3).fold(DVec3::ZERO, |acc, k| acc + a[k] * (w[k] * t + phase[k]).sin());
         let (s, c) = v.length().sin_cos();
         let e = if v.length() > 0.0 { v * (s / v.length()) } else { DVec3::ZERO };
@@ -94,7 +100,107 @@ fn random_motion(rng: &mut Rng, n: usize) -> Project {
             k
         })
         .collect();
-    Project { keyframes, ..Project::default() }
+    (Project { keyframes, ..Project::default() }, q_at)
+}
+
+/// Turns about a random axis at a random varying speed, wobbling slightly off the axis (by
+/// `eps` from 1e-6 to 3e-3 rad): the keyframes lie close to a plane of R^4, and the runs take
+/// the near-planar construction. Every segment admissible, no near pole, and the motion within
+/// a small multiple of the wobble of the motion sampled.
+#[test]
+fn wobbling_turns_take_the_near_planar_construction() {
+    let mut rng = Rng::new(11);
+    let (mut near_planar, mut worst, mut worst_abs): (usize, f64, f64) = (0, 0.0, 0.0);
+    for k in 0..100 {
+        let n = 4 + (rng.range(0.0, 12.0) as usize).min(11);
+        let eps = 10f64.powf(rng.range(-6.0, -2.5));
+        let axis = DVec3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)).normalize();
+        let side = axis.any_orthonormal_vector();
+        let (a, b, c) = (rng.range(0.5, 1.5), rng.range(0.0, 0.3), rng.range(0.5, 2.0));
+        let q_at = move |t: f64| {
+            let th = a * t + b * (c * t).sin();
+            let turn = DVec4::new((0.5 * th).cos(), 0.0, 0.0, 0.0) + {
+                let v = axis * (0.5 * th).sin();
+                DVec4::new(0.0, v.x, v.y, v.z)
+            };
+            let w = side * (0.5 * eps * (1.3 * t).sin());
+            let wobble = DVec4::new(w.length().cos(), 0.0, 0.0, 0.0)
+                + if w.length() > 0.0 {
+                    let v = w * (w.length().sin() / w.length());
+                    DVec4::new(0.0, v.x, v.y, v.z)
+                } else {
+                    DVec4::ZERO
+                };
+            mul(wobble, turn)
+        };
+        let mut t = 0.0;
+        let keyframes = (0..n)
+            .map(|_| {
+                let kf = Keyframe { time: Some(t), ..Keyframe::pose(q_at(t).to_array(), [t, 0.0, 0.0]) };
+                t += rng.range(0.3, 1.0);
+                kf
+            })
+            .collect();
+        let m = Motion::new(&Project { keyframes, ..Project::default() }).unwrap();
+        let fails: Vec<String> = m
+            .spherical
+            .segments
+            .iter()
+            .filter(|s| s.candidate().is_none())
+            .map(|s| format!("{} {:?} phi {:?}", s.segment, s.status().err(), m.data.phi[s.segment - 1]))
+            .collect();
+        assert!(fails.is_empty(), "turn {k} ({n} keyframes, eps {eps:.1e}): {fails:?}");
+        let norm = smallest_norm(&m);
+        assert!(norm >= 0.25, "turn {k}: |q|^2 {norm}");
+        near_planar += usize::from(m.data.phi.iter().any(Option::is_some));
+        let (t0, t1) = m.time_range();
+        let mut err = 0.0f64;
+        for i in 0..=400 {
+            let t = t0 + (t1 - t0) * i as f64 / 400.0;
+            err = err.max(angle(m.pose_at_time(t).rotation, q_at(t)));
+        }
+        worst = worst.max(err / eps);
+        worst_abs = worst_abs.max(err);
+    }
+    println!("largest error {worst_abs:.2e}");
+    println!("{near_planar} of 100 wobbling turns near-planar; largest error / eps {worst:.2}");
+    assert!(near_planar >= 90, "{near_planar}");
+}
+
+/// Small motions (rotations of a few degrees about changing axes, so that the keyframes lie
+/// close to a plane of R^4 and many runs take the near-planar construction): every segment
+/// admissible, no near pole, and the error against the motion sampled a small fraction of the
+/// motion's own size.
+#[test]
+fn small_random_motions_stay_close_to_the_sampled_motion() {
+    let mut rng = Rng::new(7);
+    let (mut near_planar, mut total, mut worst_ratio) = (0, 0, 0.0f64);
+    for k in 0..200 {
+        let n = 3 + (rng.range(0.0, 18.0) as usize).min(17);
+        let scale = 10f64.powf(rng.range(-3.0, -1.0));
+        let (p, q_at) = random_motion_scaled(&mut rng, n, scale);
+        let m = Motion::new(&p).unwrap();
+        assert!(m.all_admissible(), "motion {k} ({n} keyframes, scale {scale:.1e})");
+        let norm = smallest_norm(&m);
+        assert!(norm >= 0.25, "motion {k}: |q|^2 {norm}");
+        near_planar += usize::from(m.data.phi.iter().any(Option::is_some));
+        total += 1;
+        let (t0, t1) = m.time_range();
+        let (mut err, mut size) = (0.0f64, 0.0f64);
+        let q0 = q_at(t0);
+        for i in 0..=400 {
+            let t = t0 + (t1 - t0) * i as f64 / 400.0;
+            let exact = q_at(t);
+            err = err.max(angle(m.pose_at_time(t).rotation, exact));
+            size = size.max(2.0 * exact.dot(q0).abs().min(1.0).acos());
+        }
+        worst_ratio = worst_ratio.max(err / size.max(1e-300));
+        assert!(
+            err <= 0.05 * size,
+            "motion {k} ({n} keyframes, scale {scale:.1e}): error {err:.2e}, motion {size:.2e}"
+        );
+    }
+    println!("{near_planar} of {total} small motions near-planar; largest error / motion size {worst_ratio:.2e}");
 }
 
 /// 1,000 random smooth motions (the bar), 3 to 50 keyframes at random spacings, poses only: every segment

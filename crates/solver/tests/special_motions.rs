@@ -605,19 +605,57 @@ fn near_planar_sweep() {
     let rows = sweep(|_| {}, "Default settings (Algorithm 1 in the repair mode):");
     // For diagnosis: the same data without Algorithm 1 (the estimated U^[3] everywhere).
     let _ = sweep(|p| p.algorithm1 = false, "Algorithm 1 off:");
-    // Well below PLANAR_TOLERANCE every segment is planar and admissible, and the motion is the
-    // unperturbed one to within a few eps. Above it the segments are general, with the spline
-    // estimator's data: admissible, no near pole, no spin, and as close to the unperturbed
-    // motion as the spline is to a constant-speed turn at 90° per segment (1.64e-4 rad) plus eps.
+    // Every row admissible, no near pole, no spin. Below PLANAR_TOLERANCE every segment is
+    // planar; from there to near_planar::NEAR_PLANAR (keyframes within 1e-2 of one plane: eps up
+    // to 1e-2 here) the segments are general with the near-planar construction's data, and the
+    // motion converges to the planar one linearly: within 1.5 eps of it at every eps (0.98 eps
+    // measured). Above, the spline estimator's data: within 2e-4 (its distance from a
+    // constant-speed turn at 90° per segment) plus eps.
     for r in &rows {
         assert!(r.distance.is_finite(), "eps {:e}: {}", r.eps, r.distance);
         assert_eq!(r.admissible, 4, "eps {:e}", r.eps);
         assert!(r.min_norm >= 0.25, "eps {:e}: |q|^2 {}", r.eps, r.min_norm);
         assert!(r.speed <= 1.01 * 0.5 * PI, "eps {:e}: angular speed {}", r.eps, r.speed);
         assert!(r.distance <= 2e-4 + r.eps, "eps {:e}: distance {:e}", r.eps, r.distance);
+        if r.eps <= 1e-2 {
+            assert!(r.distance <= 1.5 * r.eps, "eps {:e}: distance {:e} (not converging)", r.eps, r.distance);
+        }
         if r.eps <= 1e-10 {
             assert_eq!(r.planar, 4, "eps {:e}", r.eps);
-            assert!(r.distance <= 10.0 * r.eps + 1e-13, "eps {:e}: distance {:e}", r.eps, r.distance);
         }
     }
+}
+
+/// The near-planar construction's segments (eps from 1e-2 to 1e-9) meet (3) from their control
+/// points alone (the shared independent verification), and the trajectories of body points are
+/// G^3 at every interior knot to 1e-8 relative, as for the other kinds.
+#[test]
+fn near_planar_segments_meet_condition_3_and_are_g3() {
+    let mut worst_g3 = [0.0f64; 4];
+    let mut worst_residual: f64 = 0.0;
+    for e in 2..=9 {
+        let eps = 10f64.powi(-e);
+        let m = Motion::new(&tilted_turntable(eps)).unwrap();
+        assert_admissible(&m, "tilted turntable");
+        for s in &m.spherical.segments {
+            assert_eq!(s.kind, SegmentKind::General, "eps {eps:e}");
+            let l = s.segment;
+            assert!(m.data.phi[l - 1].is_some(), "eps {eps:e}, segment {l}: not the near-planar construction");
+            let data = m.data.segment_data(l);
+            let cand = s.candidate().unwrap();
+            let v = verify_candidate(&data, cand);
+            v.check(cand).unwrap_or_else(|err| panic!("eps {eps:e}, segment {l}: {err}"));
+            worst_residual = worst_residual.max(v.max_residual());
+        }
+        let (w, compared, _) = g3_jumps(&m, &body_points(), "tilted turntable");
+        assert_eq!(compared, 3 * body_points().len(), "eps {eps:e}");
+        for k in 0..4 {
+            worst_g3[k] = worst_g3[k].max(w[k]);
+        }
+        assert!(w.iter().all(|x| *x <= 1e-8), "eps {eps:e}: G^3 jumps {w:?}");
+    }
+    println!(
+        "near-planar: (3) worst residual {worst_residual:.2e}; G^3 jumps: tangent {:.2e}, curvature {:.2e}, torsion {:.2e}, dkappa/ds {:.2e}",
+        worst_g3[0], worst_g3[1], worst_g3[2], worst_g3[3]
+    );
 }
