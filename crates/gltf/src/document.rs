@@ -59,6 +59,11 @@ pub(crate) fn validate_options(opts: &ExportOptions) -> Result<(), ExportError> 
     }
     check_colour("cuboid_colour", &opts.cuboid_colour)?;
     check_colour("keyframe_cuboid_colour", &opts.keyframe_cuboid_colour)?;
+    if let Some(fps) = opts.fps_hint
+        && !(fps.is_finite() && fps > 0.0)
+    {
+        return Err(invalid("fps_hint", format!("{fps} is not a positive frame rate")));
+    }
     if opts.max_samples < 2 {
         return Err(invalid("max_samples", format!("{} is fewer than the 2 samples of any motion", opts.max_samples)));
     }

@@ -32,6 +32,22 @@
 //! interval converged. Errors are measured with the values as written (`f32`), so they include
 //! the rounding a viewer sees.
 //!
+//! An interval is accepted only when *two* interpolations of its end samples are within the
+//! tolerance: slerp (glTF's `LINEAR`, what three.js plays) and Blender's, which interpolates
+//! each quaternion component linearly and normalises ([`blender_lerp`]; the two differ by
+//! O(θ³) for keys θ apart, 2.7e-4 at Door and slide's cuboid vertices before this was measured).
+//!
+//! # Blender's timeline
+//!
+//! Blender's glTF importer puts sample time `t` on frame `t · fps` (the scene's rate) and
+//! `FCurve.update()` then merges keys that are [`BLENDER_MERGE_THRESHOLD_FRAMES`] or less apart.
+//! With [`ExportOptions::fps_hint`] (default [`DEFAULT_FPS_HINT`]) no two samples are closer than
+//! [`min_sample_spacing`], so an import at that rate (or a higher one) keeps every key. Where the
+//! motion changes too fast for that spacing (near a pole of the rational motion, where the
+//! quaternion passes near zero and the body turns by up to π within microseconds) the tolerance
+//! cannot be met: [`Export::timeline_spans`] lists those spans with the largest error a
+//! consumer will show there, measured densely ([`TimelineSpan`]).
+//!
 //! Rotations are written as unit quaternions in glTF's `xyzw` order, sign-continuous between
 //! consecutive samples (the dot product of neighbours is ≥ 0), so viewers that do not take the
 //! shortest path still play the intended motion.
@@ -75,6 +91,38 @@ pub const DEFAULT_ROTATION_TOL_RAD: f64 = 1e-4;
 
 /// Default position tolerance of adaptive sampling, relative to [`PoseSource::scene_size`].
 pub const DEFAULT_POSITION_TOL_REL: f64 = 1e-4;
+
+/// Blender's F-curve key merge threshold, in frames.
+///
+/// Measured in bpy 5.0.0 (`tests/gltf-consumers/blender-merge-threshold.py`): two keys `d`
+/// frames apart, set with `keyframe_points.foreach_set("co", …)` as the glTF importer does, stay
+/// two keys after `FCurve.update()` exactly when their `f32` frames differ by more than 0.01.
+/// Bisected in `f64`, the boundary is d = 0.0100000002 at frame 0, 0.01000005 at frame 1,
+/// 0.0099983 at frame 100 (the `f32` rounding of the frames), and 0.01025 at frame 10,000, where
+/// `f32` frames are 0.001 apart. Merging is greedy against the previous kept key (6 keys 0.006
+/// apart become 3), and the merged key keeps the earlier time and the later value.
+pub const BLENDER_MERGE_THRESHOLD_FRAMES: f64 = 0.01;
+
+/// Default [`ExportOptions::fps_hint`]: Blender's default scene rate, 24 fps.
+pub const DEFAULT_FPS_HINT: f64 = 24.0;
+
+/// Safety factor on [`BLENDER_MERGE_THRESHOLD_FRAMES`] in [`min_sample_spacing`].
+const SPACING_MARGIN: f64 = 1.25;
+
+/// The smallest spacing of sample times, seconds, that Blender keeps as separate keys when it
+/// imports a file at `fps` frames per second whose times reach `end` seconds:
+///
+/// `Δ = (1.25 · 0.01 + 4 · ulp_f32(max(1, end · fps))) / fps`
+///
+/// — the measured merge threshold [`BLENDER_MERGE_THRESHOLD_FRAMES`] with a 25 % margin, plus
+/// the rounding of the two frames to `f32` (Blender's key type; half an ulp each) and of the
+/// two file times to `f32` (glTF's; at most as much in frames), counted twice. At 24 fps and
+/// 7 s: 5.21e-4 s; at 60 fps: 2.08e-4 s.
+pub fn min_sample_spacing(fps: f64, end: f64) -> f64 {
+    let frames = (end.abs() * fps).max(1.0) as f32;
+    let ulp = f64::from(frames.next_up() - frames);
+    (SPACING_MARGIN * BLENDER_MERGE_THRESHOLD_FRAMES + 4.0 * ulp) / fps
+}
 
 /// A rigid pose: `x_world = rotation · x_body + translation`, in the editor's z-up frame, metres.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -187,6 +235,11 @@ pub struct ExportOptions {
     pub time_origin: TimeOrigin,
     /// Upper bound on the number of samples; exceeding it is an error (default 1,000,000).
     pub max_samples: usize,
+    /// The frame rate a Blender import will use (default [`DEFAULT_FPS_HINT`], 24): no two
+    /// sample times are closer than [`min_sample_spacing`] at this rate (keyframes closer than
+    /// that are merged into the earlier one; the end time is always kept). `None` turns the
+    /// spacing off (samples may then be as close as `f32` times allow).
+    pub fps_hint: Option<f64>,
 }
 
 impl Default for ExportOptions {
@@ -201,6 +254,7 @@ impl Default for ExportOptions {
             keyframe_cuboid_colour: [0.2, 0.45, 0.9, 0.35],
             time_origin: TimeOrigin::Source,
             max_samples: 1_000_000,
+            fps_hint: Some(DEFAULT_FPS_HINT),
         }
     }
 }
@@ -219,8 +273,8 @@ pub struct Tolerance {
 pub struct ExportStats {
     /// Number of animation samples (keys) written.
     pub sample_count: usize,
-    /// Largest angle between glTF's interpolation of the written samples and the exact rotation,
-    /// over all test points, radians.
+    /// Largest angle between an interpolation of the written samples (slerp, and Blender's
+    /// [`blender_lerp`]) and the exact rotation, over all test points, radians.
     pub max_rotation_error_rad: f64,
     /// File time (seconds) at which [`ExportStats::max_rotation_error_rad`] was measured.
     pub max_rotation_error_time: f64,
@@ -231,17 +285,68 @@ pub struct ExportStats {
     pub max_position_error_time: f64,
     /// The tolerances of adaptive sampling; `None` for fixed-rate sampling.
     pub tolerance: Option<Tolerance>,
-    /// Adaptive sampling: every interval met the tolerance before the depth cap (or the `f32`
-    /// time resolution) stopped its refinement. Always true for fixed-rate sampling.
+    /// Adaptive sampling: every interval met the tolerance before the depth cap, the `f32` time
+    /// resolution or the fps hint's spacing stopped its refinement. Always true for fixed-rate
+    /// sampling.
     pub converged: bool,
     /// Number of intervals whose refinement was stopped by the cap without meeting the tolerance.
     pub unconverged_intervals: usize,
+    /// Number of intervals whose refinement was stopped by [`ExportOptions::fps_hint`]'s spacing
+    /// without meeting the tolerance (they make up [`Export::timeline_spans`]).
+    pub timeline_limited_intervals: usize,
+    /// The smallest spacing kept between sample times, seconds ([`min_sample_spacing`]); 0 without
+    /// an fps hint.
+    pub min_spacing: f64,
     /// Number of times [`PoseSource::pose`] was called.
     pub pose_evaluations: usize,
     /// The scene size used to scale the position tolerance, metres.
     pub scene_size: f64,
     /// Offset added to file times to get source times (non-zero only with [`TimeOrigin::Zero`]).
     pub time_offset: f64,
+}
+
+/// The largest error of one interpolation over a [`TimelineSpan`], measured densely.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SpanError {
+    /// Largest angle between the interpolated and the exact rotation, radians.
+    pub rotation_rad: f64,
+    /// Largest distance between the interpolated and the exact node position, metres.
+    pub position: f64,
+    /// Largest distance between interpolated and exact positions of the cuboid's 8 corners
+    /// (`±half extents` in body coordinates), metres.
+    pub vertex: f64,
+    /// File time (seconds) of [`SpanError::vertex`].
+    pub vertex_time: f64,
+}
+
+/// A span where the motion changes too fast for [`ExportOptions::fps_hint`]'s spacing: the
+/// adaptive tolerance is not met there, by the errors given.
+///
+/// The errors are measured between the written samples at times refined (from 32 even points per
+/// sample interval, by bisection to depth 16) until the exact cuboid's corners move less than
+/// `max(vertex tolerance, 1 % of the error found so far)` plus the interpolation's own share
+/// between neighbouring points; the vertex tolerance is `position tolerance + rotation tolerance
+/// · |corner|`. Sample intervals of the span that are less than 10 minimum spacings apart are
+/// reported as one span.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimelineSpan {
+    /// File time where the span starts (a sample time), seconds.
+    pub start: f64,
+    /// File time where it ends (a sample time), seconds.
+    pub end: f64,
+    /// What Blender's interpolation ([`blender_lerp`], translations linear) shows.
+    pub blender: SpanError,
+    /// What glTF's `LINEAR` (slerp, translations linear; three.js) shows.
+    pub slerp: SpanError,
+}
+
+/// Blender's interpolation of two rotation keys: each quaternion component linearly, then
+/// normalised (Blender normalises an object's `rotation_quaternion` before use), with `b`'s sign
+/// flipped to `a`'s hemisphere as Blender's glTF importer does (`dot < 0` ⇒ `−b`). With
+/// `a·b ≥ 0` the unnormalised lerp's length stays ≥ √½, so it never passes near zero.
+pub fn blender_lerp(a: DQuat, b: DQuat, u: f64) -> DQuat {
+    let b = if a.dot(b) < 0.0 { -b } else { b };
+    (a * (1.0 - u) + b * u).normalize()
 }
 
 /// One animation key exactly as written to the file.
@@ -263,6 +368,7 @@ pub struct Export {
     keys: Vec<Key>,
     samples: Vec<f64>,
     stats: ExportStats,
+    spans: Vec<TimelineSpan>,
     animated_node: usize,
 }
 
@@ -311,6 +417,12 @@ impl Export {
         self.stats
     }
 
+    /// Where the motion changes too fast for [`ExportOptions::fps_hint`]'s spacing, in time
+    /// order; empty when the tolerance was met everywhere.
+    pub fn timeline_spans(&self) -> &[TimelineSpan] {
+        &self.spans
+    }
+
     /// Index (in the glTF `nodes` array) of the animated cuboid node.
     pub fn animated_node_index(&self) -> usize {
         self.animated_node
@@ -341,6 +453,7 @@ pub fn export(
         samples: sampled.keys.iter().map(|k| f64::from(k.time)).collect(),
         keys: sampled.keys,
         stats: sampled.stats,
+        spans: sampled.spans,
         animated_node: built.animated_node,
     })
 }

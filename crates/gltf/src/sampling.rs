@@ -5,7 +5,10 @@
 
 use glam::{DQuat, DVec3};
 
-use crate::{ExportError, ExportOptions, ExportStats, Key, Pose, PoseSource, Sampling, TimeOrigin, Tolerance};
+use crate::{
+    ExportError, ExportOptions, ExportStats, Key, Pose, PoseSource, Sampling, SpanError, TimeOrigin, TimelineSpan,
+    Tolerance, blender_lerp, min_sample_spacing,
+};
 
 /// Interior test points (fractions of an interval) checked first.
 const PRIMARY: [f64; 7] = [1.0 / 8.0, 2.0 / 8.0, 3.0 / 8.0, 4.0 / 8.0, 5.0 / 8.0, 6.0 / 8.0, 7.0 / 8.0];
@@ -21,6 +24,15 @@ const ACCEPT_MARGIN: f64 = 0.95;
 const MAX_DEPTH: u32 = 40;
 /// A rotation quaternion whose length is off by more than this is an error, not rounding.
 const UNIT_SLACK: f64 = 1e-3;
+/// Even test points per sample interval of a [`TimelineSpan`] before refinement.
+const SPAN_POINTS: usize = 32;
+/// Bisection depth cap of a span's test points (below the even ones).
+const SPAN_DEPTH: u32 = 16;
+/// Refine a span's test points until the cuboid moves less than this fraction of the largest
+/// error found (or the vertex tolerance, if larger) between neighbours.
+const SPAN_RESOLUTION: f64 = 0.01;
+/// Timeline-limited sample intervals less than this many minimum spacings apart form one span.
+const SPAN_GAP: f64 = 10.0;
 
 /// The result of sampling.
 pub(crate) struct Sampled {
@@ -31,6 +43,8 @@ pub(crate) struct Sampled {
     /// Keyframe poses (source time, exact pose), in time order; empty unless keyframe cuboids
     /// were asked for.
     pub keyframes: Vec<(f64, Pose)>,
+    /// Where the fps hint's spacing kept the tolerance from being met.
+    pub spans: Vec<TimelineSpan>,
 }
 
 /// Slerp between unit quaternions along the shorter arc (glTF `LINEAR` for rotations).
@@ -139,7 +153,8 @@ impl Evaluator<'_> {
         for &u in fractions {
             let t = ta + u * (tb - ta);
             let exact = self.pose(t)?;
-            let rot = rotation_angle(slerp(qa, qb, u), exact.rotation);
+            let rot = rotation_angle(slerp(qa, qb, u), exact.rotation)
+                .max(rotation_angle(blender_lerp(qa, qb, u), exact.rotation));
             let pos = pa.lerp(pb, u).distance(exact.translation);
             m.merge(&Measure { rot, rot_time: t, pos, pos_time: t });
         }
@@ -214,8 +229,16 @@ fn f32_at_most(x: f64) -> f64 {
     if f64::from(f) > x { f64::from(f.next_down()) } else { f64::from(f) }
 }
 
-/// Sorted, de-duplicated file times of the keyframes, always including both ends.
-fn knot_times(source: &dyn PoseSource, grid: &TimeGrid, start: f64, end: f64) -> Result<Vec<f64>, ExportError> {
+/// Sorted, de-duplicated file times of the keyframes, always including both ends; with a
+/// minimum spacing `min_dt > 0`, a knot closer than that to the previous one is dropped (the end
+/// is kept, dropping its predecessor instead; the start always stays).
+fn knot_times(
+    source: &dyn PoseSource,
+    grid: &TimeGrid,
+    start: f64,
+    end: f64,
+    min_dt: f64,
+) -> Result<Vec<f64>, ExportError> {
     let slack = 1e-9 * (start.abs() + end.abs() + (end - start));
     let mut knots = vec![grid.lo, grid.hi];
     for t in source.keyframe_times() {
@@ -226,6 +249,24 @@ fn knot_times(source: &dyn PoseSource, grid: &TimeGrid, start: f64, end: f64) ->
     }
     knots.sort_by(f64::total_cmp);
     knots.dedup();
+    if min_dt > 0.0 {
+        let mut spaced: Vec<f64> = Vec::with_capacity(knots.len());
+        for &t in &knots {
+            match spaced.last() {
+                Some(&last) if t - last < min_dt => {
+                    if t == grid.hi && spaced.len() > 1 {
+                        spaced.pop();
+                        spaced.push(t);
+                    }
+                }
+                _ => spaced.push(t),
+            }
+        }
+        if spaced.last() != Some(&grid.hi) {
+            spaced.push(grid.hi);
+        }
+        knots = spaced;
+    }
     Ok(knots)
 }
 
@@ -251,7 +292,8 @@ pub(crate) fn sample(
 ) -> Result<Sampled, ExportError> {
     let (start, end) = source.time_range();
     let grid = TimeGrid::new(start, end, opts.time_origin)?;
-    let knots = knot_times(source, &grid, start, end)?;
+    let min_dt = opts.fps_hint.map_or(0.0, |fps| min_sample_spacing(fps, grid.hi));
+    let knots = knot_times(source, &grid, start, end, min_dt)?;
     let size = scene_size(source, opts)?;
     if !progress(0.0) {
         return Err(ExportError::Cancelled);
@@ -266,18 +308,25 @@ pub(crate) fn sample(
         progress,
     };
 
-    let (mut keys, measure, tolerance, unconverged) = match opts.sampling {
+    let (mut keys, measure, tolerance, unconverged, limited) = match opts.sampling {
         Sampling::Adaptive { rotation_tol_rad, position_tol_rel } => {
             let tol = Tolerance { rotation_rad: rotation_tol_rad, position: position_tol_rel * size };
-            let (keys, m, unconverged) = adaptive(&mut eval, &knots, &tol, opts.max_samples)?;
-            (keys, m, Some(tol), unconverged)
+            let (keys, m, unconverged, limited) = adaptive(&mut eval, &knots, &tol, opts.max_samples, min_dt)?;
+            (keys, m, Some(tol), unconverged, limited)
         }
         Sampling::FixedRate { fps } => {
-            let (keys, m) = fixed_rate(&mut eval, &grid, &knots, fps, opts.max_samples)?;
-            (keys, m, None, 0)
+            let (keys, m) = fixed_rate(&mut eval, &grid, &knots, fps, opts.max_samples, min_dt)?;
+            (keys, m, None, 0, Vec::new())
         }
     };
+    // After the spacing: consecutive written keys are sign-consistent, so neither slerp nor
+    // Blender's per-component lerp (whose length stays >= sqrt(1/2) for a non-negative dot
+    // product) passes near the zero quaternion.
     make_sign_continuous(&mut keys);
+    let spans = match tolerance {
+        Some(tol) if !limited.is_empty() => timeline_spans(&mut eval, &limited, &tol, opts, min_dt)?,
+        _ => Vec::new(),
+    };
 
     let mut keyframes = Vec::new();
     if opts.keyframe_cuboids {
@@ -297,15 +346,17 @@ pub(crate) fn sample(
         max_position_error: measure.pos,
         max_position_error_time: measure.pos_time,
         tolerance,
-        converged: unconverged == 0,
+        converged: unconverged == 0 && limited.is_empty(),
         unconverged_intervals: unconverged,
+        timeline_limited_intervals: limited.len(),
+        min_spacing: min_dt,
         pose_evaluations: eval.evaluations,
         scene_size: size,
         time_offset: grid.offset,
     };
     eval.done = 1.0;
     eval.report()?;
-    Ok(Sampled { keys, stats, keyframes })
+    Ok(Sampled { keys, stats, keyframes, spans })
 }
 
 /// An interval waiting to be checked.
@@ -317,19 +368,32 @@ struct Pending {
     depth: u32,
 }
 
-/// Adaptive bisection between consecutive knots. Returns the keys, the largest errors measured on
-/// the accepted intervals, and the number of intervals that hit the refinement cap.
+/// An accepted sample interval that is out of tolerance because splitting it would put samples
+/// closer than the minimum spacing.
+struct Limited {
+    ta: f64,
+    ka: Key,
+    tb: f64,
+    kb: Key,
+}
+
+/// Adaptive bisection between consecutive knots, never splitting an interval into halves shorter
+/// than `min_dt`. Returns the keys, the largest errors measured on the accepted intervals, the
+/// number of intervals that hit the refinement cap, and the intervals the spacing kept out of
+/// tolerance (in time order).
 fn adaptive(
     eval: &mut Evaluator<'_>,
     knots: &[f64],
     tol: &Tolerance,
     max_samples: usize,
-) -> Result<(Vec<Key>, Measure, usize), ExportError> {
+    min_dt: f64,
+) -> Result<(Vec<Key>, Measure, usize, Vec<Limited>), ExportError> {
     let span = knots[knots.len() - 1] - knots[0];
     let first = quantize(knots[0], &eval.pose(knots[0])?);
     let mut keys = vec![first];
     let mut total = Measure { rot_time: knots[0], pos_time: knots[0], ..Measure::default() };
     let mut unconverged = 0;
+    let mut limited = Vec::new();
     let mut stack: Vec<Pending> = Vec::new();
     for pair in knots.windows(2) {
         let (ta, tb) = (pair[0], pair[1]);
@@ -338,7 +402,9 @@ fn adaptive(
         stack.push(Pending { ta, ka, tb, kb, depth: 0 });
         while let Some(p) = stack.pop() {
             let mid = f64::from((p.ta + 0.5 * (p.tb - p.ta)) as f32);
-            let can_split = p.depth < MAX_DEPTH && mid > p.ta && mid < p.tb;
+            let resolvable = p.depth < MAX_DEPTH && mid > p.ta && mid < p.tb;
+            let spaced = mid - p.ta >= min_dt && p.tb - mid >= min_dt;
+            let can_split = resolvable && spaced;
             let mut m = eval.measure(p.ta, &p.ka, p.tb, &p.kb, &PRIMARY)?;
             if m.within(tol) || !can_split {
                 m.merge(&eval.measure(p.ta, &p.ka, p.tb, &p.kb, &SECONDARY)?);
@@ -354,14 +420,18 @@ fn adaptive(
                 continue;
             }
             if !m.within(tol) {
-                unconverged += 1;
+                if resolvable {
+                    limited.push(Limited { ta: p.ta, ka: p.ka, tb: p.tb, kb: p.kb });
+                } else {
+                    unconverged += 1;
+                }
             }
             total.merge(&m);
             keys.push(p.kb);
             eval.advance((p.tb - p.ta) / span)?;
         }
     }
-    Ok((keys, total, unconverged))
+    Ok((keys, total, unconverged, limited))
 }
 
 /// Fixed-rate samples merged with the knots; the errors are measured for the stats.
@@ -371,6 +441,7 @@ fn fixed_rate(
     knots: &[f64],
     fps: f64,
     max_samples: usize,
+    min_dt: f64,
 ) -> Result<(Vec<Key>, Measure), ExportError> {
     let span = grid.hi - grid.lo;
     let frames = (span * fps + 1e-9).floor();
@@ -378,12 +449,26 @@ fn fixed_rate(
         return Err(ExportError::TooManySamples { limit: max_samples });
     }
     let frames = frames as usize;
-    let mut times: Vec<f64> = (0..=frames)
-        .map(|k| f64::from((grid.lo + k as f64 / fps) as f32).clamp(grid.lo, grid.hi))
-        .chain(knots.iter().copied())
+    let mut tagged: Vec<(f64, bool)> = (0..=frames)
+        .map(|k| (f64::from((grid.lo + k as f64 / fps) as f32).clamp(grid.lo, grid.hi), false))
+        .chain(knots.iter().map(|&t| (t, true)))
         .collect();
-    times.sort_by(f64::total_cmp);
-    times.dedup();
+    tagged.sort_by(|a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)));
+    // Knots always stay; a frame closer than `min_dt` (or equal) to a kept neighbour is dropped.
+    let mut kept: Vec<(f64, bool)> = Vec::with_capacity(tagged.len());
+    for (t, knot) in tagged {
+        if knot {
+            while kept.last().is_some_and(|&(last, last_knot)| !last_knot && t - last < min_dt.max(f64::MIN_POSITIVE)) {
+                kept.pop();
+            }
+            if kept.last().is_none_or(|&(last, _)| last < t) {
+                kept.push((t, true));
+            }
+        } else if kept.last().is_none_or(|&(last, _)| t - last >= min_dt.max(f64::MIN_POSITIVE)) {
+            kept.push((t, false));
+        }
+    }
+    let times: Vec<f64> = kept.into_iter().map(|(t, _)| t).collect();
     if times.len() > max_samples {
         return Err(ExportError::TooManySamples { limit: max_samples });
     }
@@ -399,6 +484,117 @@ fn fixed_rate(
         eval.advance((tb - ta) / span)?;
     }
     Ok((keys, total))
+}
+
+/// The 8 corners of the cuboid, body coordinates.
+fn corners(half: [f64; 3]) -> [DVec3; 8] {
+    std::array::from_fn(|i| {
+        let s = |bit: usize| if i & (1 << bit) == 0 { -1.0 } else { 1.0 };
+        DVec3::new(s(0) * half[0], s(1) * half[1], s(2) * half[2])
+    })
+}
+
+/// Largest distance between the corners placed by two poses.
+fn corner_distance(corners: &[DVec3; 8], qa: DQuat, pa: DVec3, qb: DQuat, pb: DVec3) -> f64 {
+    corners.iter().map(|&c| (qa * c + pa).distance(qb * c + pb)).fold(0.0, f64::max)
+}
+
+/// One test point of a span: the exact pose at file time `t`.
+#[derive(Clone, Copy)]
+struct SpanPoint {
+    u: f64,
+    t: f64,
+    pose: Pose,
+}
+
+/// Both interpolations' errors at a test point, merged into `blender` and `slerp`.
+fn span_errors(
+    p: &SpanPoint,
+    keys: (DQuat, DVec3, DQuat, DVec3),
+    corners: &[DVec3; 8],
+    blender: &mut SpanError,
+    slerped: &mut SpanError,
+) {
+    let (qa, pa, qb, pb) = keys;
+    let x = pa.lerp(pb, p.u);
+    let exact = p.pose;
+    for (q, e) in [(blender_lerp(qa, qb, p.u), blender), (slerp(qa, qb, p.u), slerped)] {
+        e.rotation_rad = e.rotation_rad.max(rotation_angle(q, exact.rotation));
+        e.position = e.position.max(x.distance(exact.translation));
+        let v = corner_distance(corners, q, x, exact.rotation, exact.translation);
+        if v > e.vertex {
+            e.vertex = v;
+            e.vertex_time = p.t;
+        }
+    }
+}
+
+/// Groups the timeline-limited intervals into spans and measures each densely (see
+/// [`TimelineSpan`]).
+fn timeline_spans(
+    eval: &mut Evaluator<'_>,
+    limited: &[Limited],
+    tol: &Tolerance,
+    opts: &ExportOptions,
+    min_dt: f64,
+) -> Result<Vec<TimelineSpan>, ExportError> {
+    let corners = corners(opts.cuboid_half_extents);
+    let radius = corners[0].length();
+    let vertex_tol = tol.position + tol.rotation_rad * radius;
+    let mut spans: Vec<TimelineSpan> = Vec::new();
+    for l in limited {
+        let (qa, pa) = key_pose(&l.ka);
+        let (qb, pb) = key_pose(&l.kb);
+        // How far either interpolation moves a corner over the whole interval (an upper bound:
+        // the rotation between the keys times the corner's radius, plus the translation).
+        let interp_move = rotation_angle(qa, qb) * radius + pa.distance(pb);
+        let mut blender = SpanError { vertex_time: l.ta, ..SpanError::default() };
+        let mut slerped = blender;
+        let point = |eval: &mut Evaluator<'_>, u: f64| -> Result<SpanPoint, ExportError> {
+            let t = l.ta + u * (l.tb - l.ta);
+            Ok(SpanPoint { u, t, pose: eval.pose(t)? })
+        };
+        let mut stack: Vec<(SpanPoint, SpanPoint, u32)> = Vec::new();
+        let mut prev = point(eval, 0.0)?;
+        span_errors(&prev, (qa, pa, qb, pb), &corners, &mut blender, &mut slerped);
+        for i in 1..=SPAN_POINTS {
+            let next = point(eval, i as f64 / SPAN_POINTS as f64)?;
+            span_errors(&next, (qa, pa, qb, pb), &corners, &mut blender, &mut slerped);
+            stack.push((prev, next, 0));
+            prev = next;
+        }
+        while let Some((a, b, depth)) = stack.pop() {
+            let moved =
+                corner_distance(&corners, a.pose.rotation, a.pose.translation, b.pose.rotation, b.pose.translation)
+                    + (b.u - a.u) * interp_move;
+            let wanted = vertex_tol.max(SPAN_RESOLUTION * blender.vertex.max(slerped.vertex));
+            if moved <= wanted || depth >= SPAN_DEPTH {
+                continue;
+            }
+            let mid = point(eval, 0.5 * (a.u + b.u))?;
+            span_errors(&mid, (qa, pa, qb, pb), &corners, &mut blender, &mut slerped);
+            stack.push((a, mid, depth + 1));
+            stack.push((mid, b, depth + 1));
+        }
+        match spans.last_mut() {
+            Some(s) if l.ta - s.end < SPAN_GAP * min_dt => {
+                s.end = l.tb;
+                merge_span_error(&mut s.blender, &blender);
+                merge_span_error(&mut s.slerp, &slerped);
+            }
+            _ => spans.push(TimelineSpan { start: l.ta, end: l.tb, blender, slerp: slerped }),
+        }
+    }
+    Ok(spans)
+}
+
+fn merge_span_error(into: &mut SpanError, other: &SpanError) {
+    into.rotation_rad = into.rotation_rad.max(other.rotation_rad);
+    into.position = into.position.max(other.position);
+    if other.vertex > into.vertex {
+        into.vertex = other.vertex;
+        into.vertex_time = other.vertex_time;
+    }
 }
 
 /// Flips quaternion signs so that consecutive keys have a non-negative dot product.

@@ -1,13 +1,14 @@
 //! Sampling: tolerance met when checked densely, keyframes kept, sign continuity, fixed rate,
-//! convergence reporting, errors, progress and cancellation.
+//! convergence reporting, the fps hint's spacing for Blender's timeline (near a pole, close
+//! keyframes, Blender's playback), errors, progress and cancellation.
 
 mod common;
 
 use common::{Canonical, FnSource, dense_error, key_rotation};
 use g3motion_gltf::demo::DemoMotion;
 use g3motion_gltf::{
-    DEFAULT_POSITION_TOL_REL, DEFAULT_ROTATION_TOL_RAD, DQuat, DVec3, ExportError, ExportOptions, Key, Pose,
-    PoseSource, Sampling, TimeOrigin, Trajectory, export,
+    BLENDER_MERGE_THRESHOLD_FRAMES, DEFAULT_POSITION_TOL_REL, DEFAULT_ROTATION_TOL_RAD, DQuat, DVec3, ExportError,
+    ExportOptions, Key, Pose, PoseSource, Sampling, TimeOrigin, Trajectory, export, min_sample_spacing,
 };
 
 fn export_ok(source: &dyn PoseSource, opts: &ExportOptions) -> g3motion_gltf::Export {
@@ -150,14 +151,191 @@ fn a_discontinuous_motion_is_reported_as_not_converged() {
             translation: DVec3::ZERO,
         },
     };
-    let exported = export_ok(&jump, &ExportOptions::default());
+    // Without the fps hint's spacing, refinement runs into the f32 time resolution.
+    let exported = export_ok(&jump, &ExportOptions { fps_hint: None, ..ExportOptions::default() });
     let stats = exported.stats();
     assert!(!stats.converged);
     assert_eq!(stats.unconverged_intervals, 1);
+    assert_eq!(stats.timeline_limited_intervals, 0);
+    assert!(exported.timeline_spans().is_empty());
     assert!(stats.max_rotation_error_rad > 0.1, "{stats:?}");
     assert!((stats.max_rotation_error_time - 0.7).abs() < 1e-5, "{stats:?}");
     // Refinement stopped at the f32 time resolution, not at a huge sample count.
     assert!(stats.sample_count < 100, "{stats:?}");
+
+    // With the default hint (24 fps) the spacing stops it first: one timeline-limited interval,
+    // reported as a span around the jump. Slerp between its ends has turned u·1 rad at the
+    // fraction u of the span, so the largest error is max(u*, 1 − u*) rad at the jump (u*), and
+    // the corners (at |(±0.1, ±0.05)| = 0.1118 from the z axis) are 2 sin(error/2) · 0.1118 off.
+    let exported = export_ok(&jump, &ExportOptions::default());
+    let stats = exported.stats();
+    assert!(!stats.converged);
+    assert_eq!((stats.unconverged_intervals, stats.timeline_limited_intervals), (0, 1), "{stats:?}");
+    let spans = exported.timeline_spans();
+    assert_eq!(spans.len(), 1, "{spans:?}");
+    let span = spans[0];
+    assert!(span.start < 0.7 && span.end > 0.7 && span.end - span.start < 2.0 * stats.min_spacing, "{span:?}");
+    let u = (0.7 - span.start) / (span.end - span.start);
+    let rot = u.max(1.0 - u);
+    let at_corners = 2.0 * (0.5 * rot).sin() * 0.1f64.hypot(0.05);
+    // Blender's lerp-and-normalise turns by slightly other angles than slerp: 1e-2 rad for it.
+    for (e, slack) in [(span.slerp, 1e-4), (span.blender, 1e-2)] {
+        assert!((e.rotation_rad - rot).abs() < slack, "{e:?} vs {rot} rad");
+        assert!((e.vertex - at_corners).abs() < slack * 0.12, "{e:?} vs {at_corners}");
+        assert!((e.vertex_time - 0.7).abs() < 1e-6, "{e:?}");
+    }
+}
+
+/// A pose of a rational motion near its pole at `t = 1`: the quaternion polynomial
+/// `(t − 1) + ε i` passes within ε = 1e-5 of zero, so the body turns by π about x within a few ε,
+/// and the translation `ε² / ((t − 1)² + ε²)` along y makes a 1 m excursion of width ε.
+fn near_pole(t: f64) -> Pose {
+    const EPS: f64 = 1e-5;
+    let s = t - 1.0;
+    Pose {
+        rotation: DQuat::from_xyzw(EPS, 0.0, 0.0, s).normalize(),
+        translation: DVec3::new(0.0, EPS * EPS / (s * s + EPS * EPS), 0.0),
+    }
+}
+
+/// Blender's playback of `keys` at file time `t`: per-component lerp of the quaternion, written
+/// independently of the crate's `blender_lerp` (the importer's sign fix: flip a key whose dot
+/// product with the previous one is negative; then normalise, as Blender does before use).
+fn blender_played(keys: &[Key], t: f64) -> (DQuat, DVec3) {
+    let i = keys.partition_point(|k| f64::from(k.time) <= t).clamp(1, keys.len() - 1);
+    let (a, b) = (&keys[i - 1], &keys[i]);
+    let (ta, tb) = (f64::from(a.time), f64::from(b.time));
+    let u = ((t - ta) / (tb - ta)).clamp(0.0, 1.0);
+    let (qa, qb) = (key_rotation(a), key_rotation(b));
+    let qb = if qa.dot(qb) < 0.0 { -qb } else { qb };
+    let q = DQuat::from_xyzw(
+        qa.x * (1.0 - u) + qb.x * u,
+        qa.y * (1.0 - u) + qb.y * u,
+        qa.z * (1.0 - u) + qb.z * u,
+        qa.w * (1.0 - u) + qb.w * u,
+    )
+    .normalize();
+    let pa = DVec3::from_array(a.translation.map(f64::from));
+    let pb = DVec3::from_array(b.translation.map(f64::from));
+    (q, pa.lerp(pb, u))
+}
+
+/// The cuboid's corners with the default half extents.
+fn corners() -> Vec<DVec3> {
+    let [x, y, z] = ExportOptions::default().cuboid_half_extents;
+    (0..8)
+        .map(|i| {
+            let s = |bit: u32| if i & (1 << bit) == 0 { -1.0 } else { 1.0 };
+            DVec3::new(s(0) * x, s(1) * y, s(2) * z)
+        })
+        .collect()
+}
+
+/// Largest corner error of Blender's playback over `n` even times of `[t0, t1]`.
+fn blender_vertex_error(source: &dyn PoseSource, keys: &[Key], t0: f64, t1: f64, n: usize) -> f64 {
+    let corners = corners();
+    (0..=n)
+        .map(|i| {
+            let t = t0 + (t1 - t0) * i as f64 / n as f64;
+            let (q, p) = blender_played(keys, t);
+            let exact = source.pose(t);
+            corners.iter().map(|&c| (q * c + p).distance(exact.rotation * c + exact.translation)).fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn samples_are_never_closer_than_blenders_merge_threshold() {
+    let source = FnSource { range: (0.0, 2.0), keyframes: vec![0.5, 1.5], size: 2.0, pose: near_pole };
+    // Without a hint the sampler resolves the pole with samples far closer than any frame grid.
+    let free = export_ok(&source, &ExportOptions { fps_hint: None, ..ExportOptions::default() });
+    let free_gap = free.samples().windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min);
+    println!("no hint: {} samples, smallest gap {free_gap:.3e} s", free.samples().len());
+    assert!(free.stats().converged && free.timeline_spans().is_empty());
+    for fps in [24.0, 60.0] {
+        let min_dt = min_sample_spacing(fps, 2.0);
+        // More than Blender's 0.01 frame (with the stated 25 % margin).
+        assert!(min_dt * fps >= 1.25 * BLENDER_MERGE_THRESHOLD_FRAMES, "{min_dt} s at {fps} fps");
+        assert!(free_gap < min_dt, "the unhinted export must be denser than the hint allows");
+        let opts = ExportOptions { fps_hint: Some(fps), ..ExportOptions::default() };
+        let exported = export_ok(&source, &opts);
+        let stats = exported.stats();
+        assert_eq!(stats.min_spacing, min_dt);
+        let gap = exported.samples().windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min);
+        println!("{fps} fps: {} samples, smallest gap {gap:.3e} s >= {min_dt:.3e} s", stats.sample_count);
+        assert!(gap >= min_dt, "{fps} fps: samples {gap} s apart, less than {min_dt} s");
+        // Keyframes still appear.
+        for k in [0.5f32, 1.5] {
+            assert!(exported.keys().iter().any(|key| key.time == k), "keyframe {k} missing");
+        }
+        // Sign-consistent after spacing: Blender's lerp of neighbours never comes near zero.
+        for w in exported.keys().windows(2) {
+            let (a, b) = (key_rotation(&w[0]), key_rotation(&w[1]));
+            assert!(a.dot(b) >= 0.0 && ((a + b) * 0.5).length() >= 0.5f64.sqrt() - 1e-6);
+        }
+        // One span, around the pole, with the error Blender shows there (dense independent check).
+        let spans = exported.timeline_spans();
+        assert_eq!(spans.len(), 1, "{fps} fps: {spans:?}");
+        let span = spans[0];
+        assert!(span.start < 1.0 && span.end > 1.0, "{span:?}");
+        let dense = blender_vertex_error(&source, exported.keys(), span.start, span.end, 200_000);
+        println!("{fps} fps: span {span:?}; dense Blender error {dense:.4e}");
+        // Most of the 1 m excursion is between two spaced samples, so not in the file.
+        assert!(span.blender.position > 0.7 && span.blender.position <= 1.0, "{span:?}");
+        assert!((span.blender.vertex - dense).abs() <= 0.02 * dense, "stated {} vs dense {dense}", span.blender.vertex);
+        assert!((span.blender.vertex_time - 1.0).abs() < 1e-4, "{span:?}");
+        assert!(stats.timeline_limited_intervals >= 1 && !stats.converged);
+        // Outside the span Blender's playback is within the tolerance (vertex: position tolerance
+        // + rotation tolerance × corner radius).
+        let tol = 1e-4 * 2.0 + 1e-4 * corners()[0].length();
+        let before = blender_vertex_error(&source, exported.keys(), 0.0, span.start, 20_000);
+        let after = blender_vertex_error(&source, exported.keys(), span.end, 2.0, 20_000);
+        assert!(before <= tol && after <= tol, "{fps} fps: {before:.3e}, {after:.3e} > {tol:.3e}");
+    }
+}
+
+#[test]
+fn a_smooth_motion_has_no_timeline_spans_and_blender_plays_it_within_tolerance() {
+    let motion = DemoMotion::new();
+    let (t0, t1) = motion.time_range();
+    let tol = DEFAULT_POSITION_TOL_REL * motion.scene_size() + DEFAULT_ROTATION_TOL_RAD * corners()[0].length();
+    for fps in [24.0, 60.0] {
+        let exported = export_ok(&motion, &ExportOptions { fps_hint: Some(fps), ..ExportOptions::default() });
+        assert!(exported.timeline_spans().is_empty() && exported.stats().converged);
+        let err = blender_vertex_error(&motion, exported.keys(), t0, t1, 20_000);
+        println!("{fps} fps: Blender's vertex error {err:.3e} (tolerance {tol:.3e})");
+        assert!(err <= tol, "{fps} fps: {err} > {tol}");
+    }
+}
+
+#[test]
+fn close_keyframes_are_merged_to_the_spacing_and_fixed_rate_frames_give_way_to_keyframes() {
+    let source = FnSource {
+        range: (0.0, 1.0),
+        // 0.0002 s apart (less than 0.0125 frame at 24 fps); 0.9999 next to the end.
+        keyframes: vec![0.3, 0.3002, 0.9999],
+        size: 1.0,
+        pose: |t: f64| Pose { rotation: DQuat::from_rotation_z(t), translation: DVec3::new(t, 0.0, 0.0) },
+    };
+    let min_dt = min_sample_spacing(24.0, 1.0);
+    for sampling in [Sampling::ADAPTIVE_DEFAULT, Sampling::FixedRate { fps: 30.0 }] {
+        let exported = export_ok(&source, &ExportOptions { sampling, ..ExportOptions::default() });
+        let times = exported.samples();
+        assert!(times.windows(2).all(|w| w[1] - w[0] >= min_dt), "{sampling:?}: {times:?}");
+        assert!(times.contains(&f64::from(0.3f32)) && !times.contains(&f64::from(0.3002f32)), "{sampling:?}");
+        assert_eq!(*times.last().unwrap(), 1.0);
+        assert!(!times.contains(&f64::from(0.9999f32)), "{sampling:?}");
+        assert!(exported.timeline_spans().is_empty());
+    }
+    // A fixed-rate frame 0.0001 s from a keyframe gives way to it.
+    let near_frame = FnSource { keyframes: vec![0.1001], ..source };
+    let exported = export_ok(
+        &near_frame,
+        &ExportOptions { sampling: Sampling::FixedRate { fps: 10.0 }, ..ExportOptions::default() },
+    );
+    let times = exported.samples();
+    assert!(times.contains(&f64::from(0.1001f32)) && !times.contains(&f64::from(0.1f32)), "{times:?}");
+    assert!(times.windows(2).all(|w| w[1] - w[0] >= min_dt), "{times:?}");
 }
 
 #[test]
