@@ -77,6 +77,10 @@ enum Command {
         /// Also write the exact poses at check times (for the consumer tests).
         #[arg(long)]
         expected: Option<PathBuf>,
+        /// The frame rate a Blender import will use: sample times stay at least 0.0125 frame
+        /// apart at this rate (Blender merges keys 0.01 frame apart). 0 turns the spacing off.
+        #[arg(long, default_value_t = g3motion_gltf::DEFAULT_FPS_HINT, value_parser = commands::export::parse_fps_hint)]
+        fps_hint: f64,
     },
     /// Write the exact rational Bézier curves (degree 8) of body points' trajectories as JSON.
     ///
@@ -112,10 +116,11 @@ fn main() -> ExitCode {
         Some(Command::Render { project, output, time, size, corners }) => {
             commands::render::run(&project, &output, time, size, corners)
         }
-        Some(Command::Export { project, output, fps, tolerance, keyframes, trajectories, expected }) => {
+        Some(Command::Export { project, output, fps, tolerance, keyframes, trajectories, expected, fps_hint }) => {
             let rate = fps.map_or(commands::export::Rate::Tolerance(tolerance), commands::export::Rate::Fps);
             let extras = commands::export::Extras { keyframes, trajectories };
-            commands::export::run(&project, &output, rate, extras, expected.as_deref())
+            let timing = commands::export::Timing { rate, fps_hint: (fps_hint > 0.0).then_some(fps_hint) };
+            commands::export::run(&project, &output, timing, extras, expected.as_deref())
         }
         Some(Command::ExportCurves { project, output, points }) => commands::curves::run(&project, &output, &points),
     };

@@ -249,3 +249,53 @@ fn check_warns_where_the_quaternion_norm_dips() {
         assert!(!text.contains("near a pole"), "example {k}: {text}");
     }
 }
+
+#[test]
+fn export_warns_where_blenders_timeline_cannot_hold_the_motion() {
+    // Example 4 passes within 1e-5 of a pole twice (just after t = 0 and near t = 1.2475 s): at
+    // 24 fps Blender keeps no samples closer than 0.52 ms, so the export warns there, naming the
+    // span and the error. Example 2 has no near pole: no warning.
+    let export = |n: u32, hint: &str| {
+        let glb = tmp(&format!("timeline{n}-{hint}.glb"));
+        let expected = tmp(&format!("timeline{n}-{hint}.expected.json"));
+        let p = example(n);
+        let out = run(&[
+            "export",
+            p.to_str().unwrap(),
+            "-o",
+            glb.to_str().unwrap(),
+            "--fps-hint",
+            hint,
+            "--expected",
+            expected.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&expected).unwrap()).unwrap();
+        (String::from_utf8_lossy(&out.stderr).into_owned(), v)
+    };
+    for hint in ["24", "60"] {
+        let (stderr, v) = export(4, hint);
+        let warnings: Vec<&str> = stderr.lines().filter(|l| l.starts_with("warning: t = ")).collect();
+        assert_eq!(warnings.len(), 2, "{stderr}");
+        assert!(warnings[0].contains(&format!("Blender's timeline at {hint} fps")), "{stderr}");
+        assert!(warnings[1].contains(" .. 1.24") || warnings[1].contains(" .. 1.25"), "{stderr}");
+        let spans = v["blender"]["near_pole_spans"].as_array().unwrap();
+        assert_eq!(spans.len(), 2);
+        // The stated error is what the warning prints, and it is large (the body swings round).
+        let vertex = spans[1]["blender"]["vertex"].as_f64().unwrap();
+        assert!(vertex > 1.0, "{spans:?}");
+        assert!(warnings[1].contains(&format!("up to {vertex:.3} m off")), "{stderr}");
+        assert_eq!(v["blender"]["fps_hint"].as_f64(), Some(hint.parse().unwrap()));
+
+        let (stderr, v) = export(2, hint);
+        assert!(!stderr.contains("warning"), "{stderr}");
+        assert_eq!(v["blender"]["near_pole_spans"].as_array().map(Vec::len), Some(0));
+    }
+    // 0 turns the spacing off: Example 4's poles are then resolved, with no warning.
+    let (stderr, v) = export(4, "0");
+    assert!(!stderr.contains("warning"), "{stderr}");
+    assert!(v["blender"]["fps_hint"].is_null() && v["blender"]["min_sample_spacing"].as_f64() == Some(0.0));
+    let bad = run(&["export", example(2).to_str().unwrap(), "-o", "/dev/null", "--fps-hint=-1"]);
+    assert_eq!(bad.status.code(), Some(2)); // clap's usage error
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("not a frame rate"));
+}

@@ -3,7 +3,7 @@
 
 use crate::pose_source::MotionSource;
 use anyhow::{Result, anyhow};
-use g3motion_gltf::{ExportOptions, ExportStats, Sampling, Trajectory};
+use g3motion_gltf::{ExportOptions, ExportStats, Sampling, TimelineSpan, Trajectory};
 use g3motion_solver::{Motion, Project};
 use std::path::Path;
 use std::process::ExitCode;
@@ -17,6 +17,16 @@ pub enum Rate {
     Tolerance(f64),
 }
 
+/// When to sample: the rate, and the frame rate a Blender import will use.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Timing {
+    /// Fixed rate or adaptive tolerance.
+    pub rate: Rate,
+    /// Blender's scene rate: sample times stay [`g3motion_gltf::min_sample_spacing`] apart at
+    /// it (`None`: no spacing).
+    pub fps_hint: Option<f64>,
+}
+
 /// What to put in the file besides the animated cuboid.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Extras {
@@ -26,9 +36,51 @@ pub struct Extras {
     pub trajectories: bool,
 }
 
+/// What an export measured.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Exported {
+    /// Sample count and errors.
+    pub stats: ExportStats,
+    /// Where the motion changes too fast for the fps hint's sample spacing.
+    pub spans: Vec<TimelineSpan>,
+    /// The fps hint used (`None`: no spacing).
+    pub fps_hint: Option<f64>,
+}
+
+impl Exported {
+    /// One warning per [`TimelineSpan`] (empty when there is none): the time span and the
+    /// largest error a Blender import at the fps hint will show there, measured by the exporter
+    /// (Blender's per-component quaternion lerp between the spaced samples against the exact
+    /// motion, at the cuboid's corners, with the node's rotation and position errors).
+    pub fn warnings(&self) -> Vec<String> {
+        let fps = self.fps_hint.unwrap_or(0.0);
+        self.spans
+            .iter()
+            .map(|s| {
+                let b = &s.blender;
+                format!(
+                    "warning: t = {:.6} .. {:.6} s: the motion changes too fast for Blender's timeline at {fps} fps \
+                     (samples kept {:.3} ms apart, Blender merges keys 0.01 frame apart); a Blender import is up \
+                     to {:.3} m off there at the cuboid's corners (at t = {:.6} s; rotation {:.3} rad, position \
+                     {:.3} m; scene size {:.3} m)",
+                    s.start,
+                    s.end,
+                    1e3 * self.stats.min_spacing,
+                    b.vertex,
+                    b.vertex_time,
+                    b.rotation_rad,
+                    b.position,
+                    self.stats.scene_size,
+                )
+            })
+            .collect()
+    }
+}
+
 /// Exports `motion` of `project` to `out` (.glb or .gltf), reporting progress in `[0, 1]` to
 /// `progress`, which returns `false` to cancel; optionally writes the exact poses at check times
-/// to `expected` (for the consumer tests).
+/// to `expected` (for the consumer tests). [`Timing::fps_hint`] keeps sample times far enough
+/// apart for Blender's timeline.
 ///
 /// # Errors
 /// Invalid options, a cancelled export, or a file that cannot be written (named).
@@ -36,12 +88,13 @@ pub fn export_file(
     project: &Project,
     motion: &Motion,
     out: &Path,
-    rate: Rate,
+    timing: Timing,
     extras: Extras,
     expected: Option<&Path>,
     progress: &mut dyn FnMut(f64) -> bool,
-) -> Result<ExportStats> {
+) -> Result<Exported> {
     let source = MotionSource::new(project, motion);
+    let Timing { rate, fps_hint } = timing;
     let sampling = match rate {
         Rate::Fps(fps) => Sampling::FixedRate { fps },
         Rate::Tolerance(tol) => Sampling::Adaptive { rotation_tol_rad: tol, position_tol_rel: 1e-4 },
@@ -51,6 +104,7 @@ pub fn export_file(
         cuboid_half_extents: project.cuboid_half_extents,
         keyframe_cuboids: extras.keyframes,
         name: if project.name.is_empty() { "g3motion".into() } else { project.name.clone() },
+        fps_hint,
         ..ExportOptions::default()
     };
     if extras.trajectories {
@@ -71,7 +125,20 @@ pub fn export_file(
         std::fs::write(exp, serde_json::to_string_pretty(&doc)?)
             .map_err(|e| anyhow!("{}: cannot write: {e}", exp.display()))?;
     }
-    Ok(export.stats())
+    Ok(Exported { stats: export.stats(), spans: export.timeline_spans().to_vec(), fps_hint })
+}
+
+/// Parses `--fps-hint`: a finite frame rate `>= 0` (0: no spacing).
+///
+/// # Errors
+/// Not a number, negative or not finite.
+pub fn parse_fps_hint(s: &str) -> std::result::Result<f64, String> {
+    let fps: f64 = s.trim().parse().map_err(|e| format!("`{s}` is not a number: {e}"))?;
+    if fps.is_finite() && fps >= 0.0 {
+        Ok(fps)
+    } else {
+        Err(format!("`{s}` is not a frame rate (a finite number >= 0; 0 turns the spacing off)"))
+    }
 }
 
 /// A one-line summary of an export.
@@ -86,11 +153,14 @@ pub fn summary(out: &Path, st: &ExportStats, all_admissible: bool) -> String {
     )
 }
 
-/// Runs the subcommand.
-pub fn run(path: &Path, out: &Path, rate: Rate, extras: Extras, expected: Option<&Path>) -> Result<ExitCode> {
+/// Runs the subcommand; the warnings of [`Exported::warnings`] go to stderr after the summary.
+pub fn run(path: &Path, out: &Path, timing: Timing, extras: Extras, expected: Option<&Path>) -> Result<ExitCode> {
     let (project, motion) = super::motion(path)?;
-    let st = export_file(&project, &motion, out, rate, extras, expected, &mut |_| true)
+    let done = export_file(&project, &motion, out, timing, extras, expected, &mut |_| true)
         .map_err(|e| anyhow!("{}: {e:#}", path.display()))?;
-    eprintln!("{}", summary(out, &st, motion.all_admissible()));
+    eprintln!("{}", summary(out, &done.stats, motion.all_admissible()));
+    for w in done.warnings() {
+        eprintln!("{w}");
+    }
     Ok(ExitCode::SUCCESS)
 }

@@ -1,7 +1,7 @@
 //! File > Export: the glTF export of the command line (`commands::export::export_file`) on a
 //! worker thread, with a progress bar, cancel, and the result reported in the window.
 
-use crate::commands::export::{Extras, Rate, export_file, summary};
+use crate::commands::export::{Extras, Rate, Timing, export_file, summary};
 use egui::{Color32, RichText};
 use g3motion_solver::{Motion, Project};
 use std::path::PathBuf;
@@ -11,7 +11,8 @@ use std::sync::mpsc;
 
 enum Msg {
     Progress(f64),
-    Done(Result<String, String>),
+    /// The summary and the warnings, or the error.
+    Done(Result<(String, Vec<String>), String>),
 }
 
 struct Job {
@@ -34,9 +35,15 @@ pub struct ExportPanel {
     pub fps: f64,
     /// Extra nodes.
     pub extras: Extras,
+    /// The frame rate a Blender import will use; sample times stay far enough apart for its
+    /// timeline (0: no spacing). See [`g3motion_gltf::min_sample_spacing`].
+    pub fps_hint: f64,
     job: Option<Job>,
     /// The last result: a summary, or the error.
     pub last: Option<Result<String, String>>,
+    /// The last export's warnings (the command line's, where Blender's timeline cannot hold the
+    /// motion).
+    pub warnings: Vec<String>,
 }
 
 impl Default for ExportPanel {
@@ -48,8 +55,10 @@ impl Default for ExportPanel {
             tolerance: 1e-4,
             fps: 30.0,
             extras: Extras { keyframes: true, trajectories: true },
+            fps_hint: g3motion_gltf::DEFAULT_FPS_HINT,
             job: None,
             last: None,
+            warnings: Vec::new(),
         }
     }
 }
@@ -81,19 +90,21 @@ impl ExportPanel {
         let out = PathBuf::from(self.path.trim());
         let rate = if self.adaptive { Rate::Tolerance(self.tolerance) } else { Rate::Fps(self.fps) };
         let extras = self.extras;
+        let timing = Timing { rate, fps_hint: (self.fps_hint > 0.0).then_some(self.fps_hint) };
         std::thread::spawn(move || {
             let result = Motion::new(&project).map_err(|e| e.to_string()).and_then(|motion| {
                 let mut progress = |f: f64| {
                     let _ = tx.send(Msg::Progress(f));
                     !stop.load(Ordering::Relaxed)
                 };
-                export_file(&project, &motion, &out, rate, extras, None, &mut progress)
-                    .map(|st| summary(&out, &st, motion.all_admissible()))
+                export_file(&project, &motion, &out, timing, extras, None, &mut progress)
+                    .map(|done| (summary(&out, &done.stats, motion.all_admissible()), done.warnings()))
                     .map_err(|e| format!("{e:#}"))
             });
             let _ = tx.send(Msg::Done(result));
         });
         self.last = None;
+        self.warnings.clear();
         self.job = Some(Job { rx, cancel, progress: 0.0 });
     }
 
@@ -104,7 +115,10 @@ impl ExportPanel {
             match m {
                 Msg::Progress(f) => job.progress = f,
                 Msg::Done(r) => {
-                    self.last = Some(r);
+                    self.last = Some(r.map(|(summary, warnings)| {
+                        self.warnings = warnings;
+                        summary
+                    }));
                     self.job = None;
                     return;
                 }
@@ -152,6 +166,13 @@ impl ExportPanel {
                         egui::DragValue::new(&mut self.fps).range(1.0..=1000.0).suffix(" fps"),
                     );
                 });
+                ui.horizontal(|ui| {
+                    ui.label("Blender frame rate");
+                    ui.add(egui::DragValue::new(&mut self.fps_hint).range(0.0..=1000.0).suffix(" fps")).on_hover_text(
+                        "Sample times stay at least 0.0125 frame apart at this rate: Blender's importer merges keys \
+                         0.01 frame apart. 0 turns the spacing off.",
+                    );
+                });
                 ui.checkbox(&mut self.extras.keyframes, "Keyframe cuboids");
                 ui.checkbox(&mut self.extras.trajectories, "Centre trajectory (LINE_STRIP)");
             });
@@ -169,6 +190,9 @@ impl ExportPanel {
             match &self.last {
                 Some(Ok(s)) => {
                     ui.label(RichText::new(s).color(Color32::from_rgb(20, 120, 40)));
+                    for w in &self.warnings {
+                        ui.add(egui::Label::new(RichText::new(w).color(Color32::from_rgb(200, 120, 20))).wrap());
+                    }
                 }
                 Some(Err(e)) => {
                     ui.label(RichText::new(e).color(Color32::from_rgb(200, 35, 35)));
