@@ -5,8 +5,14 @@
 #      the command line, the editor through egui_kittest);
 #   3. the example projects and the 50-digit mpmath reference are regenerated and must equal the
 #      committed files;
-#   4. every example (the paper's four, the turntable, the door and slide) exported to .glb and .gltf: the Khronos glTF-Validator (0 errors, 0 warnings)
-#      and three.js's GLTFLoader + AnimationMixer in headless Chromium against the exact motion;
+#   4. every example (the paper's four, the turntable, the door and slide) exported to .glb and
+#      .gltf (sample spacing for Blender at the default --fps-hint 24): the Khronos glTF-Validator
+#      (0 errors, 0 warnings), three.js's GLTFLoader + AnimationMixer in headless Chromium, and
+#      Blender's own glTF importer (bpy 5.0.0, cuboid vertices over time) against the exact
+#      motion; then exported again with --fps-hint 60 and imported by Blender at 60 fps.
+#      Example 4's near poles cannot be held on Blender's timeline: its export warns, and the
+#      checks hold the times in those spans to the error the exporter states, printing WARNING
+#      lines (a pass with warnings); everything else is held to the tolerances;
 #   5. the editor in a real window under Xvfb: a screenshot is written and checked.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -36,12 +42,16 @@ for n in 1 2 3; do "$bin" solve "assets/examples/example$n.json" > "$out/example
 python3 tests/reference/examples_mpmath.py "$out/example1.solution.json" "$out/example2.solution.json" "$out/example3.solution.json" >/dev/null
 git diff --exit-code -- tests/reference/examples_reference.json
 
-step "glTF exports of every example: validator and three.js"
+step "glTF exports of every example: validator, three.js and Blender"
 for n in example1 example2 example3 example4 turntable door-and-slide; do
   p="assets/examples/$n.json"
   "$bin" export "$p" -o "$out/$n.glb" --keyframes --trajectories --expected "$out/$n.expected.json"
   "$bin" export "$p" -o "$out/$n.gltf"
   G3_CONSUMERS_NO_INSTALL=1 tests/gltf-consumers/run.sh "$out/$n.glb" "$out/$n.expected.json" "$out/$n.gltf"
+  echo "== Blender import at 60 fps"
+  "$bin" export "$p" -o "$out/$n.60fps.glb" --fps-hint 60 --expected "$out/$n.60fps.expected.json"
+  "${BLENDER_VENV:-tests/gltf-consumers/.venv-blender}/bin/python" tests/gltf-consumers/blender-check.py \
+    "$out/$n.60fps.glb" "$out/$n.60fps.expected.json" 2>&1 | grep -v '| INFO: '
 done
 
 step "headless render"

@@ -2,7 +2,9 @@
 # Installs everything g3motion's editor and tests need on a fresh Debian machine (run as root or
 # with sudo available): Mesa lavapipe (Vulkan without a GPU), Xvfb and screenshot tools, Debian's
 # Chromium (the three.js consumer check), Python's mpmath (the extended-precision reference),
-# and the pinned node packages of tests/gltf-consumers. Idempotent.
+# the pinned node packages of tests/gltf-consumers, and Blender as a Python module (bpy==5.0.0
+# from PyPI, ~380 MB, in the virtual environment tests/gltf-consumers/.venv-blender; needs
+# Python 3.11, which python3 is here). Idempotent.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 sudo=""
@@ -26,4 +28,5 @@ if [ "${#missing[@]}" -gt 0 ]; then
 fi
 python3 -c "import mpmath" 2>/dev/null || pip3 install -q mpmath 2>/dev/null || pip3 install -q --break-system-packages mpmath
 (cd "$here/gltf-consumers" && npm ci --no-audit --no-fund --loglevel=error)
+"$here/gltf-consumers/install-blender.sh"
 echo "setup: done"

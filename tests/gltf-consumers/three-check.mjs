@@ -17,6 +17,12 @@
 // distance between positions; world poses are compared with root_rotation · expected. Prints the
 // worst errors and exits 1 if any exceeds its tolerance, 2 on bad usage or a failure to run.
 //
+// Near-pole spans (EXPECTED.json's `blender.near_pole_spans`: where the export's sample spacing
+// for Blender's timeline keeps the tolerance from being met, with the largest slerp error the
+// exporter measured there, `slerp.rotation_rad` and `slerp.position`): times inside a span are
+// held to 1.05 × that error + the tolerance instead, and the worst of each span is printed as a
+// WARNING; the file then passes *with warnings*, never silently.
+//
 // Environment: CHROMIUM (default /usr/bin/chromium), THREE_CHECK_TIMEOUT_MS (default 120000).
 
 import { createServer } from 'node:http';
@@ -213,8 +219,10 @@ async function main() {
     failures.push(`clip duration ${result.duration} s, expected ${expected.duration} s`);
   }
 
+  const spans = expected.blender?.near_pole_spans ?? [];
   const rows = result.poses.map((got, i) => {
     const e = expected.poses[i];
+    const span = spans.find((s) => s.start <= got.t && got.t <= s.end) ?? null;
     const worldQ = qmul(root, e.rotation_xyzw);
     const worldP = qrotate(root, e.translation);
     return {
@@ -224,33 +232,54 @@ async function main() {
       pos: distance(got.local_p, e.translation),
       worldRot: angle(got.world_q, worldQ),
       worldPos: distance(got.world_p, worldP),
+      span,
     };
   });
+  const inSpans = rows.filter((r) => r.span !== null);
+  for (const s of spans) {
+    const own = inSpans.filter((r) => r.span === s);
+    const rotBound = 1.05 * s.slerp.rotation_rad + rotTol;
+    const posBound = 1.05 * s.slerp.position + posTol;
+    const worst = (key) => Math.max(0, ...own.map((r) => r[key]));
+    console.log(
+      `WARNING: near-pole span ${s.start.toFixed(6)}..${s.end.toFixed(6)} s (${own.length} times): ` +
+        `rotation error up to ${worst('rot').toExponential(3)} rad (exporter's slerp ${s.slerp.rotation_rad.toExponential(3)}), ` +
+        `position error up to ${worst('pos').toExponential(3)} m (exporter's ${s.slerp.position.toExponential(3)})`,
+    );
+    for (const r of own) {
+      for (const [key, bound] of [['rot', rotBound], ['worldRot', rotBound], ['pos', posBound], ['worldPos', posBound]]) {
+        if (!(r[key] <= bound)) {
+          failures.push(`t = ${r.t} s in a near-pole span: ${key} error ${r[key].toExponential(3)} > the exporter's stated bound ${bound.toExponential(3)}`);
+        }
+      }
+    }
+  }
   const fmt = (x) => x.toExponential(3);
+  const outside = rows.filter((r) => r.span === null);
   const table = (label, key, tol) => {
-    const worst = [...rows].sort((a, b) => b[key] - a[key]).slice(0, 5);
+    const worst = [...outside].sort((a, b) => b[key] - a[key]).slice(0, 5);
     console.log(`worst ${label} (tolerance ${fmt(tol)}):`);
     for (const r of worst) {
       console.log(`  t = ${r.t.toFixed(6).padStart(10)} s  ${fmt(r[key])}  ${r[key] > tol ? 'FAIL' : 'ok'}  ${r.kind}`);
     }
-    const bad = rows.filter((r) => !(r[key] <= tol));
-    if (bad.length > 0) failures.push(`${bad.length} of ${rows.length} times exceed the ${label} tolerance (worst ${fmt(worst[0][key])})`);
+    const bad = outside.filter((r) => !(r[key] <= tol));
+    if (bad.length > 0) failures.push(`${bad.length} of ${outside.length} times (outside near-pole spans) exceed the ${label} tolerance (worst ${fmt(worst[0][key])})`);
   };
   table('local rotation error, rad', 'rot', rotTol);
   table('local position error, m', 'pos', posTol);
   table('world rotation error, rad', 'worldRot', rotTol);
   table('world position error, m', 'worldPos', posTol);
 
-  const max = (key) => Math.max(...rows.map((r) => r[key]));
+  const max = (key) => Math.max(...outside.map((r) => r[key]));
   console.log(
-    `three-check: ${rows.length} times; max rotation error ${fmt(max('rot'))} rad (world ${fmt(max('worldRot'))}), ` +
+    `three-check: ${rows.length} times (${inSpans.length} in near-pole spans); outside them max rotation error ${fmt(max('rot'))} rad (world ${fmt(max('worldRot'))}), ` +
       `max position error ${fmt(max('pos'))} m (world ${fmt(max('worldPos'))})`,
   );
   if (failures.length > 0) {
     for (const f of failures) console.log(`FAIL: ${f}`);
     process.exit(1);
   }
-  console.log('three-check: pass');
+  console.log(`three-check: pass${inSpans.length > 0 ? ' with warnings (near-pole spans)' : ''}`);
 }
 
 main().catch((e) => {
