@@ -35,7 +35,8 @@
 //! An interval is accepted only when *two* interpolations of its end samples are within the
 //! tolerance: slerp (glTF's `LINEAR`, what three.js plays) and Blender's, which interpolates
 //! each quaternion component linearly and normalises ([`blender_lerp`]; the two differ by
-//! O(θ³) for keys θ apart, 2.7e-4 at Door and slide's cuboid vertices before this was measured).
+//! O(θ³) for keys θ apart: Door and slide's 5 slerp-exact samples played 2.7e-4 off at the
+//! cuboid's vertices in Blender 5.0; measuring both takes 9 samples, played 3.4e-5 off).
 //!
 //! # Blender's timeline
 //!
