@@ -454,17 +454,19 @@ fn fixed_rate(
         .chain(knots.iter().map(|&t| (t, true)))
         .collect();
     tagged.sort_by(|a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)));
-    // Knots always stay; a frame closer than `min_dt` (or equal) to a kept neighbour is dropped.
+    // Knots always stay; a frame closer than `min_dt` to a kept neighbour (or equal to it) is
+    // dropped.
+    let apart = |a: f64, b: f64| b > a && b - a >= min_dt;
     let mut kept: Vec<(f64, bool)> = Vec::with_capacity(tagged.len());
     for (t, knot) in tagged {
         if knot {
-            while kept.last().is_some_and(|&(last, last_knot)| !last_knot && t - last < min_dt.max(f64::MIN_POSITIVE)) {
+            while kept.last().is_some_and(|&(last, last_knot)| !last_knot && !apart(last, t)) {
                 kept.pop();
             }
             if kept.last().is_none_or(|&(last, _)| last < t) {
                 kept.push((t, true));
             }
-        } else if kept.last().is_none_or(|&(last, _)| t - last >= min_dt.max(f64::MIN_POSITIVE)) {
+        } else if kept.last().is_none_or(|&(last, _)| apart(last, t)) {
             kept.push((t, false));
         }
     }
