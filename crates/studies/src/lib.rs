@@ -1,7 +1,9 @@
 //! Measurements of g3motion against the smooth motions it interpolates and against the
 //! interpolants users would otherwise pick. Programs in `src/bin/`; this library holds what they
-//! share: reference interpolants, error measures and a log-log plot.
+//! share: their command line, reference interpolants, error measures and a log-log plot, and the
+//! benchmark comparison's modules.
 
+pub mod args;
 pub mod compare;
 pub mod interpolants;
 pub mod plot;

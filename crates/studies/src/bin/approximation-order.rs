@@ -26,11 +26,13 @@
 //! benchmark comparison (`--venv DIR`, default `$CARGO_TARGET_DIR/bench-venv` or
 //! `target/bench-venv`, made when missing); `--no-scipy` leaves its columns out.
 
-use anyhow::{Context, Result, anyhow, bail};
+use anyhow::{Context, Result};
 use g3motion_solver::examples::{TorqueFreeBody, curve38};
 use g3motion_solver::prepare::U3Mode;
 use g3motion_solver::quat::from_dquat;
 use g3motion_solver::{Keyframe, Motion, Project};
+use g3motion_studies::args::Args;
+use g3motion_studies::compare::format::observed_orders;
 use g3motion_studies::compare::python::{self, Keyed, ScipyAt, Versions};
 use g3motion_studies::interpolants::{Squad, hermite};
 use g3motion_studies::plot::{Series, loglog};
@@ -38,7 +40,7 @@ use g3motion_studies::rotation_angle;
 use glam::DVec4;
 use plotters::style::RGBColor;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 const S_END: f64 = 5.0;
 const SAMPLES_PER_SEGMENT: usize = 16;
@@ -272,11 +274,7 @@ fn measure_body(body: &Body, stride: usize, scipy: Option<&ScipyAt>) -> Result<B
 }
 
 fn orders(v: &[f64]) -> Vec<String> {
-    let mut out = vec!["".to_string()];
-    for w in v.windows(2) {
-        out.push(if w[0] > 0.0 && w[1] > 0.0 { format!("{:.2}", (w[0] / w[1]).log2()) } else { "–".into() });
-    }
-    out
+    observed_orders(v, 2)
 }
 
 fn opt_orders(v: &[Option<f64>]) -> Vec<String> {
@@ -289,36 +287,6 @@ fn e(v: f64) -> String {
 
 fn opt(v: Option<f64>) -> String {
     v.map_or("–".into(), e)
-}
-
-struct Config {
-    dir: PathBuf,
-    venv: Option<PathBuf>,
-}
-
-fn parse_args() -> Result<Config> {
-    let mut dir = None;
-    let mut venv = None;
-    let mut scipy = true;
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--no-scipy" => scipy = false,
-            "--venv" => venv = Some(PathBuf::from(args.next().ok_or_else(|| anyhow!("--venv needs a directory"))?)),
-            "-h" | "--help" => {
-                println!("usage: approximation-order [OUT_DIR] [--venv DIR] [--no-scipy]");
-                std::process::exit(0);
-            }
-            s if s.starts_with('-') => bail!("unknown option {s}"),
-            s => dir = Some(PathBuf::from(s)),
-        }
-    }
-    let workspace = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| workspace.join("target"));
-    Ok(Config {
-        dir: dir.unwrap_or_else(|| "docs".into()),
-        venv: scipy.then(|| venv.unwrap_or_else(|| target.join("bench-venv"))),
-    })
 }
 
 /// scipy on every keyframe set of both tables, in one run: curve (38)'s rows, then the body's.
@@ -340,12 +308,13 @@ fn run_scipy(venv: &Path, hs: &[f64], body: &Body) -> Result<(Vec<ScipyAt>, Vers
 }
 
 fn main() -> Result<()> {
-    let cfg = parse_args()?;
-    let dir = cfg.dir;
+    let args = Args::parse("approximation-order [OUT_DIR] [--venv DIR] [--no-scipy]", &["--no-scipy"])?;
+    let dir = args.out.clone().unwrap_or_else(|| "docs".into());
+    let venv = (!args.flag("--no-scipy")).then_some(args.venv);
     std::fs::create_dir_all(&dir)?;
     let hs = [1.0, 0.5, 0.25, 0.125, 0.0625, 0.03125];
     let body = Body::new()?;
-    let (scipy, versions) = match &cfg.venv {
+    let (scipy, versions) = match &venv {
         Some(v) => {
             let (s, ver) = run_scipy(v, &hs, &body)
                 .context("running scipy (needs python3 with venv; --no-scipy leaves its columns out)")?;

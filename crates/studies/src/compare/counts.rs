@@ -3,10 +3,17 @@
 //! `V128`/`V256` (128/256-bit vector: packed doubles, but also integer SIMD and lane moves) are the
 //! floating-point candidates. The harness runs itself in a counting mode twice, with and without
 //! the work counted, and divides the difference by the number of items: per segment of the solve,
-//! per pose of the evaluation.
+//! per pose of the evaluation ([`valgrind_counts`], [`count_mode`]). Besides, the static count of
+//! the arithmetic instructions of the compiled batch evaluation, from `objdump`
+//! ([`disassembly`]): the operations per pose the report quotes are read from the code.
 
-use anyhow::{Context, Result, anyhow};
+use super::settings::{COUNT_POSES, COUNT_SEGMENTS, GAMMA, H, SEED};
+use super::timing::Uniform;
+use anyhow::{Context, Result, anyhow, bail};
+use g3motion_solver::examples::smooth_motion_project;
+use g3motion_solver::{Motion, Pose};
 use serde::Serialize;
+use std::hint::black_box;
 use std::path::Path;
 use std::process::Command;
 
@@ -103,10 +110,90 @@ pub fn parse(text: &str) -> Result<Counts> {
     if found { Ok(c) } else { Err(anyhow!("no 'guest instrs' in valgrind's output")) }
 }
 
+/// The floating-point arithmetic of one compiled function, counted statically from its
+/// disassembly: what the report quotes as the operations of one pose of the batch evaluation
+/// (the loop body with the kernel inlined runs once per pose).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Disassembly {
+    /// The arithmetic instructions by mnemonic, the most frequent first.
+    pub mix: Vec<(String, usize)>,
+    /// Adds, subtracts, multiplies and FMAs on 256-bit registers (4 lanes of `f64`).
+    pub packed4: usize,
+    /// Adds, subtracts, multiplies and FMAs on one or two lanes (`sd`, or `pd` on 128-bit
+    /// registers), which issue at the scalar rate.
+    pub narrow: usize,
+    /// Divisions.
+    pub divisions: usize,
+    /// Square roots.
+    pub square_roots: usize,
+    /// The adds and multiplies of all those instructions: every lane computed, an FMA counting 2.
+    pub add_mul_flops: usize,
+}
+
+impl Disassembly {
+    /// The flops per pass: the adds and multiplies, the divisions and the square roots.
+    pub fn flops(&self) -> usize {
+        self.add_mul_flops + self.divisions + self.square_roots
+    }
+
+    /// Counts one instruction (`mnemonic`, its operands as objdump prints them) if it is
+    /// floating-point arithmetic on `f64`.
+    fn count(&mut self, mnemonic: &str, operands: &str) {
+        let arith = [
+            "add", "sub", "mul", "div", "sqrt", "vfmadd", "vfnmadd", "vfmsub", "vfnmsub", "vadd", "vsub", "vmul",
+            "vdiv", "vsqrt",
+        ]
+        .iter()
+        .any(|p| mnemonic.starts_with(p));
+        let scalar = mnemonic.ends_with("sd");
+        if !arith || !(scalar || mnemonic.ends_with("pd")) {
+            return;
+        }
+        match self.mix.iter_mut().find(|e| e.0 == mnemonic) {
+            Some(e) => e.1 += 1,
+            None => self.mix.push((mnemonic.to_string(), 1)),
+        }
+        let lanes = if scalar {
+            1
+        } else if operands.contains("%zmm") {
+            8
+        } else if operands.contains("%ymm") {
+            4
+        } else {
+            2
+        };
+        if mnemonic.contains("div") {
+            self.divisions += 1;
+        } else if mnemonic.contains("sqrt") {
+            self.square_roots += 1;
+        } else {
+            if lanes >= 4 {
+                self.packed4 += 1;
+            } else {
+                self.narrow += 1;
+            }
+            self.add_mul_flops += lanes * if mnemonic.starts_with("vf") { 2 } else { 1 };
+        }
+    }
+
+    /// Counts the instructions of `text`, the lines of one function as `objdump -d
+    /// --no-show-raw-insn` prints them (address, tab, mnemonic and operands).
+    pub fn parse(text: &str) -> Self {
+        let mut d = Disassembly::default();
+        for l in text.lines() {
+            let Some(ins) = l.split('\t').nth(1) else { continue };
+            let (m, operands) = ins.trim().split_once(char::is_whitespace).unwrap_or((ins.trim(), ""));
+            d.count(m, operands);
+        }
+        d.mix.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+        d
+    }
+}
+
 /// The floating-point arithmetic instructions of the function `symbol` (demangled, as `objdump -C`
-/// prints it) in `exe`, by mnemonic: a static count of the compiled code, `None` when objdump is
-/// missing or the function is not found.
-pub fn disassembly_mix(exe: &Path, symbol: &str) -> Option<Vec<(String, usize)>> {
+/// prints it) in `exe`: a static count of the compiled code, `None` when objdump is missing or the
+/// function is not found.
+pub fn disassembly(exe: &Path, symbol: &str) -> Option<Disassembly> {
     let out = Command::new("objdump").args(["-d", "-C", "--no-show-raw-insn"]).arg(exe).output().ok()?;
     if !out.status.success() {
         return None;
@@ -115,23 +202,76 @@ pub fn disassembly_mix(exe: &Path, symbol: &str) -> Option<Vec<(String, usize)>>
     let head = format!("<{symbol}>:");
     let mut lines = text.lines().skip_while(|l| !l.ends_with(&head));
     lines.next()?;
-    let mut mix: Vec<(String, usize)> = Vec::new();
-    for l in lines.take_while(|l| !l.trim().is_empty()) {
-        let Some(m) = l.split('\t').nth(1).and_then(|x| x.split_whitespace().next()) else { continue };
-        let arith = [
-            "add", "sub", "mul", "div", "sqrt", "vfmadd", "vfnmadd", "vfmsub", "vadd", "vsub", "vmul", "vdiv", "vsqrt",
-        ]
-        .iter()
-        .any(|p| m.starts_with(p));
-        if arith && (m.ends_with("sd") || m.ends_with("pd")) {
-            match mix.iter_mut().find(|e| e.0 == m) {
-                Some(e) => e.1 += 1,
-                None => mix.push((m.to_string(), 1)),
+    let body: Vec<&str> = lines.take_while(|l| !l.trim().is_empty()).collect();
+    Some(Disassembly::parse(&body.join("\n")))
+}
+
+/// The per-item counts of the solve and of the evaluation (by parameter and by time).
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct OpCounts {
+    /// Per segment of `Motion::new`.
+    pub per_segment: Counts,
+    /// Per pose of `Motion::poses`.
+    pub per_pose: Counts,
+    /// Per pose of `Motion::pose_at_time`.
+    pub per_pose_by_time: Counts,
+}
+
+/// The work the harness counts when it runs itself as `compare count WHAT N` under valgrind:
+/// `solve` (N segments) and `eval`, `eval-time` (N poses on 1,000 segments), each with a `-base`
+/// run that does all but the work counted.
+///
+/// # Errors
+/// When `what` is unknown or the motion cannot be solved.
+pub fn count_mode(what: &str, n: usize) -> Result<()> {
+    match what {
+        "solve-base" | "solve" => {
+            let p = smooth_motion_project(n, H, GAMMA);
+            if what == "solve" {
+                black_box(Motion::new(black_box(&p))?);
             }
+            black_box(&p);
         }
+        "eval-base" | "eval" | "eval-time" => {
+            let p = smooth_motion_project(1_000, H, GAMMA);
+            let m = Motion::new(&p)?;
+            let mut rng = Uniform::new(SEED);
+            let params: Vec<f64> = (0..n).map(|_| 1_000.0 * rng.next_f64()).collect();
+            let mut out = vec![Pose::default(); n];
+            match what {
+                "eval" => m.poses(black_box(&params), &mut out),
+                "eval-time" => {
+                    for (s, o) in params.iter().zip(out.iter_mut()) {
+                        *o = m.pose_at_time(*s * H);
+                    }
+                }
+                _ => {}
+            }
+            black_box(&out);
+        }
+        _ => bail!("unknown count mode {what}"),
     }
-    mix.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
-    Some(mix)
+    Ok(())
+}
+
+/// Runs this program (`exe`) in its counting modes under valgrind: the solve of
+/// [`COUNT_SEGMENTS`] segments and [`COUNT_POSES`] poses.
+///
+/// # Errors
+/// When valgrind fails.
+pub fn valgrind_counts(exe: &Path) -> Result<OpCounts> {
+    let run = |what: &str, n: usize| lackey(exe, &["count", what, &n.to_string()]);
+    eprintln!("[valgrind] counting the solve ({COUNT_SEGMENTS} segments) and {COUNT_POSES} poses");
+    let sb = run("solve-base", COUNT_SEGMENTS)?;
+    let s = run("solve", COUNT_SEGMENTS)?;
+    let eb = run("eval-base", COUNT_POSES)?;
+    let e = run("eval", COUNT_POSES)?;
+    let et = run("eval-time", COUNT_POSES)?;
+    Ok(OpCounts {
+        per_segment: s.per_item(&sb, COUNT_SEGMENTS as f64),
+        per_pose: e.per_item(&eb, COUNT_POSES as f64),
+        per_pose_by_time: et.per_item(&eb, COUNT_POSES as f64),
+    })
 }
 
 #[cfg(test)]
@@ -148,5 +288,17 @@ mod tests {
         assert_eq!(c.f64_ops, 7.0);
         assert_eq!(c.v128_ops, 1232.0);
         assert_eq!(c.loads, 15_528.0 + 10.0 + 360.0);
+    }
+
+    #[test]
+    fn counts_lanes_of_a_disassembly() {
+        let text = "  1:\tvfmadd213pd 0x220(%rcx,%rax,1),%ymm0,%ymm7\n  2:\tvmulsd %xmm3,%xmm3,%xmm3\n\
+                    3:\tvaddpd %xmm3,%xmm0,%xmm0\n  4:\tvdivsd %xmm0,%xmm11,%xmm3\n  5:\tvsqrtsd %xmm0,%xmm0,%xmm0\n\
+                    6:\tmov %rax,%rbx\n  7:\tvmulpd %ymm0,%ymm1,%ymm0\n";
+        let d = Disassembly::parse(text);
+        assert_eq!((d.packed4, d.narrow, d.divisions, d.square_roots), (2, 2, 1, 1));
+        assert_eq!(d.add_mul_flops, 8 + 1 + 2 + 4);
+        assert_eq!(d.flops(), 17);
+        assert_eq!(d.mix.len(), 6);
     }
 }

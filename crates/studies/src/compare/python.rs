@@ -131,11 +131,11 @@ pub fn interpolate(python: &Path, dir: &Path, cases: &[Keyed]) -> Result<(Vec<Sc
     let text = |k: &str| out[k].as_str().unwrap_or("unknown").to_string();
     let versions = Versions { python: text("python"), numpy: text("numpy"), scipy: text("scipy") };
     let read = |f: String, m: usize| -> Result<Vec<glam::DVec4>> {
-        let (shape, v) = npy::read_f64(&dir.join(&f))?;
-        if shape != [m, 4] {
-            return Err(anyhow!("{f}: shape {shape:?}, expected [{m}, 4]"));
+        let q = read_quaternions(&dir.join(&f))?;
+        if q.len() != m {
+            return Err(anyhow!("{f}: {} quaternions, expected {m}", q.len()));
         }
-        Ok(v.chunks_exact(4).map(|c| glam::DVec4::new(c[0], c[1], c[2], c[3])).collect())
+        Ok(q)
     };
     let results = cases
         .iter()
@@ -147,4 +147,16 @@ pub fn interpolate(python: &Path, dir: &Path, cases: &[Keyed]) -> Result<(Vec<Sc
         })
         .collect::<Result<Vec<_>>>()?;
     Ok((results, versions))
+}
+
+/// The quaternions of a `.npy` array of shape `[m, 4]` that the script wrote (scalar first).
+///
+/// # Errors
+/// When the file cannot be read or has another shape.
+pub fn read_quaternions(path: &Path) -> Result<Vec<glam::DVec4>> {
+    let (shape, v) = super::npy::read_f64(path)?;
+    if shape.len() != 2 || shape[1] != 4 {
+        bail!("{}: shape {shape:?}, expected [m, 4]", path.display());
+    }
+    Ok(v.chunks_exact(4).map(|c| glam::DVec4::new(c[0], c[1], c[2], c[3])).collect())
 }

@@ -1,6 +1,6 @@
 //! Repeated timing inside the process, in the manner of criterion: one untimed warm-up call, then
 //! `repeats` samples, each calling the routine often enough to last at least [`MIN_SAMPLE`]
-//! seconds; the figure quoted is the median per call.
+//! seconds; the figure quoted is the median per call ([`median`], the one the whole harness uses).
 
 use serde::Serialize;
 use std::hint::black_box;
@@ -27,13 +27,24 @@ pub struct Timing {
 impl Timing {
     /// From per-call sample times.
     pub fn from_samples(mut samples: Vec<f64>, inner: usize) -> Self {
-        samples.sort_by(f64::total_cmp);
         let n = samples.len();
         if n == 0 {
             return Timing::default();
         }
-        let median = if n % 2 == 1 { samples[n / 2] } else { 0.5 * (samples[n / 2 - 1] + samples[n / 2]) };
+        let median = median(&mut samples);
         Timing { median, min: samples[0], max: samples[n - 1], repeats: n, inner }
+    }
+}
+
+/// The median of `v`, which it leaves sorted: the middle value, or the mean of the two middle
+/// values for an even count; NaN for none.
+pub fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    match n {
+        0 => f64::NAN,
+        _ if n % 2 == 1 => v[n / 2],
+        _ => 0.5 * (v[n / 2 - 1] + v[n / 2]),
     }
 }
 
@@ -153,6 +164,7 @@ mod tests {
     fn median_of_odd_and_even_counts() {
         assert_eq!(Timing::from_samples(vec![3.0, 1.0, 2.0], 1).median, 2.0);
         assert_eq!(Timing::from_samples(vec![4.0, 1.0, 2.0, 3.0], 1).median, 2.5);
+        assert!(median(&mut []).is_nan());
     }
 
     #[test]
