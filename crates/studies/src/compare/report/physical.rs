@@ -3,11 +3,13 @@
 
 use super::Run;
 use crate::compare::counts::Disassembly;
+use crate::compare::data::Variant;
 use crate::compare::format::*;
 use crate::compare::machine::{self, Limits, names};
 use crate::compare::settings::*;
 use g3motion_solver::motion::MotionSegment;
 use g3motion_solver::pose_kernel::PoseKernel;
+use g3motion_solver::prepare::Prepared;
 use g3motion_solver::spline::SphericalSegment;
 use g3motion_solver::{Keyframe, Pose};
 use std::fmt::Write as _;
@@ -241,10 +243,71 @@ pub(super) fn eval_bounds(lim: &Limits, ops: Option<&Disassembly>) -> Vec<(&'sta
     rows
 }
 
-pub(super) fn segment_bytes() -> (usize, usize, usize, usize) {
+/// The bytes of one segment's data: the input keyframe, the prepared data of a keyframe, the
+/// spherical segment and the motion segment.
+fn segment_bytes() -> (usize, usize, usize, usize) {
     use std::mem::size_of;
-    // Per keyframe of `Prepared`: times, param, q, u, u2, u3, c, f, f2, f3, flipped, input_norm,
-    // sources (twice), u2_input, u3_input, u3_given.
-    let prepared = 2 * 8 + 4 * 32 + 4 * 24 + 1 + 8 + 2 * 6 + 2 * 32 + 1;
-    (size_of::<Keyframe>(), prepared, size_of::<SphericalSegment>(), size_of::<MotionSegment>())
+    (size_of::<Keyframe>(), prepared_bytes_per_keyframe(), size_of::<SphericalSegment>(), size_of::<MotionSegment>())
+}
+
+/// The bytes `Prepared` holds per keyframe: the element sizes of its per-keyframe vectors. The
+/// pattern names every field, so a field added to `Prepared` stops this from compiling until it
+/// is counted here (or left out, below, with the fields that are not per keyframe).
+fn prepared_bytes_per_keyframe() -> usize {
+    fn elem<T>(_: &[T]) -> usize {
+        std::mem::size_of::<T>()
+    }
+    let Ok(p) = Prepared::new(&Variant::Alg1.project(2, H)) else { return 0 };
+    let Prepared {
+        times,
+        param,
+        q,
+        u,
+        u2,
+        u3,
+        c,
+        f,
+        f2,
+        f3,
+        flipped,
+        input_norm,
+        sources,
+        algorithm1: _,
+        u2_input,
+        u3_input,
+        sources_input,
+        u3_given,
+        spline,
+        options: _,
+    } = &p;
+    let per_keyframe = [
+        elem(times),
+        elem(param),
+        elem(q),
+        elem(u),
+        elem(u2),
+        elem(u3),
+        elem(c),
+        elem(f),
+        elem(f2),
+        elem(f3),
+        elem(flipped),
+        elem(input_norm),
+        elem(sources),
+        elem(u2_input),
+        elem(u3_input),
+        elem(sources_input),
+        elem(u3_given),
+        elem(spline),
+    ];
+    per_keyframe.iter().sum()
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn prepared_bytes_count_every_per_keyframe_field() {
+        // times, param, input_norm; six quaternion and four vector fields; five flags and sources.
+        assert!(super::prepared_bytes_per_keyframe() >= 3 * 8 + 6 * 32 + 4 * 24 + 3);
+    }
 }
