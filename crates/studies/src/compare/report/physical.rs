@@ -278,6 +278,7 @@ fn prepared_bytes_per_keyframe() -> usize {
         sources_input,
         u3_given,
         spline,
+        phi,
         options: _,
     } = &p;
     let per_keyframe = [
@@ -298,6 +299,7 @@ fn prepared_bytes_per_keyframe() -> usize {
         elem(u3_input),
         elem(sources_input),
         elem(u3_given),
+        elem(phi),
         elem(spline),
     ];
     per_keyframe.iter().sum()
