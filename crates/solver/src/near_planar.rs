@@ -31,8 +31,10 @@
 //!
 //! As the keyframes tend to the plane, `N_i` and the log map's normal parts tend to zero
 //! linearly, hence so do the chosen `D^N`, and the motion tends to the planar construction's on
-//! the projected keyframes. The switch to the spline estimator is at [`NEAR_PLANAR`]; its
-//! size is measured in `docs/special-motions.md`.
+//! the projected keyframes. [`construct`] returns `None` (and the run keeps the spline
+//! estimator's data) where a segment fails the linear construction's checks of (3) or `|q|^2`
+//! dips below `NORM_CAUTION`; [`crate::prepare`] also keeps the spline's data where they are
+//! closer to the reference. The sizes are measured in `docs/special-motions.md`.
 
 use crate::banded::Banded;
 use crate::segment::SegmentData;
@@ -40,10 +42,12 @@ use crate::special::{SegmentKind, solve_special};
 use glam::DVec4;
 
 /// The largest distance of a run's keyframes from their best plane, relative to their spread in
-/// it ([`plane_of`]), for which the run takes the near-planar construction. The frame (6) of such a
-/// segment has a condition number of about `1 / distance` squared or worse; at `1e-3` the near-planar motion of the
-/// tilted turntable is within 1e-6 of the planar one, and the spline estimator above it within
-/// its own 1.6e-4 (measured in `docs/special-motions.md`).
+/// it ([`plane_of`]), for which the run is offered the near-planar construction
+/// ([`crate::prepare`] then takes it where it is closer to the spline estimator's reference than
+/// the spline's own data). Small motions about changing axes also lie close to a plane of R^4,
+/// but not within their own spread, so they stay general; the tilted turntable leaves its plane
+/// by `0.32 eps`, and from `eps = 1e-4` down the construction is taken and converges
+/// (`docs/special-motions.md`).
 pub const NEAR_PLANAR: f64 = 1e-2;
 
 /// The eigenvalues (decreasing) and unit eigenvectors of a symmetric 4x4 matrix, by cyclic

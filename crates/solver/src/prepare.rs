@@ -122,15 +122,25 @@ fn spline_keyframes(q: &[DVec4], rot: &[[DVec4; 3]], given: &[&[Option<DVec4>]; 
     ok
 }
 
-/// The near-planar construction ([`crate::near_planar`]) on every run of keyframes with no rest
-/// and no pinned rotation datum whose keyframes lie within [`crate::near_planar::NEAR_PLANAR`] of
-/// one plane: its data replace `rot` there (the keyframes are then not the spline's), and its
-/// `phi` go to `phi`. Runs of exactly planar keyframes are left to the planar construction (the
-/// near-planar one gives them the same motion).
-fn near_planar_runs(
+/// Which data a planar or near-planar run of keyframes takes: the planar construction's (the log
+/// map's data, exact on constant-speed turns; near the plane the near-planar construction of
+/// [`crate::near_planar`]) or the spline estimator's (the jets of one C^3 quartic, which follows
+/// turns at varying speed far better: on 100 random turns about one axis at varying speed the
+/// planar construction was up to 0.14 rad from the motion sampled, the spline 0.04, and one
+/// turn neared a pole: `tests/poses_alone.rs`).
+///
+/// On every run of keyframes with no rest and no pinned rotation datum whose keyframes lie within
+/// [`crate::near_planar::NEAR_PLANAR`] of one plane (relative to their spread in it), both are
+/// solved segment by segment, and the run takes the one closer to the spline estimator's reference
+/// rotation (the polynomial through the logarithms of the window's keyframes,
+/// [`spline_estimator::reference_rotations`]): the largest angle, at the five Gauss nodes of every
+/// segment, between the pose at that time and the reference. Ties (within `1e-12` rad) go to the
+/// planar construction. The spline's data are `spline_rot` (`None` where not fitted).
+fn choose_planar_runs(
     t: &[f64],
     q: &[DVec4],
     given: &[&[Option<DVec4>]; 3],
+    spline_rot: &[Option<[DVec4; 3]>],
     rot: &mut [[DVec4; 3]],
     spline: &mut [bool],
     phi: &mut [Option<[[f64; 3]; 2]>],
@@ -149,23 +159,94 @@ fn near_planar_runs(
             b += 1;
         }
         if b > a {
-            let run = &q[a..=b];
-            let planar = crate::near_planar::plane_of(run).is_some_and(|(_, _, d)| d <= 1e-14);
-            if !planar {
-                let none = vec![None; b - a + 1];
-                let log = logmap::rotation_data(&t[a..=b], run, &none);
-                if let Some(np) = crate::near_planar::construct(&t[a..=b], run, &log) {
-                    for (k, d) in np.data.into_iter().enumerate() {
-                        rot[a + k] = d;
-                        spline[a + k] = false;
-                    }
-                    for (k, f) in np.phi.into_iter().enumerate() {
-                        phi[a + k] = Some(f);
-                    }
-                }
-            }
+            choose_run(t, q, (a, b), spline_rot, rot, spline, phi);
         }
         a = b + 1;
+    }
+}
+
+/// [`choose_planar_runs`] on the run `a..=b`.
+fn choose_run(
+    t: &[f64],
+    q: &[DVec4],
+    (a, b): (usize, usize),
+    spline_rot: &[Option<[DVec4; 3]>],
+    rot: &mut [[DVec4; 3]],
+    spline: &mut [bool],
+    phi: &mut [Option<[[f64; 3]; 2]>],
+) {
+    let (tr, qr) = (&t[a..=b], &q[a..=b]);
+    let Some((_, _, distance)) = crate::near_planar::plane_of(qr) else { return };
+
+    if !(distance <= crate::near_planar::NEAR_PLANAR) {
+        return;
+    }
+    let none = vec![None; b - a + 1];
+    let log = logmap::rotation_data(tr, qr, &none);
+    // The planar construction's data and reparameterisations (None: the planar solve picks its
+    // own), or the near-planar construction's.
+    // On exactly planar keyframes the near-planar construction is the planar one (its
+    // out-of-plane parts are rounding, and the segments classify as planar).
+    let planar_data = crate::near_planar::construct(tr, qr, &log).map(|np| (np.data, np.phi));
+    let reference = spline_estimator::reference_rotations(t, q, (a, b));
+    let deviation = |data: &[[DVec4; 3]], fixed: Option<&[[[f64; 3]; 2]]>| -> Option<f64> {
+        let mut worst: f64 = 0.0;
+        for k in 1..=b - a {
+            let l = a + k;
+            let d = crate::segment::SegmentData {
+                q: [q[l - 1], q[l]],
+                u: [data[k - 1][0], data[k][0]],
+                u2: [data[k - 1][1], data[k][1]],
+                u3: [data[k - 1][2], data[k][2]],
+            };
+            let h = t[l] - t[l - 1];
+            let (kind, _) = classify(&d);
+            let c = match (kind, fixed) {
+                (SegmentKind::General, Some(f)) => crate::special::solve_linear_with(&d, f[k - 1]).ok()?,
+                (SegmentKind::General, None) => crate::special::solve_linear(&d, h).ok()?,
+                _ => crate::special::solve_special(&d, kind, h).ok()?,
+            };
+            // A near pole disqualifies (the planar construction can dip where the estimated
+            // speeds disagree with the spacing).
+            let low = crate::motion::norm_minimum(&crate::bezier::TwoSidedPower::from_bezier(&c.control_points)).1;
+            if !(low >= crate::motion::NORM_CAUTION) {
+                return None;
+            }
+            let map = crate::timing::TimeMap::new(t[l - 1], t[l], &c.phi);
+            for (g, s) in crate::quartic_spline::GAUSS_NODES.iter().enumerate() {
+                let x = t[l - 1] + h * s;
+                let p = crate::bezier::eval(&c.control_points, map.invert(x)).normalize();
+                let r = reference[k - 1][g];
+                let cos = p.dot(r).abs().min(1.0);
+                worst = worst.max(2.0 * cos.acos());
+            }
+        }
+        Some(worst)
+    };
+    let planar_dev = planar_data.as_ref().and_then(|(d, f)| deviation(d, Some(f)));
+    let spline_data: Option<Vec<[DVec4; 3]>> = spline_rot[a..=b].iter().copied().collect();
+    let spline_dev = spline_data.as_ref().and_then(|d| deviation(d, None));
+    let take_spline = match (planar_dev, spline_dev) {
+        (Some(p), Some(s)) => s < p - 1e-12,
+        (None, Some(_)) => true,
+        _ => false,
+    };
+    if take_spline {
+        if let Some(d) = spline_data {
+            for (k, x) in d.into_iter().enumerate() {
+                rot[a + k] = x;
+                spline[a + k] = true;
+            }
+        }
+        return;
+    }
+    let Some((data, fixed)) = planar_data else { return };
+    for (k, x) in data.into_iter().enumerate() {
+        rot[a + k] = x;
+        spline[a + k] = false;
+    }
+    for (k, x) in fixed.into_iter().enumerate() {
+        phi[a + k] = Some(x);
     }
 }
 
@@ -328,10 +409,11 @@ impl Prepared {
                     let log = logmap::rotation_data_where(&param, &q, &given_u, |i| !spline[i]);
                     let mut rot: Vec<[DVec4; 3]> =
                         (0..n1).map(|i| if spline[i] { zero_or[i] } else { log[i] }).collect();
-                    near_planar_runs(
+                    choose_planar_runs(
                         &param,
                         &q,
                         &[&given_u, &given_u2, &given_u3],
+                        &fitted,
                         &mut rot,
                         &mut spline,
                         &mut fixed_phi,

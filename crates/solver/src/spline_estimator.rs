@@ -179,6 +179,14 @@ fn rotation_reference<'a>(
     }
 }
 
+/// The reference rotation (module documentation) of the run `a..=b` of the keyframes `q` at
+/// the parameters `t`, on each of its segments at the five [`GAUSS_NODES`], as unit quaternions
+/// (sign as the chart's).
+pub fn reference_rotations(t: &[f64], q: &[DVec4], run: (usize, usize)) -> Vec<[DVec4; 5]> {
+    let r = rotation_reference(t, q, run);
+    (1..=run.1 - run.0).map(|k| r(k).map(DVec4::from_array)).collect()
+}
+
 /// The rests of the orientations and their runs.
 fn rotation_rests(q: &[DVec4]) -> (Vec<bool>, Vec<(usize, usize)>) {
     let same = |j: usize| crate::special::equal_orientations(q[j - 1], q[j]);

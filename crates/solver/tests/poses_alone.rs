@@ -104,16 +104,18 @@ fn random_motion_scaled(rng: &mut Rng, n: usize, scale: f64) -> (Project, impl F
 }
 
 /// Turns about a random axis at a random varying speed, wobbling slightly off the axis (by
-/// `eps` from 1e-6 to 3e-3 rad): the keyframes lie close to a plane of R^4, and the runs take
-/// the near-planar construction. Every segment admissible, no near pole, and the motion within
-/// a small multiple of the wobble of the motion sampled.
+/// `eps` from 1e-6 to 3e-3 rad, or exactly about it for every fourth): the keyframes lie close to a plane of R^4, so each run takes the
+/// near-planar construction or the spline estimator's data, whichever is closer to the reference
+/// (`prepare::choose_planar_runs`). Every segment admissible, no near pole, and the motion within
+/// 0.05 rad of the motion sampled (keyframes 0.3–1 s apart, speeds up to 2.1 rad/s).
 #[test]
-fn wobbling_turns_take_the_near_planar_construction() {
+fn wobbling_turns_are_admissible_and_close() {
     let mut rng = Rng::new(11);
     let (mut near_planar, mut worst, mut worst_abs): (usize, f64, f64) = (0, 0.0, 0.0);
     for k in 0..100 {
         let n = 4 + (rng.range(0.0, 12.0) as usize).min(11);
-        let eps = 10f64.powf(rng.range(-6.0, -2.5));
+        // Every fourth turn exactly about its axis (planar data).
+        let eps = if k % 4 == 0 { 0.0 } else { 10f64.powf(rng.range(-6.0, -2.5)) };
         let axis = DVec3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)).normalize();
         let side = axis.any_orthonormal_vector();
         let (a, b, c) = (rng.range(0.5, 1.5), rng.range(0.0, 0.3), rng.range(0.5, 2.0));
@@ -159,12 +161,14 @@ fn wobbling_turns_take_the_near_planar_construction() {
             let t = t0 + (t1 - t0) * i as f64 / 400.0;
             err = err.max(angle(m.pose_at_time(t).rotation, q_at(t)));
         }
-        worst = worst.max(err / eps);
+        if eps > 0.0 {
+            worst = worst.max(err / eps);
+        }
         worst_abs = worst_abs.max(err);
     }
     println!("largest error {worst_abs:.2e}");
-    println!("{near_planar} of 100 wobbling turns near-planar; largest error / eps {worst:.2}");
-    assert!(near_planar >= 90, "{near_planar}");
+    println!("{near_planar} of 100 wobbling turns took the near-planar construction; largest error / eps {worst:.2}");
+    assert!(worst_abs <= 0.05, "largest error {worst_abs:.2e}");
 }
 
 /// Small motions (rotations of a few degrees about changing axes, so that the keyframes lie

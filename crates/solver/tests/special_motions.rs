@@ -606,11 +606,11 @@ fn near_planar_sweep() {
     // For diagnosis: the same data without Algorithm 1 (the estimated U^[3] everywhere).
     let _ = sweep(|p| p.algorithm1 = false, "Algorithm 1 off:");
     // Every row admissible, no near pole, no spin. Below PLANAR_TOLERANCE every segment is
-    // planar; from there to near_planar::NEAR_PLANAR (keyframes within 1e-2 of one plane: eps up
-    // to 1e-2 here) the segments are general with the near-planar construction's data, and the
-    // motion converges to the planar one linearly: within 1.5 eps of it at every eps (0.98 eps
-    // measured). Above, the spline estimator's data: within 2e-4 (its distance from a
-    // constant-speed turn at 90° per segment) plus eps.
+    // planar. Above it the segments are general, with the near-planar construction's data or the
+    // spline's, whichever is closer to the reference (the near-planar from eps = 1e-4 down), and
+    // the motion converges to the planar one linearly: within 1.5 eps of it up to eps = 1e-2
+    // (0.98 eps measured below 1e-4, 0.93 eps above). Everywhere within 2e-4 (the spline's
+    // distance from a constant-speed turn at 90° per segment) plus eps.
     for r in &rows {
         assert!(r.distance.is_finite(), "eps {:e}: {}", r.eps, r.distance);
         assert_eq!(r.admissible, 4, "eps {:e}", r.eps);
@@ -626,9 +626,10 @@ fn near_planar_sweep() {
     }
 }
 
-/// The near-planar construction's segments (eps from 1e-2 to 1e-9) meet (3) from their control
-/// points alone (the shared independent verification), and the trajectories of body points are
-/// G^3 at every interior knot to 1e-8 relative, as for the other kinds.
+/// The tilted turntable's general segments (eps from 1e-2 to 1e-9: the spline's data at 1e-2 and
+/// 1e-3, the near-planar construction's below) meet (3) from their control points alone (the
+/// shared independent verification), and the trajectories of body points are G^3 at every
+/// interior knot to 1e-8 relative, as for the other kinds.
 #[test]
 fn near_planar_segments_meet_condition_3_and_are_g3() {
     let mut worst_g3 = [0.0f64; 4];
@@ -640,7 +641,11 @@ fn near_planar_segments_meet_condition_3_and_are_g3() {
         for s in &m.spherical.segments {
             assert_eq!(s.kind, SegmentKind::General, "eps {eps:e}");
             let l = s.segment;
-            assert!(m.data.phi[l - 1].is_some(), "eps {eps:e}, segment {l}: not the near-planar construction");
+            // From 1e-4 on the near-planar construction is closer to the reference than the
+            // spline (prepare::choose_planar_runs), and taken.
+            if e >= 4 {
+                assert!(m.data.phi[l - 1].is_some(), "eps {eps:e}, segment {l}: not the near-planar construction");
+            }
             let data = m.data.segment_data(l);
             let cand = s.candidate().unwrap();
             let v = verify_candidate(&data, cand);
