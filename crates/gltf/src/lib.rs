@@ -59,12 +59,14 @@ pub use expected::expected_poses;
 mod document;
 mod encode;
 mod error;
+pub mod import;
 mod sampling;
 
 use std::path::Path;
 
 pub use error::ExportError;
 pub use glam::{DQuat, DVec3};
+pub use import::{ImportError, ImportOptions, ImportedAnimation, import};
 
 /// The root node's rotation, glTF `xyzw` order: −90° about +x, taking the editor's z-up frame to
 /// glTF's y-up frame (`(x, y, z)` ↦ `(x, z, −y)`).
