@@ -91,6 +91,34 @@ enum Command {
         #[arg(long = "point", value_parser = commands::curves::parse_point)]
         points: Vec<[f64; 3]>,
     },
+    /// Import pose samples as a project: one node's motion from a glTF animation, or a CSV.
+    ///
+    /// glTF (.glb, .gltf): the node's world pose at every key time of its (and its parents')
+    /// translation and rotation channels (LINEAR, STEP, CUBICSPLINE), in g3motion's z-up frame.
+    /// CSV: a header naming `time, x, y, z, qw, qx, qy, qz` (any order; `t`, `q0`... accepted).
+    /// Every sample becomes a keyframe, or with --tolerance the fewest found whose G^3 motion
+    /// stays within it at every sample. The report (stderr) gives the keyframes kept and the
+    /// largest errors measured. Nothing is written on error.
+    ///
+    /// Exit status: 0; 2 when written but some segment is not admissible or some sample is
+    /// outside the tolerance; 1 on error.
+    Import {
+        /// The animation (.glb, .gltf) or the CSV file.
+        input: PathBuf,
+        /// The project file to write (JSON).
+        #[arg(short, long)]
+        output: PathBuf,
+        /// glTF: the node to import (default: the one node the animation moves).
+        #[arg(long)]
+        node: Option<String>,
+        /// glTF: the animation (default: the first that moves the node).
+        #[arg(long)]
+        animation: Option<String>,
+        /// Thin the keyframes to this rotation tolerance, radians (positions: this × the scene
+        /// size); default: a keyframe at every sample.
+        #[arg(long)]
+        tolerance: Option<f64>,
+    },
     /// Print a readable report per segment: admissible, or which condition of the paper fails.
     ///
     /// Exit status: 0 when every segment is admissible, 2 otherwise, 1 for unreadable input.
@@ -116,6 +144,10 @@ fn main() -> ExitCode {
             let rate = fps.map_or(commands::export::Rate::Tolerance(tolerance), commands::export::Rate::Fps);
             let extras = commands::export::Extras { keyframes, trajectories };
             commands::export::run(&project, &output, rate, extras, expected.as_deref())
+        }
+        Some(Command::Import { input, output, node, animation, tolerance }) => {
+            let settings = commands::import::ImportSettings { node, animation, tolerance };
+            commands::import::run(&input, &settings, &output)
         }
         Some(Command::ExportCurves { project, output, points }) => commands::curves::run(&project, &output, &points),
     };

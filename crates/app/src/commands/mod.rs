@@ -3,6 +3,7 @@
 pub mod check;
 pub mod curves;
 pub mod export;
+pub mod import;
 pub mod render;
 pub mod solve;
 

@@ -9,6 +9,7 @@ use super::fields::FieldBuffers;
 use super::files::{self, DialogKind, PendingDialog, Recovery, RecoveryStore};
 use super::gizmo::{Gizmo, GizmoMode};
 use super::history::History;
+use super::import::ImportPanel;
 use super::inspector;
 use super::keyframes::{self, KeyframeAction};
 use super::motion_plots::MotionPlots;
@@ -87,6 +88,8 @@ pub enum PendingAction {
     OpenDialog,
     /// Open example `k`.
     Example(usize),
+    /// Load this imported project (unsaved).
+    Imported(Box<Project>),
     /// Quit.
     Close,
 }
@@ -185,6 +188,7 @@ pub struct EditorApp {
     beta_drag: bool,
     show_frame_times: bool,
     export: ExportPanel,
+    import: ImportPanel,
 }
 
 /// The project `File > New` creates: three poses turning about z while rising.
@@ -296,6 +300,7 @@ impl EditorApp {
             beta_drag: false,
             show_frame_times: config.show_frame_times,
             export: ExportPanel::default(),
+            import: ImportPanel::default(),
         };
         app.doc.set_corner_trajectories(prefs.corner_trajectories);
         if config.screenshot.is_some() {
@@ -333,6 +338,10 @@ impl EditorApp {
     /// The File > Export window.
     pub fn export_panel(&mut self) -> &mut ExportPanel {
         &mut self.export
+    }
+    /// The File > Import window.
+    pub fn import_panel(&mut self) -> &mut ImportPanel {
+        &mut self.import
     }
     /// Whether the project differs from the file.
     pub fn is_dirty(&self) -> bool {
@@ -595,6 +604,18 @@ impl EditorApp {
             }
             PendingAction::OpenDialog => self.ask_path(DialogKind::Open, None, ctx),
             PendingAction::Example(k) => self.load_example(k),
+            PendingAction::Imported(project) => {
+                let n = project.keyframes.len();
+                match self.load_document(*project, None) {
+                    Ok(()) => {
+                        // Not saved anywhere yet: closing asks, and the recovery file keeps it.
+                        self.saved = new_project();
+                        self.changed();
+                        self.info(format!("imported {n} keyframes (unsaved)"));
+                    }
+                    Err(e) => self.error(format!("cannot import: {e}")),
+                }
+            }
             PendingAction::Close => {
                 self.allow_close = true;
                 self.recovery.clear();
@@ -613,12 +634,16 @@ impl EditorApp {
             self.native_pending = Some((PendingDialog::spawn(kind, start_dir, ctx.clone()), then));
             return;
         }
+        if kind == DialogKind::Import {
+            // Without a native dialog the import window's own File field is the path dialog.
+            return;
+        }
         let text = match (&self.path, kind) {
             (Some(p), _) => p.display().to_string(),
             (None, DialogKind::SaveAs) => std::env::current_dir()
                 .map(|d| d.join("project.json").display().to_string())
                 .unwrap_or_else(|_| "project.json".into()),
-            (None, DialogKind::Open) => {
+            (None, DialogKind::Open | DialogKind::Import) => {
                 std::env::current_dir().map(|d| format!("{}/", d.display())).unwrap_or_default()
             }
         };
@@ -658,6 +683,7 @@ impl EditorApp {
                         self.run_action(a, Some(ctx));
                     }
                 }
+                DialogKind::Import => self.import.path = path.display().to_string(),
             }
         }
     }
@@ -727,6 +753,9 @@ impl EditorApp {
         }
         if take(sc(cmd, Key::E)) {
             self.export.show(self.path.as_deref());
+        }
+        if take(sc(cmd, Key::I)) {
+            self.import.show();
         }
         if take(sc(cmd, Key::Q)) {
             ctx.send_viewport_cmd(egui::ViewportCommand::Close);
@@ -809,6 +838,9 @@ impl EditorApp {
                     self.ask_path(DialogKind::SaveAs, None, Some(&ctx));
                 }
                 ui.separator();
+                if ui.add(egui::Button::new("Import poses…").shortcut_text("Ctrl+I")).clicked() {
+                    self.import.show();
+                }
                 if ui.add(egui::Button::new("Export glTF…").shortcut_text("Ctrl+E")).clicked() {
                     self.export.show(self.path.as_deref());
                 }
@@ -1161,6 +1193,10 @@ impl EditorApp {
                             let r = match kind {
                                 DialogKind::Open => self.open_path(&path),
                                 DialogKind::SaveAs => self.save_to(&path),
+                                DialogKind::Import => {
+                                    self.import.path = path.display().to_string();
+                                    Ok(())
+                                }
                             };
                             match r {
                                 Ok(()) => {
@@ -1207,6 +1243,7 @@ impl EditorApp {
                             ("Up / Down", "select previous / next keyframe"),
                             ("Delete", "delete keyframe"),
                             ("Ctrl+E", "export glTF"),
+                            ("Ctrl+I", "import poses (glTF animation, CSV)"),
                             ("Ctrl+Z", "undo"),
                             ("Ctrl+Shift+Z, Ctrl+Y", "redo"),
                             ("Ctrl+N / O / S", "new / open / save"),
@@ -1330,6 +1367,13 @@ impl eframe::App for EditorApp {
         });
         self.dialogs(&ctx);
         self.export.ui(&ctx, &self.doc.project);
+        self.import.ui(&ctx, self.native_dialogs);
+        if std::mem::take(&mut self.import.browse) {
+            self.ask_path(DialogKind::Import, None, Some(&ctx));
+        }
+        if let Some(project) = self.import.take_imported() {
+            self.request(PendingAction::Imported(Box::new(project)));
+        }
         self.autosave();
         self.update_title(&ctx);
         self.screenshot_step(&ctx);

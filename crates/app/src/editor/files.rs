@@ -152,6 +152,8 @@ pub enum DialogKind {
     Open,
     /// Save the project under a new name.
     SaveAs,
+    /// Pick a file to import (File > Import's "Browse…").
+    Import,
 }
 
 /// A native dialog running on a worker thread.
@@ -167,13 +169,18 @@ impl PendingDialog {
     pub fn spawn(kind: DialogKind, start_dir: Option<PathBuf>, repaint: egui::Context) -> Self {
         let (tx, rx) = mpsc::channel();
         std::thread::spawn(move || {
-            let mut d = rfd::FileDialog::new().add_filter("g3motion project", &["json"]);
+            let mut d = if kind == DialogKind::Import {
+                rfd::FileDialog::new().add_filter("glTF animation or CSV poses", &["glb", "gltf", "csv"])
+            } else {
+                rfd::FileDialog::new().add_filter("g3motion project", &["json"])
+            };
             if let Some(dir) = start_dir {
                 d = d.set_directory(dir);
             }
             let r = match kind {
                 DialogKind::Open => d.set_title("Open project").pick_file(),
                 DialogKind::SaveAs => d.set_title("Save project as").set_file_name("project.json").save_file(),
+                DialogKind::Import => d.set_title("Import poses").pick_file(),
             };
             let _ = tx.send(r);
             repaint.request_repaint();

@@ -12,6 +12,7 @@
 //! * [`regions_plot`]: the Fig. 1 panel (Theorem 2 regions);
 //! * [`motion_plots`]: angular speed, curvature and torsion along the motion;
 //! * [`history`]: undo/redo; [`files`]: reading, atomic saving, recovery, dialogs;
+//! * [`export`]: File > Export (glTF); [`import`]: File > Import (glTF animations, CSV poses);
 //! * [`fields`]: validated numeric input; [`orientation`]: quaternion, axis–angle, Euler;
 //! * [`examples`]: the paper's examples and the planar turntable and door and slide, embedded.
 
@@ -23,6 +24,7 @@ pub mod fields;
 pub mod files;
 pub mod gizmo;
 pub mod history;
+pub mod import;
 pub mod inspector;
 pub mod keyframes;
 pub mod motion_plots;

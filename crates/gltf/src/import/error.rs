@@ -125,7 +125,7 @@ pub enum ImportError {
         /// The file.
         path: PathBuf,
         /// The channel.
-        channel: ChannelRef,
+        channel: Box<ChannelRef>,
         /// `"input"` (times) or `"output"` (values).
         which: &'static str,
         /// The accessor's index.
@@ -142,7 +142,7 @@ pub enum ImportError {
         /// The file.
         path: PathBuf,
         /// The channel.
-        channel: ChannelRef,
+        channel: Box<ChannelRef>,
         /// `"LINEAR"`, `"STEP"` or `"CUBICSPLINE"`.
         interpolation: &'static str,
         /// Elements of the input (times).
@@ -158,7 +158,7 @@ pub enum ImportError {
         /// The file.
         path: PathBuf,
         /// The channel.
-        channel: ChannelRef,
+        channel: Box<ChannelRef>,
         /// `"time"`, `"value"`, `"in-tangent"` or `"out-tangent"`.
         what: &'static str,
         /// The index of the key (not of the accessor element).
@@ -175,7 +175,7 @@ pub enum ImportError {
         /// The file.
         path: PathBuf,
         /// The channel.
-        channel: ChannelRef,
+        channel: Box<ChannelRef>,
         /// The index of the time that does not increase (≥ 1).
         index: usize,
         /// Its predecessor, seconds.
@@ -189,7 +189,7 @@ pub enum ImportError {
         /// The file.
         path: PathBuf,
         /// The channel.
-        channel: ChannelRef,
+        channel: Box<ChannelRef>,
         /// The index of the key.
         index: usize,
     },

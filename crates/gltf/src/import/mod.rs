@@ -19,6 +19,9 @@
 //! The world transform of the node must be rigid up to one uniform, constant scale (checked to
 //! a relative 1e-5); the scale is returned apart ([`ImportedAnimation::scale`]).
 
+// `!(x > 0.0)` is deliberate: it is true for NaN, so invalid values fail the checks.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 mod accessor;
 mod container;
 mod error;

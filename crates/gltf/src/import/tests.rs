@@ -163,7 +163,8 @@ fn step_and_cubicspline_follow_their_rules() {
     // Hermite at s = 0.75, Δ = 2: h00 v0 + Δ h10 b0 + h01 v1 + Δ h11 a1.
     let s: f64 = 0.75;
     let (h10, h01, h11) = (s.powi(3) - 2.0 * s * s + s, -2.0 * s.powi(3) + 3.0 * s * s, s.powi(3) - s * s);
-    let x = 2.0 * h10 * 3.0 + h01 * 1.0 + 2.0 * h11 * -1.0;
+    let (v1, b0, a1, dt) = (1.0, 3.0, -1.0, 2.0);
+    let x = dt * h10 * b0 + h01 * v1 + dt * h11 * a1;
     assert!((imported.poses[1].translation.x - x).abs() < 1e-6, "{} vs {x}", imported.poses[1].translation.x);
     assert!(angle(imported.poses[0].rotation, to_editor()) < 1e-7);
     let turned = to_editor() * DQuat::from_rotation_x(std::f64::consts::FRAC_PI_2);

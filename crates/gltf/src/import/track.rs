@@ -106,7 +106,7 @@ impl Track {
             _ => return Ok(None),
         };
         let node = ch.target.node.value();
-        let cref = ChannelRef {
+        let cref = Box::new(ChannelRef {
             animation: super::animation_name(root, animation),
             channel,
             property: match target {
@@ -115,7 +115,7 @@ impl Track {
                 Target::Scale => "scale",
             },
             node: super::node_name(root, node),
-        };
+        });
         let p = || path.to_path_buf();
         let accessor_err = |which, accessor, reason| ImportError::Accessor {
             path: p(),
