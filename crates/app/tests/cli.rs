@@ -249,3 +249,159 @@ fn check_warns_where_the_quaternion_norm_dips() {
         assert!(!text.contains("near a pole"), "example {k}: {text}");
     }
 }
+
+/// A smooth tumbling motion as CSV rows, `n` samples over 2 s, columns in a shuffled order.
+fn poses_csv(n: usize) -> String {
+    let mut s = String::from("qx,qy,qz,qw,t,x,y,z\n");
+    for i in 0..n {
+        let t = 2.0 * i as f64 / (n - 1) as f64;
+        let (half, axis) = (0.5 * (1.2 * t + 0.1 * (3.0 * t).sin()), [0.6f64, 0.0, 0.8]);
+        let (sn, cs) = half.sin_cos();
+        s.push_str(&format!(
+            "{},{},{},{cs},{t},{},{},{}\n",
+            sn * axis[0],
+            sn * axis[1],
+            sn * axis[2],
+            t.cos(),
+            0.5 * t,
+            (1.3 * t).sin()
+        ));
+    }
+    s
+}
+
+#[test]
+fn import_csv_every_sample_and_thinned() {
+    let csv = tmp("import-poses.csv");
+    std::fs::write(&csv, poses_csv(81)).unwrap();
+    let all = tmp("import-all.json");
+    let out = run(&["import", csv.to_str().unwrap(), "-o", all.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(err.contains("kept all 81 samples"), "{err}");
+    let p = g3motion_solver::Project::from_json(&std::fs::read_to_string(&all).unwrap()).unwrap();
+    assert_eq!(p.keyframes.len(), 81);
+    let thin = tmp("import-thin.json");
+    let out = run(&["import", csv.to_str().unwrap(), "--tolerance", "1e-4", "-o", thin.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    let p = g3motion_solver::Project::from_json(&std::fs::read_to_string(&thin).unwrap()).unwrap();
+    assert!(p.keyframes.len() < 81, "{err}");
+    assert!(err.contains(&format!("kept {} of 81 samples", p.keyframes.len())), "{err}");
+    assert!(err.contains("max rotation error") && err.contains("max position error"), "{err}");
+}
+
+/// A standard base64 encoding (for the hand-made .gltf files below).
+fn base64(data: &[u8]) -> String {
+    const T: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::new();
+    for c in data.chunks(3) {
+        let b = [c[0], *c.get(1).unwrap_or(&0), *c.get(2).unwrap_or(&0)];
+        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        for (k, shift) in [18, 12, 6, 0].into_iter().enumerate() {
+            out.push(if k <= c.len() { T[((n >> shift) & 63) as usize] as char } else { '=' });
+        }
+    }
+    out
+}
+
+/// A .gltf with node "box" and one translation channel with these times and values.
+fn gltf_translation(times: &[f32], values: &[f32], animated: bool) -> String {
+    let mut bin: Vec<u8> = times.iter().chain(values).flat_map(|x| x.to_le_bytes()).collect();
+    while bin.len() % 4 != 0 {
+        bin.push(0);
+    }
+    let mut doc = serde_json::json!({
+        "asset": {"version": "2.0"},
+        "nodes": [{"name": "box"}],
+        "scenes": [{"nodes": [0]}],
+        "buffers": [{"byteLength": bin.len(), "uri": format!("data:application/octet-stream;base64,{}", base64(&bin))}],
+        "bufferViews": [
+            {"buffer": 0, "byteOffset": 0, "byteLength": times.len() * 4},
+            {"buffer": 0, "byteOffset": times.len() * 4, "byteLength": values.len() * 4}
+        ],
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": times.len(), "type": "SCALAR"},
+            {"bufferView": 1, "componentType": 5126, "count": values.len() / 3, "type": "VEC3"}
+        ]
+    });
+    if animated {
+        doc["animations"] = serde_json::json!([{"name": "slide",
+            "samplers": [{"input": 0, "output": 1, "interpolation": "LINEAR"}],
+            "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}]}]);
+    }
+    doc.to_string()
+}
+
+#[test]
+fn import_bad_input_names_the_problem_and_writes_nothing() {
+    let glb = tmp("import-bad-source.glb");
+    assert!(run(&["export", example(2).to_str().unwrap(), "-o", glb.to_str().unwrap()]).status.success());
+    let h = "time,x,y,z,qw,qx,qy,qz\n";
+    let cases: Vec<(&str, String, Vec<&str>, Vec<&str>)> = vec![
+        (
+            "missing-node.glb",
+            String::new(),
+            vec!["--node", "lid"],
+            vec!["missing-node.glb", "no node is named \"lid\""],
+        ),
+        (
+            "no-animation.gltf",
+            gltf_translation(&[0.0, 1.0], &[0.0; 6], false),
+            vec![],
+            vec!["no-animation.gltf", "no animation"],
+        ),
+        (
+            "mismatch.gltf",
+            gltf_translation(&[0.0, 1.0, 2.0], &[0.0; 6], true),
+            vec![],
+            vec!["mismatch.gltf", "channel 0 (translation of node \"box\")", "3 times but 2 values"],
+        ),
+        (
+            "nan.gltf",
+            gltf_translation(&[0.0, 1.0], &[0.0, 0.0, 0.0, 1.0, f32::NAN, 0.0], true),
+            vec![],
+            vec!["nan.gltf", "translation of node \"box\"", "value 1 is not finite"],
+        ),
+        (
+            "backwards.gltf",
+            gltf_translation(&[0.0, 2.0, 1.0], &[0.0; 9], true),
+            vec![],
+            vec!["backwards.gltf", "translation of node \"box\"", "time 2 (1 s) does not increase"],
+        ),
+        ("nan.csv", format!("{h}0,0,0,0,1,0,0,0\n1,NaN,0,0,1,0,0,0\n"), vec![], vec!["nan.csv", "line 3, column x"]),
+        (
+            "backwards.csv",
+            format!("{h}0,0,0,0,1,0,0,0\n1,0,0,0,1,0,0,0\n0.5,0,0,0,1,0,0,0\n"),
+            vec![],
+            vec!["backwards.csv", "line 4", "does not increase"],
+        ),
+    ];
+    for (name, text, extra, parts) in cases {
+        let src = tmp(&format!("import-bad-{name}"));
+        if text.is_empty() {
+            std::fs::copy(&glb, &src).unwrap();
+        } else {
+            std::fs::write(&src, text).unwrap();
+        }
+        // An existing output stays as it was; a new one is not created.
+        let kept = tmp(&format!("import-bad-{name}.kept.json"));
+        std::fs::write(&kept, "old").unwrap();
+        let fresh = tmp(&format!("import-bad-{name}.fresh.json"));
+        let _ = std::fs::remove_file(&fresh);
+        for out_path in [&kept, &fresh] {
+            let mut args = vec!["import", src.to_str().unwrap(), "-o", out_path.to_str().unwrap()];
+            args.extend(&extra);
+            let out = run(&args);
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(1), "{name}: {err}");
+            assert_eq!(err.lines().count(), 1, "{name}: one line: {err}");
+            for p in &parts {
+                let p = p.replace("import-bad-", "");
+                assert!(err.contains(&p), "{name}: {err:?} does not name {p:?}");
+            }
+        }
+        assert_eq!(std::fs::read_to_string(&kept).unwrap(), "old", "{name}");
+        assert!(!fresh.exists(), "{name}: {} was created", fresh.display());
+    }
+}
