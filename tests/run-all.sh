@@ -7,7 +7,9 @@
 #      committed files;
 #   4. every example (the paper's four, the turntable, the door and slide) exported to .glb and .gltf: the Khronos glTF-Validator (0 errors, 0 warnings)
 #      and three.js's GLTFLoader + AnimationMixer in headless Chromium against the exact motion;
-#   5. the editor in a real window under Xvfb: a screenshot is written and checked.
+#   5. from Blender and back: an animation made with bpy, exported by Blender's glTF exporter,
+#      imported with `g3motion import` (every sample, thinned) and checked against Blender's poses;
+#   6. the editor in a real window under Xvfb: a screenshot is written and checked.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -43,6 +45,9 @@ for n in example1 example2 example3 example4 turntable door-and-slide; do
   "$bin" export "$p" -o "$out/$n.gltf"
   G3_CONSUMERS_NO_INSTALL=1 tests/gltf-consumers/run.sh "$out/$n.glb" "$out/$n.expected.json" "$out/$n.gltf"
 done
+
+step "from Blender and back: a bpy animation through Blender's glTF exporter and g3motion import"
+tests/gltf-consumers/blender-roundtrip.sh "$bin" "$out/blender-roundtrip"
 
 step "headless render"
 "$bin" render assets/examples/example2.json -o "$out/example2.png" --size 960x600

@@ -3,7 +3,8 @@
 //! [`import()`] reads the node's `translation`, `rotation` (and `scale`) channels — `LINEAR`,
 //! `STEP` and `CUBICSPLINE` samplers, see [`track`] — and those of its parents, and returns the
 //! node's **world** pose at every key time of any of those channels (the union of their time
-//! arrays; each channel is evaluated at the others' times by its own interpolation).
+//! arrays, plus [`CUBIC_SUBDIVISIONS`] − 1 times between the keys of a `CUBICSPLINE` channel; each
+//! channel is evaluated at the others' times by its own interpolation).
 //!
 //! # Frames
 //! * **World:** glTF is y-up, the editor z-up. The world pose from the file is mapped with the
@@ -39,6 +40,16 @@ use json::validation::Checked;
 use crate::Pose;
 use container::Asset;
 use track::{Target, Track};
+
+/// Samples per key interval of a `CUBICSPLINE` channel: its keys and `CUBIC_SUBDIVISIONS − 1`
+/// equally spaced times between each two. A cubic spline's shape between its keys is part of the
+/// file (unlike LINEAR's slerp, which only joins the samples, with kinks at them), so it is
+/// sampled too: the keyframes at every sample then follow the curve, and thinning keeps
+/// keyframes between the keys only where the G^3 motion would leave the tolerance. (Blender's
+/// exporter writes CUBICSPLINE when its sampling is off; on the round trip of
+/// `tests/gltf-consumers/blender_roundtrip.py` the key times alone leave the thinned motion
+/// 7.6e-2 rad from Blender's curves.)
+pub const CUBIC_SUBDIVISIONS: usize = 4;
 
 /// Which node and animation to read.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -267,6 +278,11 @@ fn read_motion(path: &Path, asset: &Asset, opts: &ImportOptions) -> Result<Impor
         });
     }
     let mut times: Vec<f64> = tracks.iter().flat_map(|t| t.times.iter().copied()).collect();
+    for t in tracks.iter().filter(|t| t.is_cubic()) {
+        for w in t.times.windows(2) {
+            times.extend((1..CUBIC_SUBDIVISIONS).map(|j| w[0] + (w[1] - w[0]) * j as f64 / CUBIC_SUBDIVISIONS as f64));
+        }
+    }
     times.sort_by(f64::total_cmp);
     times.dedup();
     if times.len() < 2 {

@@ -159,16 +159,18 @@ fn step_and_cubicspline_follow_their_rules() {
     // STEP rotation: identity until t = 1.5, then 90° about glTF x.
     b.channel(n, "rotation", "STEP", &[0.0, 1.5], &[0.0, 0.0, 0.0, 1.0, SQ, 0.0, 0.0, SQ]);
     let imported = import(&b.write(dir.path(), "c.gltf"), &ImportOptions::default()).unwrap();
-    assert_eq!(imported.times, vec![0.0, 1.5, 2.0]);
+    assert_eq!(imported.times, vec![0.0, 0.5, 1.0, 1.5, 2.0]);
     // Hermite at s = 0.75, Δ = 2: h00 v0 + Δ h10 b0 + h01 v1 + Δ h11 a1.
     let s: f64 = 0.75;
     let (h10, h01, h11) = (s.powi(3) - 2.0 * s * s + s, -2.0 * s.powi(3) + 3.0 * s * s, s.powi(3) - s * s);
     let (v1, b0, a1, dt) = (1.0, 3.0, -1.0, 2.0);
     let x = dt * h10 * b0 + h01 * v1 + dt * h11 * a1;
-    assert!((imported.poses[1].translation.x - x).abs() < 1e-6, "{} vs {x}", imported.poses[1].translation.x);
+    // The cubic's interior times (CUBIC_SUBDIVISIONS = 4) are samples; t = 1.5 is the 4th.
+    assert!((imported.poses[3].translation.x - x).abs() < 1e-6, "{} vs {x}", imported.poses[3].translation.x);
     assert!(angle(imported.poses[0].rotation, to_editor()) < 1e-7);
+    assert!(angle(imported.poses[2].rotation, to_editor()) < 1e-7, "STEP holds until its next key");
     let turned = to_editor() * DQuat::from_rotation_x(std::f64::consts::FRAC_PI_2);
-    assert!(angle(imported.poses[1].rotation, turned) < 1e-6);
+    assert!(angle(imported.poses[3].rotation, turned) < 1e-6);
 }
 
 #[test]

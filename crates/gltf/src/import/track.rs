@@ -234,6 +234,11 @@ impl Track {
         std::array::from_fn(|c| h00 * v0[c] + dt * h10 * b0[c] + h01 * v1[c] + dt * h11 * a1[c])
     }
 
+    /// Whether the sampler is `CUBICSPLINE`.
+    pub(crate) fn is_cubic(&self) -> bool {
+        self.interpolation == Interpolation::CubicSpline
+    }
+
     /// `"LINEAR"`, `"STEP"` or `"CUBICSPLINE"`.
     pub(crate) fn interpolation_name(&self) -> &'static str {
         interpolation_name(self.interpolation)
