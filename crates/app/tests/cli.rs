@@ -308,7 +308,7 @@ fn base64(data: &[u8]) -> String {
 /// A .gltf with node "box" and one translation channel with these times and values.
 fn gltf_translation(times: &[f32], values: &[f32], animated: bool) -> String {
     let mut bin: Vec<u8> = times.iter().chain(values).flat_map(|x| x.to_le_bytes()).collect();
-    while bin.len() % 4 != 0 {
+    while !bin.len().is_multiple_of(4) {
         bin.push(0);
     }
     let mut doc = serde_json::json!({

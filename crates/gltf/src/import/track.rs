@@ -1,5 +1,6 @@
-//! One animation channel read and checked ([`Track::read`]) and evaluated at any time
-//! ([`Track::eval`]) by glTF's interpolation rules (glTF 2.0, Appendix C):
+//! One animation channel read and checked (`Track::read`, crate-private) and evaluated at any
+//! time (`Track::vec3`, `Track::rotation`) by glTF's interpolation rules (glTF 2.0, Appendix C),
+//! and the quaternion angles ([`arc`], [`rotation_angle`]) that measure them:
 //!
 //! * `STEP`: the value of the last key at or before `t`;
 //! * `LINEAR`: `lerp` for translations and scales; for rotations `slerp` along the shorter arc
