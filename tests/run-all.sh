@@ -13,7 +13,9 @@
 #      Example 4's near poles cannot be held on Blender's timeline: its export warns, and the
 #      checks hold the times in those spans to the error the exporter states, printing WARNING
 #      lines (a pass with warnings); everything else is held to the tolerances;
-#   5. the editor in a real window under Xvfb: a screenshot is written and checked.
+#   5. from Blender and back: an animation made with bpy, exported by Blender's glTF exporter,
+#      imported with `g3motion import` (every sample, thinned) and checked against Blender's poses;
+#   6. the editor in a real window under Xvfb: a screenshot is written and checked.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -53,6 +55,9 @@ for n in example1 example2 example3 example4 turntable door-and-slide; do
   "${BLENDER_VENV:-tests/gltf-consumers/.venv-blender}/bin/python" tests/gltf-consumers/blender-check.py \
     "$out/$n.60fps.glb" "$out/$n.60fps.expected.json" 2>&1 | grep -v '| INFO: '
 done
+
+step "from Blender and back: a bpy animation through Blender's glTF exporter and g3motion import"
+tests/gltf-consumers/blender-roundtrip.sh "$bin" "$out/blender-roundtrip"
 
 step "headless render"
 "$bin" render assets/examples/example2.json -o "$out/example2.png" --size 960x600
