@@ -166,6 +166,13 @@ pub fn construct(t: &[f64], q: &[DVec4], log: &[[DVec4; 3]]) -> Option<NearPlana
             u3: [dp[l - 1][2], dp[l][2]],
         };
         let c = solve_special(&d, SegmentKind::Planar, t[l] - t[l - 1]).ok()?;
+        // A near pole in the plane stays one in R^4 (the check below would refuse it): stop here,
+        // before solving the remaining segments.
+        if !(crate::motion::norm_minimum(&crate::bezier::TwoSidedPower::from_bezier(&c.control_points)).1
+            >= crate::motion::NORM_CAUTION)
+        {
+            return None;
+        }
         lam.push(c.lambda);
         phi.push(c.phi);
     }

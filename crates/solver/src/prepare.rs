@@ -189,7 +189,10 @@ fn choose_run(
     // out-of-plane parts are rounding, and the segments classify as planar).
     let planar_data = crate::near_planar::construct(tr, qr, &log).map(|np| (np.data, np.phi));
     let reference = spline_estimator::reference_rotations(t, q, (a, b));
-    let deviation = |data: &[[DVec4; 3]], fixed: Option<&[[[f64; 3]; 2]]>| -> Option<f64> {
+    // The largest deviation, or None when a segment fails or the deviation exceeds `bound` (the
+    // evaluation stops there: the planar construction's stretched search is costly where it
+    // fails, on noisy dense data).
+    let deviation = |data: &[[DVec4; 3]], fixed: Option<&[[[f64; 3]; 2]]>, bound: f64| -> Option<f64> {
         let mut worst: f64 = 0.0;
         for k in 1..=b - a {
             let l = a + k;
@@ -220,12 +223,17 @@ fn choose_run(
                 let cos = p.dot(r).abs().min(1.0);
                 worst = worst.max(2.0 * cos.acos());
             }
+            if worst > bound {
+                return None;
+            }
         }
         Some(worst)
     };
-    let planar_dev = planar_data.as_ref().and_then(|(d, f)| deviation(d, Some(f)));
     let spline_data: Option<Vec<[DVec4; 3]>> = spline_rot[a..=b].iter().copied().collect();
-    let spline_dev = spline_data.as_ref().and_then(|d| deviation(d, None));
+    let spline_dev = spline_data.as_ref().and_then(|d| deviation(d, None, f64::INFINITY));
+    // The planar candidate only needs to be evaluated as far as it can still win.
+    let bound = spline_dev.map_or(f64::INFINITY, |s| s + 1e-12);
+    let planar_dev = planar_data.as_ref().and_then(|(d, f)| deviation(d, Some(f), bound));
     let take_spline = match (planar_dev, spline_dev) {
         (Some(p), Some(s)) => s < p - 1e-12,
         (None, Some(_)) => true,
