@@ -8,13 +8,13 @@
 //! `$CARGO_TARGET_DIR/bench-venv` or `target/bench-venv`), `--no-valgrind`, `--keep` (keep the
 //! temporary data directory).
 //!
-//! The data: [`smooth_motion_project`] (the smooth analytic motion of `examples.rs`) at spacing
+//! The data: [`g3motion_solver::examples::smooth_motion_project`] (the smooth analytic motion of `examples.rs`) at spacing
 //! `h = 0.5`, exact `Q, U, U^[2]` and centre data, `U^[3]` by Algorithm 1 (bisector rule, gamma
 //! 50), keyframe `i` at time `0.5 i`. They are written to `.npy` files in a temporary directory
 //! (columns `t, x, y, z, w, dx, dy, dz, dw, wx, wy, wz`: time, unit quaternion scalar last, its
 //! time derivative, angular velocity) with the evaluation times; the Python script
 //! `tests/bench-compare/scipy_bench.py` reads them in a virtual environment made here. g3motion
-//! is also built from the same keyframes in other [`Variant`]s, among them from the poses and
+//! is also built from the same keyframes in other variants (`compare::data::Variant`), among them from the poses and
 //! times alone with the default settings (the spline estimator), timed beside RotationSpline's
 //! build in every round.
 //!

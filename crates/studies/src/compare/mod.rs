@@ -6,7 +6,7 @@
 //! - [`measure`]: the measurements of every size and of the error against the keyframe count;
 //! - [`results`]: what they give, combined over the rounds, and the ratios quoted;
 //! - [`report`]: `docs/benchmarks.md`, a section a module, and its plots;
-//! - [`format`]: how the report writes numbers;
+//! - [`mod@format`]: how the report writes numbers;
 //! - [`timing`]: repeated timing with `std::time::Instant`, medians;
 //! - [`npy`]: the `.npy` files the keyframes, evaluation times and scipy's results travel in;
 //! - [`alternatives`]: the `splines` crate's quaternion splines, as measured;

@@ -1,12 +1,12 @@
 //! The report `docs/benchmarks.md` of a run ([`report`]), a section a module, and its plots
 //! ([`plots::plots`]):
 //!
-//! - [`summary`]: the summary at the target size and what is measured;
-//! - [`build`]: the solve against the others' construction, and its parts;
-//! - [`evaluation`]: the batch evaluations;
-//! - [`accuracy`]: the errors against the exact motion;
-//! - [`physical`]: the machine's limits against the evaluation and the solve;
-//! - [`targets`]: the targets.
+//! - `summary`: the summary at the target size and what is measured;
+//! - `build`: the solve against the others' construction, and its parts;
+//! - `evaluation`: the batch evaluations;
+//! - `accuracy`: the errors against the exact motion;
+//! - `physical`: the machine's limits against the evaluation and the solve;
+//! - `targets`: the targets.
 
 mod accuracy;
 mod build;
