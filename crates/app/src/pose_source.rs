@@ -40,7 +40,7 @@ impl PoseSource for MotionSource<'_> {
         self.motion.time_range()
     }
     fn keyframe_times(&self) -> Vec<f64> {
-        self.motion.data.times.clone()
+        self.motion.data().times.clone()
     }
     fn pose(&self, t: f64) -> GPose {
         Self::at(self.motion, self.offset, t)

@@ -121,7 +121,7 @@ impl StaticScene {
                 .collect();
             scene.polylines.push(Polyline::new(pts, REFERENCE, 1.0));
         }
-        for i in 0..motion.data.len() {
+        for i in 0..motion.data().len() {
             let pose = motion.pose(i as f64);
             scene.markers.push(Marker {
                 position: cuboid_pose(&pose, offset).translation,

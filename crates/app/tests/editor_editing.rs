@@ -50,7 +50,7 @@ fn algorithm1_never_changes_pinned_data_of_example1() {
     // Example 1 pins U^[2] and U^[3] at every keyframe: Algorithm 1 computes no U^[3], so its
     // modification of U^[2] (Line 6) does not apply and segment 3 still fails, saying why.
     let m = &h.state().document().motion;
-    assert!((0..m.data.len()).all(|i| m.data.u2[i] == m.data.u2_input[i]));
+    assert!((0..m.data().len()).all(|i| m.data().u2[i] == m.data().u2_input[i]));
     assert!(h.query_by_label("Segment 3: FAILS — (21)").is_some());
 }
 
@@ -136,14 +136,14 @@ fn pinning_copies_the_estimate_and_unpinning_clears() {
     h.state_mut().select(2);
     h.run_steps(2);
     assert!(h.state().project().keyframes[2].u3.is_none());
-    let interpolated = h.state().document().motion.data.u3[2];
+    let interpolated = h.state().document().motion.data().u3[2];
     h.get_by_role_and_label(Role::CheckBox, "U^[3]").click();
     h.run_steps(2);
     let pinned = h.state().project().keyframes[2].u3.expect("pinned");
-    let want = h.state().document().motion.data.to_project_scale(2, interpolated);
+    let want = h.state().document().motion.data().to_project_scale(2, interpolated);
     assert!((glam::DVec4::from_array(pinned) - want).length() < 1e-12);
     // The motion is unchanged by pinning the value it already used.
-    assert_eq!(h.state().document().motion.data.u3[2], interpolated);
+    assert_eq!(h.state().document().motion.data().u3[2], interpolated);
     h.get_by_role_and_label(Role::CheckBox, "U^[3]").click();
     h.run_steps(2);
     assert!(h.state().project().keyframes[2].u3.is_none());

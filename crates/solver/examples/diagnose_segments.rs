@@ -18,12 +18,12 @@ fn main() {
         Ok(m) => m,
         Err(e) => return eprintln!("{e}"),
     };
-    for s in &m.spherical.segments {
+    for s in &m.spherical().segments {
         let l = s.segment;
-        let h = m.data.param[l] - m.data.param[l - 1];
-        let spline = (m.data.spline[l - 1], m.data.spline[l]);
-        let src = (m.data.sources[l - 1].u3, m.data.sources[l].u3);
-        if let Err(e) = g3motion_solver::special::solve_linear(&m.data.segment_data(l), h) {
+        let h = m.data().param[l] - m.data().param[l - 1];
+        let spline = (m.data().spline[l - 1], m.data().spline[l]);
+        let src = (m.data().sources[l - 1].u3, m.data().sources[l].u3);
+        if let Err(e) = g3motion_solver::special::solve_linear(&m.data().segment_data(l), h) {
             println!("{l}: linear construction fails: {e}");
         }
         match &s.analysis {

@@ -26,7 +26,7 @@ fn main() {
             .collect();
         let min_norm =
             m.segments().iter().filter_map(|s| s.norm_minimum()).map(|(_, v)| v).fold(f64::INFINITY, f64::min);
-        let kinds: Vec<String> = m.spherical.segments.iter().map(|s| s.kind.label().to_string()).collect();
+        let kinds: Vec<String> = m.spherical().segments.iter().map(|s| s.kind.label().to_string()).collect();
         let failing: Vec<usize> = m.segments().iter().filter(|s| s.is_fallback()).map(|s| s.segment).collect();
         let out = serde_json::json!({
             "poses": poses,

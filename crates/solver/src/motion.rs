@@ -162,17 +162,17 @@ impl MotionSegment {
 /// The rigid-body motion of a project.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Motion {
-    /// The data interpolated.
-    pub data: Prepared,
-    /// The spherical solve, segment by segment.
-    pub spherical: SphericalSpline,
+    /// The data interpolated ([`Motion::data`]).
+    data: Prepared,
+    /// The spherical solve, segment by segment ([`Motion::spherical`]).
+    spherical: SphericalSpline,
     /// The segments' curves (read through [`Motion::segments`]: the SIMD layout `kernels` is
     /// derived from them).
     segments: Vec<MotionSegment>,
     /// Playback time `= time_scale * s_data + time_offset`.
-    pub time_scale: f64,
+    time_scale: f64,
     /// See `time_scale`.
-    pub time_offset: f64,
+    time_offset: f64,
     /// `segments[l - 1]`'s curves in the SIMD layout, for solved segments (derived from
     /// `segments` in [`Motion::from_parts`]).
     kernels: Vec<Option<PoseKernel>>,
@@ -241,6 +241,27 @@ impl Motion {
             })
             .collect();
         Motion { data, spherical, segments, time_scale, time_offset, kernels }
+    }
+
+    /// The data interpolated: keyframes normalised and sign-aligned, with every derivative
+    /// datum given or estimated (read-only: the segments are derived from them).
+    pub fn data(&self) -> &Prepared {
+        &self.data
+    }
+
+    /// The spherical solve, segment by segment (the analysis of Section 4 behind each segment).
+    pub fn spherical(&self) -> &SphericalSpline {
+        &self.spherical
+    }
+
+    /// Playback time per unit of the data parameter: time `= time_scale() * s + time_offset()`.
+    pub fn time_scale(&self) -> f64 {
+        self.time_scale
+    }
+
+    /// See [`Motion::time_scale`].
+    pub fn time_offset(&self) -> f64 {
+        self.time_offset
     }
 
     /// The segments' curves, `segments()[l - 1]` for segment `l`.

@@ -180,7 +180,7 @@ fn arr3(v: glam::DVec3) -> [f64; 3] {
 impl Solution {
     /// The document of a motion.
     pub fn new(motion: &Motion, gamma: f64) -> Self {
-        let d = &motion.data;
+        let d = motion.data();
         let modified: Vec<bool> = (0..d.len())
             .map(|i| matches!(&d.algorithm1, Some(Ok(r)) if r.modifications.iter().any(|m| m.keyframe == i)))
             .collect();
@@ -202,7 +202,7 @@ impl Solution {
             })
             .collect();
         let segments = motion
-            .spherical
+            .spherical()
             .segments
             .iter()
             .zip(motion.segments())
@@ -269,7 +269,7 @@ impl Solution {
 /// The region of Theorem 2 at every knot, with the data's current `U^[3]` as the point
 /// (empty where a frame is singular).
 pub fn knot_regions(motion: &Motion) -> Vec<KnotRegion> {
-    let d = &motion.data;
+    let d = motion.data();
     let n = d.len() - 1;
     let frames: Option<Vec<Frame<f64>>> = (1..=n)
         .map(|l| Frame::<f64>::new([d.q[l - 1], d.q[l], d.u[l - 1], d.u[l]].map(|v| v.to_array())).ok())

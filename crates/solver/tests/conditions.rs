@@ -67,8 +67,8 @@ fn examples_1_to_4_satisfy_conditions_3() {
     for k in 1..=4 {
         let m = example_motion(k);
         let mut t = Tally::default();
-        for seg in &m.spherical.segments {
-            let data = m.data.segment_data(seg.segment);
+        for seg in &m.spherical().segments {
+            let data = m.data().segment_data(seg.segment);
             t.add(&format!("example {k} segment {}", seg.segment), &data);
             // The solver's own analysis inside the motion is the same as a fresh solve.
             if let (Ok(a), Ok(b)) = (&seg.analysis, solve_segment(&data)) {
@@ -123,7 +123,7 @@ fn candidate_lengths_and_minimal_length_choice() {
     let mut analyses: Vec<(String, SegmentAnalysis)> = Vec::new();
     for k in 1..=4 {
         let m = example_motion(k);
-        for seg in &m.spherical.segments {
+        for seg in &m.spherical().segments {
             if let Ok(a) = &seg.analysis {
                 analyses.push((format!("example {k} segment {}", seg.segment), a.clone()));
             }

@@ -57,10 +57,10 @@ fn derivs<P: bezier::Point, const N: usize>(a: &bezier::TwoSidedPower<P, N>, t: 
 /// rotational solve, c(j) = C, c' = phi_1 f, c'' = phi_2 f + phi_1^2 f2,
 /// c''' = phi_3 f + 3 phi_1 phi_2 f2 + phi_1^3 f3 (the chain rule for c = C~ o sigma).
 fn check_centre_conditions(m: &Motion) -> (usize, f64) {
-    let d = &m.data;
+    let d = m.data();
     let mut worst: f64 = 0.0;
     let mut count = 0;
-    for (seg, ms) in m.spherical.segments.iter().zip(m.segments()) {
+    for (seg, ms) in m.spherical().segments.iter().zip(m.segments()) {
         let (Some(cand), Some(w)) = (seg.candidate(), ms.w_bezier) else { continue };
         let qa = bezier::TwoSidedPower::from_bezier(&cand.control_points);
         let wa = bezier::TwoSidedPower::from_bezier(&w);
@@ -210,7 +210,7 @@ fn motions_from_poses_alone_are_admissible() {
     for k in 0..60 {
         let p = random_pose_project(&mut rng, 4 + k % 10);
         let m = Motion::new(&p).unwrap();
-        for s in &m.spherical.segments {
+        for s in &m.spherical().segments {
             assert!(s.candidate().is_some(), "project {k}, segment {}: {:?}", s.segment, s.status().err());
         }
         segs += m.segment_count();
@@ -279,7 +279,7 @@ fn three_keyframes_from_poses_alone_solve() {
         assert!(
             m.all_admissible(),
             "motion {k}: {:?}",
-            m.spherical.segments.iter().map(|s| s.status().err()).collect::<Vec<_>>()
+            m.spherical().segments.iter().map(|s| s.status().err()).collect::<Vec<_>>()
         );
         let low = m.segments().iter().filter_map(|s| s.norm_minimum()).map(|(_, v)| v).fold(f64::INFINITY, f64::min);
         assert!(low >= 0.25, "motion {k}: |q|^2 dips to {low}");
@@ -315,7 +315,7 @@ fn repair_mode_keeps_the_motion_closer_to_the_truth_than_the_bisector_rule() {
             let (mut p, truth) = random_motion(&mut rng, 4 + k % 10);
             p.u3_rule = mode;
             let m = Motion::new(&p).unwrap();
-            admissible += m.spherical.segments.iter().filter(|s| s.candidate().is_some()).count();
+            admissible += m.spherical().segments.iter().filter(|s| s.candidate().is_some()).count();
             segments += m.segment_count();
             errors.push(max_angle_error(&m, &truth, 200));
         }
@@ -535,7 +535,7 @@ fn pinned_curvature_data_are_never_modified() {
     p.algorithm1 = true;
     p.u3_rule = g3motion_solver::prepare::U3Mode::Repair;
     let m = Motion::new(&p).unwrap();
-    let d = &m.data;
+    let d = m.data();
     for i in 0..d.len() {
         assert_eq!(d.u2[i], d.u2_input[i], "keyframe {i}: U^[2] changed");
         assert_eq!(d.u3[i], d.u3_input[i], "keyframe {i}: U^[3] changed");

@@ -39,9 +39,11 @@ fn examples_1_to_3_match_the_mpmath_reference() {
         let m = example_motion(k + 1);
         // The data interpolated must be those the reference was computed from.
         let kf = ex["keyframes"].as_array().unwrap();
-        assert_eq!(kf.len(), m.data.q.len(), "example {}: keyframe count; regenerate the reference", k + 1);
+        assert_eq!(kf.len(), m.data().q.len(), "example {}: keyframe count; regenerate the reference", k + 1);
         for (i, key) in kf.iter().enumerate() {
-            for (name, ours) in [("q", m.data.q[i]), ("u", m.data.u[i]), ("u2", m.data.u2[i]), ("u3", m.data.u3[i])] {
+            for (name, ours) in
+                [("q", m.data().q[i]), ("u", m.data().u[i]), ("u2", m.data().u2[i]), ("u3", m.data().u3[i])]
+            {
                 let theirs = floats(&key[name]);
                 let diff = ours.to_array().iter().zip(&theirs).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
                 assert!(
@@ -59,7 +61,7 @@ fn examples_1_to_3_match_the_mpmath_reference() {
             let ref_v = floats(&seg["admissible_v"]);
             let ref_chosen = seg["chosen"].as_u64().map(|c| c as usize);
             let ref_lengths = floats(&seg["lengths"]);
-            let a = m.spherical.segments[l - 1].analysis.as_ref().unwrap();
+            let a = m.spherical().segments[l - 1].analysis.as_ref().unwrap();
             let roots: Vec<f64> = a.roots.to_vec();
             let us: Vec<f64> = a.candidates.iter().map(|c| c.u).collect();
             let vs: Vec<f64> = a.candidates.iter().map(|c| c.v).collect();
@@ -114,7 +116,7 @@ fn candidate_lengths_match_the_mpmath_reference() {
         let m = example_motion(k + 1);
         for seg in ex["segments"].as_array().unwrap() {
             let l = seg["segment"].as_u64().unwrap() as usize;
-            let a = m.spherical.segments[l - 1].analysis.as_ref().unwrap();
+            let a = m.spherical().segments[l - 1].analysis.as_ref().unwrap();
             let ref_lengths = floats(&seg["lengths"]);
             assert_eq!(a.candidates.len(), ref_lengths.len(), "example {} segment {l}", k + 1);
             for (i, (c, lr)) in a.candidates.iter().zip(&ref_lengths).enumerate() {

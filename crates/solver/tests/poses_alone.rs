@@ -145,16 +145,16 @@ fn wobbling_turns_are_admissible_and_close() {
             .collect();
         let m = Motion::new(&Project { keyframes, ..Project::default() }).unwrap();
         let fails: Vec<String> = m
-            .spherical
+            .spherical()
             .segments
             .iter()
             .filter(|s| s.candidate().is_none())
-            .map(|s| format!("{} {:?} phi {:?}", s.segment, s.status().err(), m.data.phi[s.segment - 1]))
+            .map(|s| format!("{} {:?} phi {:?}", s.segment, s.status().err(), m.data().phi[s.segment - 1]))
             .collect();
         assert!(fails.is_empty(), "turn {k} ({n} keyframes, eps {eps:.1e}): {fails:?}");
         let norm = smallest_norm(&m);
         assert!(norm >= 0.25, "turn {k}: |q|^2 {norm}");
-        near_planar += usize::from(m.data.phi.iter().any(Option::is_some));
+        near_planar += usize::from(m.data().phi.iter().any(Option::is_some));
         let (t0, t1) = m.time_range();
         let mut err = 0.0f64;
         for i in 0..=400 {
@@ -187,7 +187,7 @@ fn small_random_motions_stay_close_to_the_sampled_motion() {
         assert!(m.all_admissible(), "motion {k} ({n} keyframes, scale {scale:.1e})");
         let norm = smallest_norm(&m);
         assert!(norm >= 0.25, "motion {k}: |q|^2 {norm}");
-        near_planar += usize::from(m.data.phi.iter().any(Option::is_some));
+        near_planar += usize::from(m.data().phi.iter().any(Option::is_some));
         total += 1;
         let (t0, t1) = m.time_range();
         let (mut err, mut size) = (0.0f64, 0.0f64);
@@ -217,7 +217,7 @@ fn random_motions_from_poses_are_admissible_without_near_poles() {
         let n = 3 + (rng.range(0.0, 48.0) as usize).min(47);
         let p = random_motion(&mut rng, n);
         let m = Motion::new(&p).unwrap();
-        for s in &m.spherical.segments {
+        for s in &m.spherical().segments {
             assert!(
                 s.candidate().is_some(),
                 "motion {k} ({n} keyframes), segment {}: {:?}",

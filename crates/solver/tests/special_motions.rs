@@ -70,11 +70,11 @@ fn min_norm(m: &Motion) -> f64 {
 }
 
 fn kinds(m: &Motion) -> Vec<SegmentKind> {
-    m.spherical.segments.iter().map(|s| s.kind).collect()
+    m.spherical().segments.iter().map(|s| s.kind).collect()
 }
 
 fn assert_admissible(m: &Motion, name: &str) {
-    for (s, ms) in m.spherical.segments.iter().zip(m.segments()) {
+    for (s, ms) in m.spherical().segments.iter().zip(m.segments()) {
         assert!(s.candidate().is_some(), "{name}, segment {}: {:?}", s.segment, s.status().err());
         assert!(!ms.is_fallback() && ms.failure.is_none(), "{name}, segment {}: fallback", ms.segment);
     }
@@ -374,14 +374,14 @@ fn special_segments_meet_condition_3_from_their_control_points() {
     let (mut worst_full, mut worst_end): (f64, f64) = (0.0, 0.0);
     for (name, p, _) in special_motions() {
         let m = Motion::new(&p).unwrap();
-        for s in &m.spherical.segments {
+        for s in &m.spherical().segments {
             if s.kind == SegmentKind::General {
                 continue;
             }
             let l = s.segment;
             let what = format!("{name} segment {l} ({})", s.kind.label());
-            let data = m.data.segment_data(l);
-            let h = m.data.param[l] - m.data.param[l - 1];
+            let data = m.data().segment_data(l);
+            let h = m.data().param[l] - m.data().param[l - 1];
             let cand = s.candidate().unwrap_or_else(|| panic!("{what}: {:?}", s.status().err()));
             // (5): the ends are the data.
             for (j, b) in [cand.control_points[0], cand.control_points[4]].into_iter().enumerate() {
@@ -565,10 +565,10 @@ fn sweep(setup: impl Fn(&mut Project), title: &str) -> Vec<SweepRow> {
         setup(&mut p);
         let exact = tilted_turntable_motion(eps);
         let m = Motion::new(&p).unwrap();
-        let count = |k: SegmentKind| m.spherical.segments.iter().filter(|s| s.kind == k).count();
+        let count = |k: SegmentKind| m.spherical().segments.iter().filter(|s| s.kind == k).count();
         let (planar, general) = (count(SegmentKind::Planar), count(SegmentKind::General));
-        let admissible = m.spherical.segments.iter().filter(|s| s.candidate().is_some()).count();
-        let oop = m.spherical.segments.iter().map(|s| s.out_of_plane).fold(0.0, f64::max);
+        let admissible = m.spherical().segments.iter().filter(|s| s.candidate().is_some()).count();
+        let oop = m.spherical().segments.iter().map(|s| s.out_of_plane).fold(0.0, f64::max);
         let (mut distance, mut to_exact, mut speed): (f64, f64, f64) = (0.0, 0.0, 0.0);
         for &t in &times {
             let pose = m.pose_at_time(t);
@@ -581,7 +581,7 @@ fn sweep(setup: impl Fn(&mut Project), title: &str) -> Vec<SweepRow> {
             speed = speed.max(m.pose_velocity_at_time(t0 + (t1 - t0) * i as f64 / 4000.0).angular.length());
         }
         let per_segment: Vec<String> = m
-            .spherical
+            .spherical()
             .segments
             .iter()
             .zip(m.segments())
@@ -638,15 +638,15 @@ fn near_planar_segments_meet_condition_3_and_are_g3() {
         let eps = 10f64.powi(-e);
         let m = Motion::new(&tilted_turntable(eps)).unwrap();
         assert_admissible(&m, "tilted turntable");
-        for s in &m.spherical.segments {
+        for s in &m.spherical().segments {
             assert_eq!(s.kind, SegmentKind::General, "eps {eps:e}");
             let l = s.segment;
             // From 1e-4 on the near-planar construction is closer to the reference than the
             // spline (prepare::choose_planar_runs), and taken.
             if e >= 4 {
-                assert!(m.data.phi[l - 1].is_some(), "eps {eps:e}, segment {l}: not the near-planar construction");
+                assert!(m.data().phi[l - 1].is_some(), "eps {eps:e}, segment {l}: not the near-planar construction");
             }
-            let data = m.data.segment_data(l);
+            let data = m.data().segment_data(l);
             let cand = s.candidate().unwrap();
             let v = verify_candidate(&data, cand);
             v.check(cand).unwrap_or_else(|err| panic!("eps {eps:e}, segment {l}: {err}"));

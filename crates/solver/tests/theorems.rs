@@ -136,7 +136,7 @@ fn algorithm1_makes_theorem_2_hold_on_every_segment_and_the_listed_order_can_fai
 fn u3_for_inverts_the_plane_coordinates_at_every_knot() {
     for k in 1..=4 {
         let m = verify_common::example_motion(k);
-        let d = &m.data;
+        let d = m.data();
         let regions = g3motion_solver::solution::knot_regions(&m);
         assert_eq!(regions.len(), d.len(), "example {k}");
         for r in &regions {
@@ -145,7 +145,7 @@ fn u3_for_inverts_the_plane_coordinates_at_every_knot() {
             assert!((same - d.u3[i]).length() <= 1e-12 * (1.0 + d.u3[i].length()), "example {k}, knot {i}");
             let p = [r.current[0] + 3.5, r.current[1] - 7.25];
             let moved = r.u3_for(p, &d.q, &d.u, d.u3[i]).expect("frame");
-            let mut d2 = d.clone();
+            let mut d2 = g3motion_solver::prepare::Prepared::clone(d);
             d2.u3[i] = moved;
             let m2 = g3motion_solver::Motion::from_parts(
                 d2.clone(),

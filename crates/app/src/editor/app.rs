@@ -959,7 +959,7 @@ impl EditorApp {
     fn transport(&mut self, ui: &mut Ui) {
         let range = self.doc.motion.time_range();
         let param = self.doc.motion.param_at_time(self.playback.time);
-        let times = self.doc.motion.data.times.clone();
+        let times = self.doc.motion.data().times.clone();
         self.playback.ui(ui, range, param, &times);
     }
 
@@ -1341,7 +1341,7 @@ impl eframe::App for EditorApp {
             ui.add_space(4.0);
             ui.label(RichText::new("Keyframes").strong());
             let failing: Vec<bool> = self.doc.segments.iter().map(|s| s.error.is_some()).collect();
-            let times = self.doc.motion.data.times.clone();
+            let times = self.doc.motion.data().times.clone();
             if let Some(a) = keyframes::panel(ui, &self.doc.project, &times, &failing, self.selected) {
                 self.keyframe_action(a);
             }

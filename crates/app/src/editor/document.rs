@@ -171,7 +171,7 @@ impl Document {
             .collect();
         self.regions = knot_regions_by_knot(&self.motion);
         self.algorithm1_error = solution.algorithm1.and_then(|a| a.error);
-        let n = self.motion.data.len();
+        let n = self.motion.data().len();
         if let Some(sel) = self.scene_options.selected
             && sel >= n
         {
@@ -299,9 +299,9 @@ impl Document {
 /// at every knot; this computes the same regions knot by knot (`crates/app/src/editor/
 /// REQUESTS.md`, request 8).
 pub fn knot_regions_by_knot(motion: &Motion) -> Vec<KnotRegion> {
-    let d = &motion.data;
+    let d = motion.data();
     let n = d.len() - 1;
-    let general = |l: usize| motion.spherical.segments.get(l - 1).is_some_and(|s| s.kind == SegmentKind::General);
+    let general = |l: usize| motion.spherical().segments.get(l - 1).is_some_and(|s| s.kind == SegmentKind::General);
     let frames: Vec<Option<Frame<f64>>> = (1..=n)
         .map(|l| {
             general(l)

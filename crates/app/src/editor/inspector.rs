@@ -84,7 +84,7 @@ fn keyframe_pose(ui: &mut Ui, doc: &Document, i: usize, buffers: &mut FieldBuffe
     let k = &doc.project.keyframes[i];
     let id = |name: &str| Id::unique(("inspector", i, name.to_string()));
     // Time.
-    let t = doc.motion.data.times[i];
+    let t = doc.motion.data().times[i];
     ui.horizontal(|ui| {
         ui.label("Time (s)");
         if k.time.is_none() {
@@ -154,7 +154,7 @@ fn keyframe_pose(ui: &mut Ui, doc: &Document, i: usize, buffers: &mut FieldBuffe
     {
         edit = Some((edit_keyframe(doc, i, |k| k.q = with_e(&v)), format!("keyframe {i}: orientation (Euler)")));
     }
-    if doc.motion.data.flipped[i] {
+    if doc.motion.data().flipped[i] {
         ui.label(RichText::new("Q is negated for <Q_{i-1}, Q_i> >= 0 (Section 3)").weak().small());
     }
     edit
@@ -212,7 +212,7 @@ impl Field {
     }
     /// The value interpolated, in the project's scale.
     fn current(self, doc: &Document, i: usize) -> Vec<f64> {
-        let d = &doc.motion.data;
+        let d = doc.motion.data();
         match self {
             Field::U => d.to_project_scale(i, d.u[i]).to_array().to_vec(),
             Field::U2 => d.to_project_scale(i, d.u2[i]).to_array().to_vec(),
@@ -223,7 +223,7 @@ impl Field {
         }
     }
     fn source(self, doc: &Document, i: usize) -> Source {
-        let s = doc.motion.data.sources[i];
+        let s = doc.motion.data().sources[i];
         match self {
             Field::U => s.u,
             Field::U2 => s.u2,

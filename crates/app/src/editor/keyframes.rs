@@ -48,7 +48,7 @@ pub type Edited = Result<(Project, usize), String>;
 pub fn with_times(project: &Project, motion: &Motion) -> Project {
     let mut p = project.clone();
     if p.keyframes.iter().any(|k| k.time.is_none()) {
-        for (k, t) in p.keyframes.iter_mut().zip(&motion.data.times) {
+        for (k, t) in p.keyframes.iter_mut().zip(&motion.data().times) {
             k.time = Some(*t);
         }
     }

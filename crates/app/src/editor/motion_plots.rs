@@ -38,7 +38,7 @@ impl MotionCurves {
             .and_then(|i| doc.project.body_points.get(i).copied())
             .map_or(DVec3::from_array(doc.project.cuboid_offset), DVec3::from_array);
         let mut out =
-            MotionCurves { key: Some((doc.revision, point)), knots: m.data.times.clone(), ..Default::default() };
+            MotionCurves { key: Some((doc.revision, point)), knots: m.data().times.clone(), ..Default::default() };
         for (li, seg) in m.segments().iter().enumerate() {
             let s0 = li as f64;
             let mut w = Vec::with_capacity(SAMPLES + 1);

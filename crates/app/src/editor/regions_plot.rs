@@ -51,7 +51,7 @@ pub struct BetaDrag {
 /// `U^[3]` at knot `k` (in the project's scale and sign) whose plane coordinates are `point`,
 /// the two other coordinates those of the current `U^[3]`.
 pub fn u3_for_point(doc: &Document, k: usize, point: [f64; 2]) -> Option<[f64; 4]> {
-    let d = &doc.motion.data;
+    let d = doc.motion.data();
     let u3 = doc.region(k)?.u3_for(point, &d.q, &d.u, d.u3[k])?;
     let raw = d.to_project_scale(k, u3);
     raw.is_finite().then(|| raw.to_array())

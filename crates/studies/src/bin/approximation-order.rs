@@ -182,7 +182,7 @@ fn measure(h: f64, scipy: Option<&ScipyAt>) -> Result<Row> {
         }
     }
     let mp = Motion::new(&poses_project(h))?;
-    let d = &m.data;
+    let d = m.data();
     let squad = Squad::new(&d.param, &d.q);
     let times = times38(h);
     let truth: Vec<DVec4> = times.iter().map(|&s| curve38(s)[0]).collect();

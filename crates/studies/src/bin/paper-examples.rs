@@ -143,8 +143,8 @@ fn main() -> Result<()> {
             );
             let _ = writeln!(md, "|---|---|---|---|---|---|---|");
             for i in 0..8 {
-                let (q, u) = (m.data.q[i], m.data.u[i]);
-                let (u2, u3) = (m.data.u2[i], m.data.u3[i]);
+                let (q, u) = (m.data().q[i], m.data().u[i]);
+                let (u2, u3) = (m.data().u2[i], m.data().u3[i]);
                 let t2 = glam::DVec4::from_array(TABLE3[i].0);
                 let _ = writeln!(
                     md,

@@ -44,7 +44,7 @@ fn sampled(h: f64) -> Vec<SegmentData> {
 
 fn project_segments(p: &Project) -> Result<Vec<SegmentData>> {
     let m = Motion::new(p)?;
-    Ok((1..=m.segment_count()).map(|l| m.data.segment_data(l)).collect())
+    Ok((1..=m.segment_count()).map(|l| m.data().segment_data(l)).collect())
 }
 
 fn main() -> Result<()> {

@@ -58,7 +58,7 @@ fn splines_errors(keys: &Keys, times: &[f64]) -> Vec<f64> {
 
 /// Segments solved in double-double.
 fn dd_count(m: &Motion) -> usize {
-    m.spherical
+    m.spherical()
         .segments
         .iter()
         .filter(|s| s.analysis.as_ref().is_ok_and(|a| a.precision == Precision::DoubleDouble))
