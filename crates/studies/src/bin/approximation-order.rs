@@ -273,6 +273,51 @@ fn measure_body(body: &Body, stride: usize, scipy: Option<&ScipyAt>) -> Result<B
     })
 }
 
+/// The errors of the estimated data at the keyframes, from poses alone, against the exact
+/// derivatives: rotation data on curve (38) (the normalised jets `[Q, U, U^[2], U^[3]]` of the
+/// germ the data define, `quat::normalized_derivatives`, against (38)'s, since the data carry a
+/// free `lambda` scaling: only the normalised curve is the motion's), centre data on the smooth
+/// benchmark motion (`examples::smooth_motion_raw`, `f^(k)` against `c^(k)`). Largest error over
+/// the keyframes two or more from either end (the windows there are one-sided), each order `k`
+/// relative to the largest exact `|.|` of that order.
+fn field_errors(h: f64) -> Result<[f64; 6]> {
+    use g3motion_solver::examples::smooth_motion_raw;
+    use g3motion_solver::quat::normalized_derivatives;
+    let n = (S_END / h).round() as usize;
+    let rot = Motion::new(&poses_project(h))?;
+    let d = rot.data();
+    let mut out = [0.0f64; 6];
+    let mut scale = [0.0f64; 6];
+    for i in 2..=n.saturating_sub(2) {
+        let got = normalized_derivatives([d.q[i], d.u[i], d.u2[i], d.u3[i]]);
+        let mut exact = curve38(d.param[i]);
+        if exact[0].dot(got[0]) < 0.0 {
+            exact = exact.map(|v| -v);
+        }
+        for k in 1..4 {
+            out[k - 1] = out[k - 1].max((got[k] - exact[k]).length());
+            scale[k - 1] = scale[k - 1].max(exact[k].length());
+        }
+    }
+    let keyframes = (0..=n)
+        .map(|i| {
+            let s = i as f64 * h;
+            let (q, c) = smooth_motion_raw(s);
+            Keyframe { time: Some(s), ..Keyframe::pose(q[0].normalize().to_array(), c[0].to_array()) }
+        })
+        .collect();
+    let cen = Motion::new(&Project { keyframes, ..Project::default() })?;
+    let d = cen.data();
+    for i in 2..=n.saturating_sub(2) {
+        let (_, c) = smooth_motion_raw(d.param[i]);
+        for (k, got) in [d.f[i], d.f2[i], d.f3[i]].into_iter().enumerate() {
+            out[3 + k] = out[3 + k].max((got - c[k + 1]).length());
+            scale[3 + k] = scale[3 + k].max(c[k + 1].length());
+        }
+    }
+    Ok(core::array::from_fn(|k| out[k] / scale[k].max(f64::MIN_POSITIVE)))
+}
+
 fn orders(v: &[f64]) -> Vec<String> {
     observed_orders(v, 2)
 }
@@ -435,6 +480,29 @@ fn main() -> Result<()> {
     let (obp, obh, obs, obr, obl, obc) =
         (orders(&bp), orders(&bh), orders(&bs), opt_orders(&brs), opt_orders(&bsl), orders(&bc));
     let t_end = BODY_SAMPLES as f64 * BODY_DT;
+    let _ = writeln!(md, "## The estimated data\n");
+    let _ = writeln!(
+        md,
+        "From poses alone (orientations and times, every setting at `Project::default()`), the largest \
+         error of the data at the keyframes two or more from either end, relative to the largest exact value of \
+         its order. Rotation data on curve (38): the normalised jets of the germ `Q + s U + s^2 U^[2] / 2 + \
+         s^3 U^[3] / 6` (`quat::normalized_derivatives`; the data carry a free scaling, `lambda` in (3), and only \
+         the normalised curve is the motion) against (38)'s own. Centre data on the smooth benchmark motion \
+         (`examples::smooth_motion_raw`): `f, f^[2], f^[3]` against the centre's derivatives.\n"
+    );
+    let fields: Vec<[f64; 6]> = hs.iter().map(|&h| field_errors(h)).collect::<Result<_>>()?;
+    let fo: Vec<Vec<String>> = (0..6).map(|k| orders(&fields.iter().map(|f| f[k]).collect::<Vec<_>>())).collect();
+    let _ =
+        writeln!(md, "| h | U | order | U^[2] | order | U^[3] | order | f | order | f^[2] | order | f^[3] | order |");
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for (i, (h, f)) in hs.iter().zip(&fields).enumerate() {
+        let mut line = format!("| 1/{} |", (1.0 / h).round());
+        for k in 0..6 {
+            let _ = write!(line, " {} | {} |", e(f[k]), fo[k][i]);
+        }
+        let _ = writeln!(md, "{line}");
+    }
+    let _ = writeln!(md);
     let _ = writeln!(md, "## A torque-free rigid body\n");
     let _ = writeln!(
         md,
