@@ -664,3 +664,81 @@ fn near_planar_segments_meet_condition_3_and_are_g3() {
         worst_g3[0], worst_g3[1], worst_g3[2], worst_g3[3]
     );
 }
+
+/// Hand-typed keyframes: Euler angles stepped by 30°, 45°, ±90° or 180° about one random axis
+/// per keyframe, a pause (the same orientation again) with probability 0.2, centres on a unit
+/// grid, with and without times; 400 cases of 2–9 keyframes. Measured, not yet solved: a pause
+/// next to a turn of 90° or more leaves the planar segment beside it with `|q|^2` down to
+/// 1e-2 and below, and a pause inside a general motion leaves its general neighbour without an
+/// admissible root (`docs/special-motions.md`, *Not covered yet*).
+#[test]
+fn hand_typed_turns_with_pauses_measured() {
+    let mut rng = verify_common::Rng::new(5);
+    let mut bad = 0;
+    let (mut bad_rest, mut total_rest) = (0, 0);
+    let mut worst_norm = f64::INFINITY;
+    for k in 0..400 {
+        let n = 2 + (rng.range(0.0, 8.0) as usize).min(7);
+        let mut e = [0.0f64; 3];
+        let mut keyframes = Vec::new();
+        let mut t = 0.0;
+        for i in 0..n {
+            if i > 0 {
+                let r = rng.range(0.0, 1.0);
+                if r < 0.2 {
+                    // a pause: same orientation
+                } else {
+                    let axis = (rng.range(0.0, 3.0) as usize).min(2);
+                    let step = [45.0, 90.0, -90.0, 30.0, 180.0][(rng.range(0.0, 5.0) as usize).min(4)];
+                    e[axis] += step;
+                }
+            }
+            let q =
+                glam::DQuat::from_euler(glam::EulerRot::XYZ, e[0].to_radians(), e[1].to_radians(), e[2].to_radians());
+            let c = [rng.range(-1.0, 1.0).round(), rng.range(-1.0, 1.0).round(), 0.0];
+            let timed = k % 2 == 0;
+            keyframes.push(Keyframe { time: timed.then_some(t), ..Keyframe::pose([q.w, q.x, q.y, q.z], c) });
+            t += rng.range(0.5, 2.0);
+        }
+        let p = Project { keyframes, ..Project::default() };
+        let m = match Motion::new(&p) {
+            Ok(m) => m,
+            Err(err) => {
+                println!("case {k}: error {err}");
+                continue;
+            }
+        };
+        let fails: Vec<_> =
+            m.spherical().segments.iter().filter(|s| s.candidate().is_none()).map(|s| (s.segment, s.kind)).collect();
+        let norm = m.segments().iter().filter_map(|s| s.norm_minimum()).map(|x| x.1).fold(f64::INFINITY, f64::min);
+        worst_norm = worst_norm.min(norm);
+        let rest = (1..n).any(|j| g3motion_solver::special::equal_orientations(m.data().q[j - 1], m.data().q[j]));
+        let lows: Vec<_> = m
+            .segments()
+            .iter()
+            .filter_map(|s| s.norm_minimum().map(|x| (s.segment, x.1)))
+            .filter(|x| x.1 < 0.25)
+            .map(|(l, v)| (l, m.spherical().segments[l - 1].kind, m.data().spline[l - 1] && m.data().spline[l], v))
+            .collect();
+        if !fails.is_empty() || norm < 0.25 {
+            bad += 1;
+            if rest {
+                bad_rest += 1
+            }
+            if bad <= 5 {
+                println!("case {k} ({n} keyframes, rest {rest}): failing {fails:?}, |q|^2 < 0.25 on {lows:?}");
+            }
+        }
+        total_rest += usize::from(rest);
+    }
+    println!(
+        "hand-typed: {bad} of 400 with a failing segment or |q|^2 < 0.25 ({bad_rest} of the {total_rest} with a \
+         rest, {} of the {} without); smallest |q|^2 {worst_norm:.3e}",
+        bad - bad_rest,
+        400 - total_rest
+    );
+    // The known gap (docs/special-motions.md), asserted at the level measured so that it cannot
+    // grow unnoticed: without a rest at most 1 case in 155, with one 190 in 245.
+    assert!(bad - bad_rest <= 1, "{} cases without a rest", bad - bad_rest);
+    assert!(bad_rest <= 190, "{bad_rest} cases with a rest");
+}
