@@ -252,7 +252,59 @@ pub const REST_NORM: f64 = 0.5;
 /// (3) to [`crate::segment::MAX_CONDITIONS_RESIDUAL`] (data that no linear reparameterisation
 /// fits).
 pub fn solve_linear(d: &SegmentData, h: f64) -> Result<Candidate, SegmentFailure> {
-    solve_linear_with(d, linear_phi(h))
+    // The spline estimator's data are the quartic's own derivatives, so `lambda = 0` solves (3)
+    // as they stand: that candidate is checked a posteriori (the control points from both ends
+    // agree, and (3) holds from the control points, to the same bounds as any other) before the
+    // twelve equations are set up and solved (a fifth of the default pipeline's cost).
+    let phi = linear_phi(h);
+    let data = linear_data(d, &FULL);
+    finish_linear(&data, phi, [0.0; 6]).or_else(|_| solve_linear_with(d, phi))
+}
+
+/// The standard basis of R^4.
+const FULL: [DVec4; 4] = [DVec4::X, DVec4::Y, DVec4::Z, DVec4::W];
+
+/// The data `[[Q, U, U^[2], U^[3]]; 2]` of a segment as arrays, the derivative data projected
+/// onto the span of the orthonormal `basis`.
+fn linear_data(d: &SegmentData, basis: &[DVec4]) -> [[[f64; 4]; 4]; 2] {
+    let p = |x: DVec4| basis.iter().fold(DVec4::ZERO, |acc, e| acc + *e * e.dot(x)).to_array();
+    [0, 1].map(|j| [d.q[j].to_array(), p(d.u[j]), p(d.u2[j]), p(d.u3[j])])
+}
+
+/// The candidate of (3) with the reparameterisation `phi` and `lambda_{j,1..3} = x` (the first
+/// three for the left end), if its control points from the two ends agree to
+/// [`crate::segment::MAX_RESIDUAL`] and (3) holds from them to
+/// [`crate::segment::MAX_CONDITIONS_RESIDUAL`].
+fn finish_linear(data: &[[[f64; 4]; 4]; 2], phi: [[f64; 3]; 2], x: [f64; 6]) -> Result<Candidate, SegmentFailure> {
+    let (u, v) = (phi[0][0] * phi[1][0], phi[0][0].powi(3) / phi[1][0]);
+    let phi_rows = phi.map(|p| [0.0, p[0], p[1], p[2]]);
+    let lam = [[1.0, x[0], x[1], x[2]], [1.0, x[3], x[4], x[5]]];
+    let (left, right) = control_points(&lam, &phi_rows, data);
+    let b: [DVec4; 5] = core::array::from_fn(|i| match i {
+        0 | 1 => DVec4::from_array(left[i]),
+        3 | 4 => DVec4::from_array(right[i]),
+        _ => (DVec4::from_array(left[2]) + DVec4::from_array(right[2])) * 0.5,
+    });
+    let scale = b.iter().map(|v| v.length()).fold(0.0, f64::max);
+    let mismatch =
+        (1..4).map(|i| (DVec4::from_array(left[i]) - DVec4::from_array(right[i])).length()).fold(0.0, f64::max);
+    let residual = mismatch / scale;
+    if !(residual <= crate::segment::MAX_RESIDUAL) || b.iter().any(|v| !v.is_finite()) {
+        return Err(SegmentFailure::Unreliable { u, residual });
+    }
+    let conditions = conditions_residual(&b, &lam, &phi_rows, data);
+    if !(conditions <= crate::segment::MAX_CONDITIONS_RESIDUAL) {
+        return Err(SegmentFailure::Unreliable { u, residual: residual.max(conditions) });
+    }
+    Ok(Candidate {
+        u,
+        v,
+        phi,
+        lambda: [[x[0], x[1], x[2]], [x[3], x[4], x[5]]],
+        control_points: b,
+        residual,
+        conditions_residual: conditions,
+    })
 }
 
 /// [`solve_linear`] with a given reparameterisation `phi = [[phi_{0,1..3}], [phi_{1,1..3}]]`
@@ -262,7 +314,7 @@ pub fn solve_linear(d: &SegmentData, h: f64) -> Result<Candidate, SegmentFailure
 /// # Errors
 /// As [`solve_linear`].
 pub fn solve_linear_with(d: &SegmentData, phi: [[f64; 3]; 2]) -> Result<Candidate, SegmentFailure> {
-    solve_linear_in(d, &[DVec4::X, DVec4::Y, DVec4::Z, DVec4::W], phi)
+    solve_linear_in(d, &FULL, phi)
 }
 
 /// (3) with the linear reparameterisation, in the coordinates of an orthonormal `basis` of a
@@ -270,14 +322,8 @@ pub fn solve_linear_with(d: &SegmentData, phi: [[f64; 3]; 2]) -> Result<Candidat
 /// equations per basis vector in the six `lambda`, solved directly when square (the plane),
 /// by the normal equations otherwise.
 fn solve_linear_in(d: &SegmentData, basis: &[DVec4], phi: [[f64; 3]; 2]) -> Result<Candidate, SegmentFailure> {
-    let (u, v) = (phi[0][0] * phi[1][0], phi[0][0].powi(3) / phi[1][0]);
-    let unreliable = |residual: f64| SegmentFailure::Unreliable { u, residual };
-    let p = |x: DVec4| basis.iter().fold(DVec4::ZERO, |acc, e| acc + *e * e.dot(x)).to_array();
-    let data: [[[f64; 4]; 4]; 2] = [0, 1].map(|j| [d.q[j], d.u[j], d.u2[j], d.u3[j]].map(|x| x.to_array()));
-    let data = [data[0], data[1]].map(|e| {
-        let [q, u, u2, u3] = e;
-        [q, p(DVec4::from_array(u)), p(DVec4::from_array(u2)), p(DVec4::from_array(u3))]
-    });
+    let u = phi[0][0] * phi[1][0];
+    let data = linear_data(d, basis);
     let phi_rows = phi.map(|p| [0.0, p[0], p[1], p[2]]);
     // B_1..B_3 from the left minus from the right, in the basis' coordinates: affine in x.
     // The first 3 * basis.len() entries are used (at most 12).
@@ -309,33 +355,8 @@ fn solve_linear_in(d: &SegmentData, basis: &[DVec4], phi: [[f64; 3]; 2]) -> Resu
         12 => least_squares(&columns, &m0.map(|v| -v)),
         _ => None,
     }
-    .ok_or(unreliable(f64::INFINITY))?;
-    let lam = [[1.0, x[0], x[1], x[2]], [1.0, x[3], x[4], x[5]]];
-    let (left, right) = control_points(&lam, &phi_rows, &data);
-    let b: [DVec4; 5] = core::array::from_fn(|i| match i {
-        0 | 1 => DVec4::from_array(left[i]),
-        3 | 4 => DVec4::from_array(right[i]),
-        _ => (DVec4::from_array(left[2]) + DVec4::from_array(right[2])) * 0.5,
-    });
-    let scale = b.iter().map(|v| v.length()).fold(0.0, f64::max);
-    let mismatch =
-        (1..4).map(|i| (DVec4::from_array(left[i]) - DVec4::from_array(right[i])).length()).fold(0.0, f64::max);
-    let residual = mismatch / scale;
-    let conditions = conditions_residual(&b, &lam, &phi_rows, &data);
-    if !(residual <= crate::segment::MAX_RESIDUAL && conditions <= crate::segment::MAX_CONDITIONS_RESIDUAL)
-        || b.iter().any(|v| !v.is_finite())
-    {
-        return Err(unreliable(residual.max(conditions)));
-    }
-    Ok(Candidate {
-        u,
-        v,
-        phi,
-        lambda: [[x[0], x[1], x[2]], [x[3], x[4], x[5]]],
-        control_points: b,
-        residual,
-        conditions_residual: conditions,
-    })
+    .ok_or(SegmentFailure::Unreliable { u, residual: f64::INFINITY })?;
+    finish_linear(&data, phi, x)
 }
 
 /// The least-squares solution of `A x = b` for a tall `A` given by its `N` columns, by
