@@ -92,6 +92,49 @@ fn project_next_to_rests(q: &[DVec4], u: &mut [DVec4], u2: &mut [DVec4], u3: &mu
     }
 }
 
+/// At a keyframe where the whole body rests on one side (equal orientations and equal centres
+/// on that segment) and turns on the other, `U^[3]` (if not pinned, and `U = U^[2] = 0` there)
+/// is set to `24 sin θ d / h^3`: the third derivative of `q = (1 - t)^3 (1 + 3t) Q_r + t^3 (4 - 3t)
+/// Q_m` at the rest end, with `θ` the half-angle to the turning neighbour `Q_m`, `d` the unit
+/// tangent at `Q_r` towards it (away from it where the turn ends at the rest) and `h` the
+/// segment's length.
+///
+/// Why: with all rotation data zero at both ends of a turn between two rests, (3) leaves only
+/// `q = (1 - t)^4 Q_r + t^4 Q_m`, whose `|q|^2` is `(1 + cos θ) / 128` at `t = 1/2` (1.3e-2 for a
+/// quarter turn: a near pole, the centre amplified 75 times). A jerk at the rest gives the turn
+/// the smoothstep-like quartic above (`|q|^2 = 0.33` at a quarter turn) and keeps velocity and
+/// acceleration zero there: the motion is C^2 in time at the rest, and the constant segment meets
+/// (3) with `phi_{j,1} = 0` at that end ([`crate::special`]). Only where the centre rests too:
+/// a moving centre needs `phi_{j,1} > 0` for (4).
+fn start_from_rest_with_jerk(t: &[f64], q: &[DVec4], c: &[DVec3], u3: &mut [DVec4], pinned: &[[bool; 3]]) {
+    let n1 = q.len();
+    let scale = c.iter().fold(0.0f64, |m, p| m.max(p.abs().max_element())).max(1.0);
+    let body_rests =
+        |j: usize| equal_orientations(q[j - 1], q[j]) && (c[j] - c[j - 1]).abs().max_element() <= 1e-12 * scale;
+    for i in 0..n1 {
+        if pinned[i][2] {
+            continue;
+        }
+        let left_rest = i > 0 && body_rests(i);
+        let right_rest = i + 1 < n1 && body_rests(i + 1);
+        let left_turn = i > 0 && !equal_orientations(q[i - 1], q[i]);
+        let right_turn = i + 1 < n1 && !equal_orientations(q[i], q[i + 1]);
+        let (other, sign) = match (left_rest, right_rest, left_turn, right_turn) {
+            (true, false, _, true) => (i + 1, 1.0),
+            (false, true, true, _) => (i - 1, -1.0),
+            _ => continue,
+        };
+        let cos = q[i].dot(q[other]).clamp(-1.0, 1.0);
+        let tangent = q[other] - q[i] * cos;
+        let sin = tangent.length();
+        if !(sin > 0.0) {
+            continue;
+        }
+        let h = (t[other] - t[i]).abs();
+        u3[i] = tangent * (sign * 24.0 / h.powi(3));
+    }
+}
+
 /// The keyframes whose rotation data the spline estimator gives: every keyframe with no pinned
 /// rotation datum that touches no planar or constant segment (as classified with the spline's
 /// data `rot`) and is neither at nor next to a rest. The others take the log map's data: exact on
@@ -495,6 +538,7 @@ impl Prepared {
         let pinned: Vec<[bool; 3]> =
             (0..n1).map(|i| [given_u[i].is_some(), given_u2[i].is_some(), given_u3[i].is_some()]).collect();
         project_next_to_rests(&q, &mut u, &mut u2, &mut u3, &pinned);
+        start_from_rest_with_jerk(&param, &q, &c, &mut u3, &pinned);
         let sources: Vec<Sources> = (0..n1)
             .map(|i| Sources {
                 u: src(given_u[i].is_some()),

@@ -143,10 +143,15 @@ fn linear_phi(h: f64) -> [[f64; 3]; 2] {
 }
 
 fn solve_constant(d: &SegmentData, h: f64) -> Result<Candidate, SegmentFailure> {
-    let rotation = [d.u, d.u2, d.u3].iter().flatten().map(|x| x.length()).fold(0.0, f64::max);
+    let rotation = [d.u, d.u2].iter().flatten().map(|x| x.length()).fold(0.0, f64::max);
     if rotation > 0.0 {
         return Err(SegmentFailure::RestWithRotation { largest: rotation });
     }
+    // A `U^[3]` at an end (where the neighbouring turn starts from rest with a jerk,
+    // `crate::prepare`) enters (3) only as `phi_{j,1}^3 U^[3]`: the segment does not move, so its
+    // reparameterisation is free, and `phi_{j,1} = 0` there satisfies (3) with every `lambda`
+    // zero. The time map is then the linear one (the pose is constant).
+    let phi_end = |j: usize| if d.u3[j] == DVec4::ZERO { h } else { 0.0 };
     let (q0, q1) = (d.q[0], if d.q[0].dot(d.q[1]) < 0.0 { -d.q[1] } else { d.q[1] });
     // Q_0 and Q_1 agree to REST_TOLERANCE: a straight line between them (a rotation of at most
     // 2e-12 rad), so that (5) holds exactly at both ends.
@@ -155,7 +160,7 @@ fn solve_constant(d: &SegmentData, h: f64) -> Result<Candidate, SegmentFailure> 
     Ok(Candidate {
         u: h * h,
         v: h * h,
-        phi: linear_phi(h),
+        phi: [[phi_end(0), 0.0, 0.0], [phi_end(1), 0.0, 0.0]],
         lambda: [[(q1 - q0).dot(q0), 0.0, 0.0], [(q1 - q0).dot(q1), 0.0, 0.0]],
         control_points: b,
         residual: 0.0,

@@ -336,8 +336,16 @@ fn verify_end(data: &SegmentData, cand: &Candidate, j: usize, h: f64, what: &str
     // where phi_{j,1} may be stretched (special::rest_adjacent): phi_{j,2} = phi_{j,3} = 0
     // always.
     let want = [cand.phi[j][0], 0.0, 0.0];
+    // phi_{j,1} = 0 only at the end of a constant segment where the turn beside it starts from
+    // rest with a jerk (U = U^[2] = 0, U^[3] != 0): the segment does not move, so (3) holds there
+    // with any reparameterisation.
+    let jerk_end = cand.phi[j][0] == 0.0
+        && cand.control_points.iter().all(|b| (*b - cand.control_points[0]).length() <= 1e-12)
+        && u.length() == 0.0
+        && u2.length() == 0.0
+        && u3.length() > 0.0;
     assert!(
-        cand.phi[j][0] >= h / 4.0 - 1e-15 && cand.phi[j][0] <= 4.0 * h + 1e-15,
+        jerk_end || (cand.phi[j][0] >= h / 4.0 - 1e-15 && cand.phi[j][0] <= 4.0 * h + 1e-15),
         "{what} end {j}: phi {:?}",
         cand.phi[j]
     );
@@ -738,7 +746,38 @@ fn hand_typed_turns_with_pauses_measured() {
         400 - total_rest
     );
     // The known gap (docs/special-motions.md), asserted at the level measured so that it cannot
-    // grow unnoticed: without a rest at most 1 case in 155, with one 190 in 245.
+    // grow unnoticed: without a rest at most 1 case in 155, with one 178 in 245.
     assert!(bad - bad_rest <= 1, "{} cases without a rest", bad - bad_rest);
-    assert!(bad_rest <= 190, "{bad_rest} cases with a rest");
+    assert!(bad_rest <= 178, "{bad_rest} cases with a rest");
+}
+
+/// Pause, a quarter turn about z (the centre moving one unit along x), pause: the door opening
+/// from rest and staying open. With every rotation datum zero at the rests the one turning
+/// segment was forced to `(1 - t)^4 Q_1 + t^4 Q_2`, `|q|^2 = 1.33e-2`; with the jerk at the rests
+/// (`prepare::start_from_rest_with_jerk`) it keeps `|q|^2 >= 0.5`, the rests stay exactly at
+/// rest, and the keyframes are interpolated.
+#[test]
+fn pause_turn_pause_has_no_near_pole() {
+    let open = axis_quat(DVec3::Z, 0.5 * PI);
+    let pose = |t: f64, q: DVec4, x: f64| Keyframe { time: Some(t), ..Keyframe::pose(q.to_array(), [x, 0.0, 0.0]) };
+    let keyframes =
+        vec![pose(0.0, DVec4::X, 0.0), pose(1.0, DVec4::X, 0.0), pose(2.0, open, 1.0), pose(3.0, open, 1.0)];
+    let m = Motion::new(&Project { keyframes, ..Project::default() }).unwrap();
+    assert_admissible(&m, "pause, turn, pause");
+    assert_eq!(kinds(&m), vec![SegmentKind::Constant, SegmentKind::Planar, SegmentKind::Constant]);
+    let norm = min_norm(&m);
+    let (mut rest_turn, mut at_keys): (f64, f64) = (0.0, 0.0);
+    for i in 0..=100 {
+        let f = i as f64 / 100.0;
+        rest_turn = rest_turn.max(rotation_distance(m.pose_at_time(f).rotation, DQuat::IDENTITY));
+        rest_turn = rest_turn.max(rotation_distance(m.pose_at_time(2.0 + f).rotation, to_dquat(open)));
+    }
+    for (t, q) in [(0.0, DVec4::X), (1.0, DVec4::X), (2.0, open), (3.0, open)] {
+        at_keys = at_keys.max(rotation_distance(m.pose_at_time(t).rotation, to_dquat(q)));
+    }
+    println!(
+        "pause, turn, pause: min |q|^2 {norm:.3}; during the rests {rest_turn:.1e} rad; at the keyframes {at_keys:.1e}"
+    );
+    assert!(norm >= 0.5, "|q|^2 {norm}");
+    assert!(rest_turn <= 1e-9 && at_keys <= 1e-12, "{rest_turn:e} {at_keys:e}");
 }
