@@ -1,8 +1,9 @@
 //! File > Export: the glTF export of the command line (`commands::export::export_file`) on a
 //! worker thread, with a progress bar, cancel, and the result reported in the window.
 
+use super::theme;
 use crate::commands::export::{Extras, Rate, Timing, export_file, summary};
-use egui::{Color32, RichText};
+use egui::RichText;
 use g3motion_solver::{Motion, Project};
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -189,13 +190,13 @@ impl ExportPanel {
             }
             match &self.last {
                 Some(Ok(s)) => {
-                    ui.label(RichText::new(s).color(Color32::from_rgb(20, 120, 40)));
+                    ui.label(RichText::new(s).color(theme::DONE));
                     for w in &self.warnings {
-                        ui.add(egui::Label::new(RichText::new(w).color(Color32::from_rgb(200, 120, 20))).wrap());
+                        ui.add(egui::Label::new(RichText::new(w).color(theme::WARN)).wrap());
                     }
                 }
                 Some(Err(e)) => {
-                    ui.label(RichText::new(e).color(Color32::from_rgb(200, 35, 35)));
+                    ui.label(RichText::new(e).color(theme::BAD));
                 }
                 None => {}
             }

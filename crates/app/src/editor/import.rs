@@ -3,8 +3,9 @@
 //! report shown in the window. A finished import is handed to the editor as a new, unsaved
 //! project ([`ImportPanel::take_imported`]).
 
+use super::theme;
 use crate::commands::import::{ImportSettings, import_file, report};
-use egui::{Color32, RichText};
+use egui::RichText;
 use g3motion_solver::Project;
 use g3motion_solver::thinning::Progress;
 use std::path::PathBuf;
@@ -194,10 +195,10 @@ impl ImportPanel {
             }
             match &self.last {
                 Some(Ok(s)) => {
-                    ui.label(RichText::new(s).color(Color32::from_rgb(20, 120, 40)));
+                    ui.label(RichText::new(s).color(theme::DONE));
                 }
                 Some(Err(e)) => {
-                    ui.label(RichText::new(e).color(Color32::from_rgb(200, 35, 35)));
+                    ui.label(RichText::new(e).color(theme::BAD));
                 }
                 None => {}
             }

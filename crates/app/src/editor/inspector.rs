@@ -11,6 +11,7 @@ use super::document::{Document, kind_meaning, source_name};
 use super::fields::{self, FieldBuffers};
 use super::keyframes::{repair_by_unpinning, set_root_choice, with_times};
 use super::orientation;
+use super::theme::{BAD, GOOD, WARN};
 use egui::{Color32, Id, RichText, Ui};
 use g3motion_solver::prepare::{Source, U3Mode};
 use g3motion_solver::special::SegmentKind;
@@ -18,10 +19,6 @@ use g3motion_solver::{Keyframe, Project, RootChoice};
 
 /// An edit the inspector asks for: the new project and a description for the status bar.
 pub type Edit = Option<(Project, String)>;
-
-const BAD: Color32 = Color32::from_rgb(200, 35, 35);
-const GOOD: Color32 = Color32::from_rgb(30, 140, 60);
-const WARN: Color32 = Color32::from_rgb(200, 120, 20);
 
 fn validated(p: Project) -> Result<Project, String> {
     p.validate().map_err(|e| e.to_string())?;

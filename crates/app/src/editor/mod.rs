@@ -2,7 +2,9 @@
 //! playback, the Fig. 1 panel, plots along the motion, undo, files.
 //!
 //! Modules, by what they hold:
-//! * [`app`]: the editor's state and frame (panels, dialogs, shortcuts, files, screenshot mode);
+//! * [`app`]: the editor's state and frame, with its submodules: [`app::actions`] (the one table
+//!   of commands and shortcuts), [`app::dialogs`], the panels, [`app::persistence`] (open, save,
+//!   autosave, preferences) and the screenshot mode;
 //! * [`document`]: the project with its solved motion, statuses, regions and static scene;
 //! * [`playback`]: the playhead and the transport bar;
 //! * [`viewport`]: the offscreen renderer's texture and the camera controls;
@@ -14,7 +16,8 @@
 //! * [`history`]: undo/redo; [`files`]: reading, atomic saving, recovery, dialogs;
 //! * [`export`]: File > Export (glTF); [`import`]: File > Import (glTF animations, CSV poses);
 //! * [`fields`]: validated numeric input; [`orientation`]: quaternion, axis–angle, Euler;
-//! * [`examples`]: the paper's examples and the planar turntable and door and slide, embedded.
+//! * [`examples`]: the paper's examples and the planar turntable and door and slide, embedded;
+//! * [`theme`]: the colours of statuses and the editor's style.
 
 pub mod app;
 pub mod document;
@@ -31,6 +34,7 @@ pub mod motion_plots;
 pub mod orientation;
 pub mod playback;
 pub mod regions_plot;
+pub mod theme;
 pub mod viewport;
 
 pub use app::{EditorApp, EditorConfig};
