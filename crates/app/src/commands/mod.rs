@@ -13,7 +13,7 @@ use std::path::Path;
 
 /// Builds the motion of a project read from `path`; input errors name the file.
 pub fn motion(path: &Path) -> Result<(Project, Motion)> {
-    let project = crate::load::project(path)?;
+    let project = crate::editor::files::read_project(path)?;
     let motion = Motion::new(&project).map_err(|e| anyhow!("{}: {e}", path.display()))?;
     Ok((project, motion))
 }

@@ -6,9 +6,9 @@
 //! The rest of the editor's behaviour is in its submodules:
 //! * [`actions`]: the table of commands and shortcuts (keys, menu, Help window);
 //! * [`dialogs`]: the modal dialogs;
-//! * [`panels`]: the menu bar, status bar, transport bar, bottom panel and viewport;
+//! * `panels`: the menu bar, status bar, transport bar, bottom panel and viewport;
 //! * [`persistence`]: opening and saving, the autosave's recovery file, the preferences;
-//! * [`screenshot`]: the screenshot mode.
+//! * `screenshot`: the screenshot mode.
 
 pub mod actions;
 pub mod dialogs;
@@ -20,6 +20,7 @@ pub use dialogs::{Dialog, PendingAction};
 pub use persistence::Prefs;
 
 use super::document::Document;
+use super::error::EditorError;
 use super::examples::{EXAMPLES, START};
 use super::export::ExportPanel;
 use super::fields::FieldBuffers;
@@ -34,9 +35,9 @@ use super::playback::Playback;
 use super::regions_plot::{RegionsPlot, u3_for_point};
 use super::theme;
 use super::viewport::Viewport;
-use anyhow::{Result, anyhow};
+use anyhow::Result;
 use egui::{RichText, Ui};
-use g3motion_solver::{Keyframe, Project};
+use g3motion_solver::{InputError, Keyframe, Project};
 use screenshot::ScreenshotJob;
 use std::collections::VecDeque;
 use std::path::{Path, PathBuf};
@@ -164,14 +165,10 @@ pub fn new_project() -> Project {
     Project { name: "Untitled".into(), keyframes, ..Project::default() }
 }
 
-fn example_project(k: usize) -> Result<Project> {
-    let e = EXAMPLES.get(k).ok_or_else(|| anyhow!("no example {}", k + 1))?;
-    files::parse(e.json).map_err(|e| anyhow!("built-in example {}: {e}", k + 1))
-}
-
-fn start_document() -> Result<Document> {
-    let p = example_project(START)?;
-    Document::new(p).map_err(|e| anyhow!("built-in example: {e}"))
+/// Built-in example `k` (0-based), solved.
+fn example_document(k: usize) -> Result<Document, EditorError> {
+    let e = EXAMPLES.get(k).ok_or(EditorError::NoExample(k + 1))?;
+    files::parse(e.json).map_err(|error| EditorError::Example { number: k + 1, error })
 }
 
 impl EditorApp {
@@ -191,20 +188,19 @@ impl EditorApp {
     pub fn with_config(config: EditorConfig) -> Result<Self> {
         let mut message = None;
         let mut path = None;
-        let (doc, saved_ok) = match &config.project {
-            Some(p) => match files::load(p).and_then(|proj| Document::new(proj).map_err(|e| anyhow!(e))) {
+        let doc = match &config.project {
+            Some(p) => match files::load(p) {
                 Ok(d) => {
                     path = Some(p.clone());
-                    (d, true)
+                    d
                 }
                 Err(e) => {
-                    message = Some((format!("{e:#}; opened the built-in example instead"), true));
-                    (start_document()?, false)
+                    message = Some((format!("{e}; opened the built-in example instead"), true));
+                    example_document(START)?
                 }
             },
-            None => (start_document()?, true),
+            None => example_document(START)?,
         };
-        let _ = saved_ok;
         let recovery = RecoveryStore { dir: config.data_dir.clone() };
         let prefs = Prefs::load(config.data_dir.as_deref());
         let playback = Playback {
@@ -258,7 +254,7 @@ impl EditorApp {
         } else if config.offer_recovery
             && let Some((rec, p)) = app.recovery.read()
         {
-            app.dialog = Some(Dialog::Recovery(Box::new((rec, p))));
+            app.dialog = Some(Dialog::Recovery(std::sync::Arc::new((rec, p))));
         }
         app.playback.playing = config.autoplay;
         Ok(app)
@@ -344,24 +340,21 @@ impl EditorApp {
     /// Commits an edited project as one undo step.
     ///
     /// # Errors
-    /// When the project cannot be interpolated (the state is unchanged, the message shown).
-    pub fn commit(&mut self, project: Project, what: &str) -> Result<(), String> {
+    /// When the project cannot be interpolated (the state is unchanged, the refusal shown in
+    /// the status bar).
+    pub fn commit(&mut self, project: Project, what: &str) -> Result<(), InputError> {
         let before = self.doc.project.clone();
-        match self.doc.set_project(project) {
-            Ok(()) => {
-                if self.doc.project != before {
-                    self.history.push(before);
-                    self.changed();
-                }
-                self.after_change();
-                self.info(what.to_string());
-                Ok(())
-            }
-            Err(e) => {
-                self.error(format!("{what}: refused: {e}"));
-                Err(e)
-            }
+        if let Err(e) = self.doc.set_project(project) {
+            self.error(format!("{what}: refused: {e}"));
+            return Err(e);
         }
+        if self.doc.project != before {
+            self.history.push(before);
+            self.changed();
+        }
+        self.after_change();
+        self.info(what.to_string());
+        Ok(())
     }
 
     /// Applies a step of a continuous edit (a drag); [`History::begin`] must have been called.
@@ -447,11 +440,11 @@ impl EditorApp {
     ///
     /// # Errors
     /// When the knot has no region or the result cannot be interpolated.
-    pub fn set_beta_point(&mut self, k: usize, point: [f64; 2]) -> Result<(), String> {
-        let u3 = u3_for_point(&self.doc, k, point).ok_or("no region at this knot")?;
+    pub fn set_beta_point(&mut self, k: usize, point: [f64; 2]) -> Result<(), EditorError> {
+        let u3 = u3_for_point(&self.doc, k, point).ok_or(EditorError::NoRegion)?;
         let mut p = self.doc.project.clone();
         p.keyframes[k].u3 = Some(u3);
-        self.commit(p, &format!("keyframe {k}: U^[3] pinned from the Fig. 1 plane"))
+        Ok(self.commit(p, &format!("keyframe {k}: U^[3] pinned from the Fig. 1 plane"))?)
     }
 
     fn update_title(&mut self, ctx: &egui::Context) {
@@ -496,7 +489,8 @@ impl eframe::App for EditorApp {
         egui::Panel::right("inspector").resizable(true).default_size(400.0).show(ui, |ui| {
             ui.add_space(4.0);
             if let Some((p, what)) = inspector::ui(ui, &self.doc, self.selected, &mut self.buffers) {
-                let _ = self.commit(p, &what);
+                // A refusal is shown in the status bar by `commit`; the field keeps its text.
+                self.commit(p, &what).ok();
             }
         });
         egui::Panel::bottom("plots").resizable(true).default_size(340.0).min_size(300.0).show(ui, |ui| {
@@ -534,6 +528,9 @@ impl eframe::App for EditorApp {
         } else {
             self.autosave_now();
         }
-        self.save_prefs();
+        // The window is closing: the status bar cannot show it any more.
+        if let Err(e) = self.save_prefs() {
+            eprintln!("g3motion: the preferences were not saved: {e}");
+        }
     }
 }

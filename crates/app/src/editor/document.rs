@@ -15,7 +15,7 @@ use g3motion_solver::prepare::Source;
 use g3motion_solver::regions::{KnotKind, KnotRegion, KnotTransfer, first_knot, interior_knot, last_knot};
 use g3motion_solver::solution::Solution;
 use g3motion_solver::special::SegmentKind;
-use g3motion_solver::{Motion, Project};
+use g3motion_solver::{InputError, Motion, Project};
 use std::time::{Duration, Instant};
 
 /// A segment's status in words.
@@ -94,11 +94,11 @@ impl Document {
     /// Solves a project.
     ///
     /// # Errors
-    /// The solver's message when the project cannot be interpolated.
-    pub fn new(project: Project) -> Result<Self, String> {
+    /// The solver's [`InputError`] when the project cannot be interpolated.
+    pub fn new(project: Project) -> Result<Self, InputError> {
         let opts = SceneOptions { selected: Some(0), ..SceneOptions::default() };
         let start = Instant::now();
-        let motion = Motion::new(&project).map_err(|e| e.to_string())?;
+        let motion = Motion::new(&project)?;
         let mut doc = Document {
             segments: Vec::new(),
             regions: Vec::new(),
@@ -118,13 +118,13 @@ impl Document {
     /// Replaces the project if it can be interpolated.
     ///
     /// # Errors
-    /// The solver's message; the document is unchanged.
-    pub fn set_project(&mut self, project: Project) -> Result<(), String> {
+    /// The solver's [`InputError`]; the document is unchanged.
+    pub fn set_project(&mut self, project: Project) -> Result<(), InputError> {
         if project == self.project {
             return Ok(());
         }
         let start = Instant::now();
-        let motion = Motion::new(&project).map_err(|e| e.to_string())?;
+        let motion = Motion::new(&project)?;
         self.project = project;
         self.motion = motion;
         self.derive();

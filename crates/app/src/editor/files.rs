@@ -9,39 +9,49 @@
 //!   UI. They need a D-Bus session; without one (CI, Xvfb) the editor asks for a path in its
 //!   own dialog instead.
 
-use anyhow::{Context, Result, anyhow};
-use g3motion_solver::{Motion, Project};
+use super::document::Document;
+use super::error::{ContentError, FileError};
+use g3motion_solver::Project;
 use serde::{Deserialize, Serialize};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 
-/// Reads a project and checks that it can be interpolated. The error is one line.
+/// Reads a project without solving it (the CLI's commands solve it themselves). The error is
+/// one line: `FILE: line L, column C: PATH: message`.
+///
+/// # Errors
+/// Unreadable file, or malformed JSON (line, column and field).
+pub fn read_project(path: &Path) -> Result<Project, FileError> {
+    let text = std::fs::read_to_string(path).map_err(FileError::io(path, "read"))?;
+    Project::from_json(&text).map_err(|e| FileError::Content { path: path.to_path_buf(), error: e.into() })
+}
+
+/// Reads a project and solves it, once: the document is what the editor shows. The error is
+/// one line.
 ///
 /// # Errors
 /// Unreadable file, malformed JSON (line, column and field), or data that cannot be
 /// interpolated (keyframe and field).
-pub fn load(path: &Path) -> Result<Project> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
-    parse(&text).map_err(|e| anyhow!("{}: {e}", path.display()))
+pub fn load(path: &Path) -> Result<Document, FileError> {
+    let text = std::fs::read_to_string(path).map_err(FileError::io(path, "read"))?;
+    parse(&text).map_err(|error| FileError::Content { path: path.to_path_buf(), error })
 }
 
-/// Parses and checks a project from JSON text.
+/// Parses a project from JSON text and solves it.
 ///
 /// # Errors
 /// As [`load`], without the file name.
-pub fn parse(text: &str) -> Result<Project> {
-    let p = Project::from_json(text).map_err(|e| anyhow!("{e}"))?;
-    Motion::new(&p).map_err(|e| anyhow!("{e}"))?;
-    Ok(p)
+pub fn parse(text: &str) -> Result<Document, ContentError> {
+    Ok(Document::new(Project::from_json(text)?)?)
 }
 
 /// Writes `project` to `path` atomically (temporary file in the same directory, then rename).
 ///
 /// # Errors
 /// When the project cannot be serialised or the file cannot be written.
-pub fn save_atomic(path: &Path, project: &Project) -> Result<()> {
-    let json = project.to_json().context("the project cannot be written as JSON")?;
+pub fn save_atomic(path: &Path, project: &Project) -> Result<(), FileError> {
+    let json = project.to_json().map_err(|error| FileError::Json { what: "project", error })?;
     write_atomic(path, json.as_bytes())
 }
 
@@ -49,19 +59,19 @@ pub fn save_atomic(path: &Path, project: &Project) -> Result<()> {
 ///
 /// # Errors
 /// When the temporary file cannot be created, written or renamed.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), FileError> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "project".into());
     let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = (|| -> Result<()> {
-        let mut f = std::fs::File::create(&tmp).with_context(|| format!("{}: cannot create", tmp.display()))?;
-        f.write_all(bytes).with_context(|| format!("{}: cannot write", tmp.display()))?;
-        f.sync_all().with_context(|| format!("{}: cannot flush", tmp.display()))?;
+    let result = (|| -> Result<(), FileError> {
+        let mut f = std::fs::File::create(&tmp).map_err(FileError::io(&tmp, "create"))?;
+        f.write_all(bytes).map_err(FileError::io(&tmp, "write"))?;
+        f.sync_all().map_err(FileError::io(&tmp, "flush"))?;
         drop(f);
-        std::fs::rename(&tmp, path).with_context(|| format!("{}: cannot replace", path.display()))?;
+        std::fs::rename(&tmp, path).map_err(FileError::io(path, "replace"))?;
         Ok(())
     })();
     if result.is_err() {
@@ -109,26 +119,27 @@ impl RecoveryStore {
     ///
     /// # Errors
     /// When the directory or file cannot be written.
-    pub fn write(&self, project: &Project, path: Option<&Path>) -> Result<()> {
+    pub fn write(&self, project: &Project, path: Option<&Path>) -> Result<(), FileError> {
         let (Some(dir), Some(file)) = (&self.dir, self.path()) else { return Ok(()) };
-        std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(FileError::io(dir, "create"))?;
         let written_at =
             std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
         let rec = Recovery {
             path: path.map(Path::to_path_buf),
             written_at,
-            project: project.to_json().context("the project cannot be written as JSON")?,
+            project: project.to_json().map_err(|error| FileError::Json { what: "project", error })?,
         };
-        let json = serde_json::to_string_pretty(&rec).context("the recovery record cannot be written")?;
+        let json =
+            serde_json::to_string_pretty(&rec).map_err(|error| FileError::Json { what: "recovery record", error })?;
         write_atomic(&file, json.as_bytes())
     }
 
-    /// Reads the recovery file if there is a usable one.
-    pub fn read(&self) -> Option<(Recovery, Project)> {
+    /// Reads the recovery file if there is a usable one (one that can be interpolated).
+    pub fn read(&self) -> Option<(Recovery, Document)> {
         let text = std::fs::read_to_string(self.path()?).ok()?;
         let rec: Recovery = serde_json::from_str(&text).ok()?;
-        let p = parse(&rec.project).ok()?;
-        Some((rec, p))
+        let doc = parse(&rec.project).ok()?;
+        Some((rec, doc))
     }
 
     /// Deletes the recovery file (after a save, a discard or a clean exit).
@@ -217,10 +228,10 @@ mod tests {
     fn recovery_round_trip() {
         let dir = tempfile::tempdir().unwrap();
         let store = RecoveryStore { dir: Some(dir.path().join("sub")) };
-        let p = parse(crate::editor::examples::EXAMPLES[1].json).unwrap();
+        let p = parse(crate::editor::examples::EXAMPLES[1].json).unwrap().project;
         store.write(&p, None).unwrap();
         let (rec, q) = store.read().unwrap();
-        assert_eq!(q, p);
+        assert_eq!(q.project, p);
         assert_eq!(rec.path, None);
         store.clear();
         assert!(store.read().is_none());

@@ -14,6 +14,7 @@
 //! * [`regions_plot`]: the Fig. 1 panel (Theorem 2 regions);
 //! * [`motion_plots`]: angular speed, curvature and torsion along the motion;
 //! * [`history`]: undo/redo; [`files`]: reading, atomic saving, recovery, dialogs;
+//! * [`error`]: the typed errors of files, projects and edits;
 //! * [`export`]: File > Export (glTF); [`import`]: File > Import (glTF animations, CSV poses);
 //! * [`fields`]: validated numeric input; [`orientation`]: quaternion, axis–angle, Euler;
 //! * [`examples`]: the paper's examples and the planar turntable and door and slide, embedded;
@@ -21,6 +22,7 @@
 
 pub mod app;
 pub mod document;
+pub mod error;
 pub mod examples;
 pub mod export;
 pub mod fields;

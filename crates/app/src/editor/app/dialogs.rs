@@ -3,11 +3,13 @@
 
 use super::actions::{HELP, MOUSE_HELP, help_keys};
 use super::{EditorApp, new_project};
+use crate::editor::document::Document;
 use crate::editor::files::{self, DialogKind, Recovery};
 use crate::editor::theme;
 use egui::{Key, RichText};
 use g3motion_solver::Project;
 use std::path::PathBuf;
+use std::sync::Arc;
 
 /// Something that would discard unsaved changes.
 #[derive(Clone, Debug, PartialEq)]
@@ -31,8 +33,8 @@ pub enum PendingAction {
 pub enum Dialog {
     /// Unsaved changes: save, discard or cancel before the action.
     Unsaved(PendingAction),
-    /// The recovery file from a previous session.
-    Recovery(Box<(Recovery, Project)>),
+    /// The recovery file from a previous session, solved when it was read.
+    Recovery(Arc<(Recovery, Document)>),
     /// The editor's own file dialog (no native one here).
     Path {
         /// Open or save.
@@ -77,7 +79,7 @@ impl EditorApp {
                 });
             }
             Dialog::Recovery(b) => {
-                let (rec, project) = *b;
+                let (rec, doc) = &*b;
                 egui::Modal::new(egui::Id::unique("recovery")).show(ctx, |ui| {
                     ui.heading("Restore unsaved changes?");
                     let from = rec.path.as_ref().map_or("an unsaved project".to_string(), |p| p.display().to_string());
@@ -85,12 +87,12 @@ impl EditorApp {
                     ui.horizontal(|ui| {
                         if ui.button("Restore").clicked() {
                             self.dialog = None;
-                            let saved = rec.path.as_ref().and_then(|p| files::load(p).ok());
-                            if self.load_document(project.clone(), rec.path.clone()).is_ok() {
-                                self.saved = saved.unwrap_or_else(new_project);
-                                self.changed();
-                                self.info("restored the unsaved changes");
-                            }
+                            // The file as saved, only to compare with (not solved).
+                            let saved = rec.path.as_ref().and_then(|p| files::read_project(p).ok());
+                            self.load_document(doc.clone(), rec.path.clone());
+                            self.saved = saved.unwrap_or_else(new_project);
+                            self.changed();
+                            self.info("restored the unsaved changes");
                         }
                         if ui.button("Discard").clicked() {
                             self.dialog = None;
@@ -116,8 +118,9 @@ impl EditorApp {
                             self.dialog = None;
                             let path = PathBuf::from(text.trim());
                             let r = match kind {
-                                DialogKind::Open => self.open_path(&path),
-                                DialogKind::SaveAs => self.save_to(&path),
+                                // A failure is shown in this dialog, nowhere else.
+                                DialogKind::Open => self.try_open(&path),
+                                DialogKind::SaveAs => self.try_save(&path),
                                 DialogKind::Import => {
                                     self.import.path = path.display().to_string();
                                     Ok(())
@@ -131,7 +134,7 @@ impl EditorApp {
                                         self.run_action(a, Some(ctx));
                                     }
                                 }
-                                Err(e) => failure = Some(format!("{e:#}")),
+                                Err(e) => failure = Some(e.to_string()),
                             }
                         }
                         if ui.button("Cancel").clicked() {

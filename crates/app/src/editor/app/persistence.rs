@@ -4,13 +4,12 @@
 //! in [`crate::editor::files`].
 
 use super::dialogs::{Dialog, PendingAction};
-use super::{EditorApp, example_project, new_project};
+use super::{EditorApp, example_document, new_project};
 use crate::editor::document::Document;
+use crate::editor::error::FileError;
 use crate::editor::examples::EXAMPLES;
 use crate::editor::files::{self, DialogKind, PendingDialog};
 use crate::editor::gizmo::GizmoMode;
-use anyhow::{Result, anyhow};
-use g3motion_solver::Project;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -39,8 +38,8 @@ impl Prefs {
 }
 
 impl EditorApp {
-    pub(super) fn load_document(&mut self, project: Project, path: Option<PathBuf>) -> Result<(), String> {
-        let mut doc = Document::new(project)?;
+    /// Makes `doc` the open document (from `path`, if it has a file), with a fresh history.
+    pub(super) fn load_document(&mut self, mut doc: Document, path: Option<PathBuf>) {
         // Revisions keep increasing across documents: the viewport's texture and the motion
         // plots are cached by revision, and a new document's own count would repeat the old one's.
         doc.revision += self.doc.revision + 1;
@@ -57,6 +56,29 @@ impl EditorApp {
         self.recovery.clear();
         self.recovery_written = None;
         self.changed_at = None;
+    }
+
+    /// Shows a file error, once, in the error dialog (`what`: "open" or "save").
+    pub(super) fn report_file_error(&mut self, what: &str, e: &FileError) {
+        self.dialog = Some(Dialog::Error(format!("Cannot {what} the project.\n\n{e}")));
+    }
+
+    /// Opens a project file without reporting a failure (the caller shows it).
+    pub(super) fn try_open(&mut self, path: &Path) -> Result<(), FileError> {
+        let doc = files::load(path)?;
+        self.load_document(doc, Some(path.to_path_buf()));
+        self.info(format!("opened {}", path.display()));
+        Ok(())
+    }
+
+    /// Saves to `path` without reporting a failure (the caller shows it).
+    pub(super) fn try_save(&mut self, path: &Path) -> Result<(), FileError> {
+        files::save_atomic(path, &self.doc.project)?;
+        self.saved = self.doc.project.clone();
+        self.path = Some(path.to_path_buf());
+        self.recovery.clear();
+        self.recovery_written = None;
+        self.info(format!("saved {}", path.display()));
         Ok(())
     }
 
@@ -64,48 +86,40 @@ impl EditorApp {
     /// cannot be read leaves the open project untouched.
     ///
     /// # Errors
-    /// The file's problem in one line (also shown).
-    pub fn open_path(&mut self, path: &Path) -> Result<()> {
-        let result = files::load(path).and_then(|p| {
-            self.load_document(p, Some(path.to_path_buf())).map_err(|e| anyhow!("{}: {e}", path.display()))
-        });
-        match &result {
-            Ok(()) => self.info(format!("opened {}", path.display())),
-            Err(e) => {
-                self.error(format!("cannot open: {e:#}"));
-                self.dialog = Some(Dialog::Error(format!("Cannot open the project.\n\n{e:#}")));
-            }
-        }
-        result
+    /// The file's problem in one line; it is shown in the error dialog.
+    pub fn open_path(&mut self, path: &Path) -> Result<(), FileError> {
+        self.try_open(path).inspect_err(|e| self.report_file_error("open", e))
     }
 
     /// Saves to `path` (atomically) and makes it the project's file.
     ///
     /// # Errors
-    /// When the file cannot be written.
-    pub fn save_to(&mut self, path: &Path) -> Result<()> {
-        match files::save_atomic(path, &self.doc.project) {
+    /// When the file cannot be written; the error is shown in the error dialog.
+    pub fn save_to(&mut self, path: &Path) -> Result<(), FileError> {
+        self.try_save(path).inspect_err(|e| self.report_file_error("save", e))
+    }
+
+    /// Saves to `path`, then runs `then` if the save succeeded; a failure is shown in the error
+    /// dialog.
+    fn save_then(&mut self, path: &Path, then: Option<PendingAction>, ctx: Option<&egui::Context>) {
+        match self.try_save(path) {
             Ok(()) => {
-                self.saved = self.doc.project.clone();
-                self.path = Some(path.to_path_buf());
-                self.recovery.clear();
-                self.recovery_written = None;
-                self.info(format!("saved {}", path.display()));
-                Ok(())
+                if let Some(a) = then {
+                    self.run_action(a, ctx);
+                }
             }
-            Err(e) => {
-                self.error(format!("cannot save: {e:#}"));
-                self.dialog = Some(Dialog::Error(format!("Cannot save the project.\n\n{e:#}")));
-                Err(e)
-            }
+            Err(e) => self.report_file_error("save", &e),
         }
     }
 
     /// Opens example `k` (0-based).
     pub fn load_example(&mut self, k: usize) {
-        match example_project(k).and_then(|p| self.load_document(p, None).map_err(|e| anyhow!(e))) {
-            Ok(()) => self.info(format!("opened {}", EXAMPLES[k].title)),
-            Err(e) => self.error(format!("{e:#}")),
+        match example_document(k) {
+            Ok(doc) => {
+                self.load_document(doc, None);
+                self.info(format!("opened {}", EXAMPLES[k].title));
+            }
+            Err(e) => self.error(e.to_string()),
         }
     }
 
@@ -120,22 +134,25 @@ impl EditorApp {
 
     pub(super) fn run_action(&mut self, action: PendingAction, ctx: Option<&egui::Context>) {
         match action {
-            PendingAction::New => {
-                if let Err(e) = self.load_document(new_project(), None) {
-                    self.error(e);
-                } else {
+            PendingAction::New => match Document::new(new_project()) {
+                Ok(doc) => {
+                    self.load_document(doc, None);
                     self.info("new project");
                 }
-            }
+                Err(e) => self.error(e.to_string()),
+            },
             PendingAction::Open(p) => {
-                let _ = self.open_path(&p);
+                if let Err(e) = self.try_open(&p) {
+                    self.report_file_error("open", &e);
+                }
             }
             PendingAction::OpenDialog => self.ask_path(DialogKind::Open, None, ctx),
             PendingAction::Example(k) => self.load_example(k),
             PendingAction::Imported(project) => {
                 let n = project.keyframes.len();
-                match self.load_document(*project, None) {
-                    Ok(()) => {
+                match Document::new(*project) {
+                    Ok(doc) => {
+                        self.load_document(doc, None);
                         // Not saved anywhere yet: closing asks, and the recovery file keeps it.
                         self.saved = new_project();
                         self.changed();
@@ -180,13 +197,7 @@ impl EditorApp {
 
     pub(super) fn save(&mut self, then: Option<PendingAction>, ctx: Option<&egui::Context>) {
         match self.path.clone() {
-            Some(p) => {
-                if self.save_to(&p).is_ok()
-                    && let Some(a) = then
-                {
-                    self.run_action(a, ctx);
-                }
-            }
+            Some(p) => self.save_then(&p, then, ctx),
             None => self.ask_path(DialogKind::SaveAs, then, ctx),
         }
     }
@@ -202,15 +213,11 @@ impl EditorApp {
         if let Some(path) = result {
             match kind {
                 DialogKind::Open => {
-                    let _ = self.open_path(&path);
-                }
-                DialogKind::SaveAs => {
-                    if self.save_to(&path).is_ok()
-                        && let Some(a) = then
-                    {
-                        self.run_action(a, Some(ctx));
+                    if let Err(e) = self.try_open(&path) {
+                        self.report_file_error("open", &e);
                     }
                 }
+                DialogKind::SaveAs => self.save_then(&path, then, Some(ctx)),
                 DialogKind::Import => self.import.path = path.display().to_string(),
             }
         }
@@ -229,7 +236,7 @@ impl EditorApp {
             match self.recovery.write(&self.doc.project, self.path.as_deref()) {
                 Ok(()) => self.recovery_written = Some(self.doc.project.clone()),
                 Err(e) => {
-                    self.error(format!("autosave failed: {e:#}"));
+                    self.error(format!("autosave failed: {e}"));
                     self.recovery_written = Some(self.doc.project.clone());
                 }
             }
@@ -242,18 +249,22 @@ impl EditorApp {
         self.autosave();
     }
 
-    pub(super) fn save_prefs(&self) {
-        let Some(dir) = &self.data_dir else { return };
+    /// Writes the preferences to the data directory (nothing without one).
+    ///
+    /// # Errors
+    /// When the directory or the file cannot be written.
+    pub(super) fn save_prefs(&self) -> Result<(), FileError> {
+        let Some(dir) = &self.data_dir else { return Ok(()) };
         let prefs = Prefs {
             speed: Some(self.playback.speed),
             looping: Some(self.playback.looping),
             gizmo: self.gizmo.mode,
             corner_trajectories: self.doc.scene_options.corner_trajectories,
         };
-        if let Ok(json) = serde_json::to_string_pretty(&prefs) {
-            let _ = std::fs::create_dir_all(dir);
-            let _ = files::write_atomic(&dir.join("prefs.json"), json.as_bytes());
-        }
+        let json =
+            serde_json::to_string_pretty(&prefs).map_err(|error| FileError::Json { what: "preferences", error })?;
+        std::fs::create_dir_all(dir).map_err(FileError::io(dir, "create"))?;
+        files::write_atomic(&dir.join("prefs.json"), json.as_bytes())
     }
 
     pub(super) fn dropped_files(&mut self, ctx: &egui::Context) {
