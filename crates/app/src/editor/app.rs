@@ -432,7 +432,7 @@ impl EditorApp {
                     self.select(i);
                 }
             }
-            Err(e) => self.error(e),
+            Err(e) => self.error(e.to_string()),
         }
     }
 

@@ -1,5 +1,6 @@
 //! The editor's typed errors: [`FileError`] for reading and writing files, [`ContentError`] for
-//! a project's text, [`EditorError`] for edits and the built-in examples.
+//! a project's text, [`EditorError`] for edits and the built-in examples, [`EditError`] for
+//! structural keyframe edits and repairs.
 //!
 //! Each message is one line, names the file (if any) and ends with the cause, so it can be shown
 //! as it is, once, where the user acted: the error dialog, the path dialog or the status bar.
@@ -76,5 +77,46 @@ pub enum EditorError {
         number: usize,
         /// What is wrong with it.
         error: ContentError,
+    },
+}
+
+/// A structural keyframe edit or a repair that cannot be done (the project is unchanged).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum EditError {
+    /// Add at the playhead, with the playhead at no finite time.
+    #[error("the playhead time is not finite")]
+    NonFiniteTime,
+    /// Add at the playhead, on a keyframe.
+    #[error("keyframe {keyframe} is already at t = {time:.4} s: move the playhead first")]
+    KeyframeAtPlayhead {
+        /// The keyframe there.
+        keyframe: usize,
+        /// The playhead's time.
+        time: f64,
+    },
+    /// Delete with two keyframes left.
+    #[error("a motion needs at least two keyframes")]
+    TooFewKeyframes,
+    /// Move the first keyframe up.
+    #[error("the first keyframe cannot move up")]
+    FirstCannotMoveUp,
+    /// Move the last keyframe down.
+    #[error("the last keyframe cannot move down")]
+    LastCannotMoveDown,
+    /// Repair by unpinning, with nothing pinned at the segments' keyframes.
+    #[error("segments {segments}: no pinned rotation data at keyframes {keyframes} to release")]
+    NothingPinned {
+        /// The segments, as listed ("2, 3").
+        segments: String,
+        /// Their keyframes, as listed.
+        keyframes: String,
+    },
+    /// Repair by unpinning, still inadmissible with everything unpinned.
+    #[error("segments {segments}: still inadmissible with U, U^[2] and U^[3] unpinned at keyframes {keyframes}")]
+    StillInadmissible {
+        /// The segments, as listed ("2, 3").
+        segments: String,
+        /// Their keyframes, as listed.
+        keyframes: String,
     },
 }

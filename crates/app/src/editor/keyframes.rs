@@ -17,6 +17,7 @@
 //!
 //! Root choices of the segments an edit touches are reset to the paper's minimal-length rule.
 
+use super::error::EditError;
 use g3motion_solver::prepare::U3Mode;
 use g3motion_solver::quat::from_dquat;
 use g3motion_solver::{Keyframe, Motion, Project, RootChoice};
@@ -42,7 +43,7 @@ pub enum KeyframeAction {
 }
 
 /// The result of an edit: the new project and the keyframe to select.
-pub type Edited = Result<(Project, usize), String>;
+pub type Edited = Result<(Project, usize), EditError>;
 
 /// The project with explicit times (those of the motion) on every keyframe.
 pub fn with_times(project: &Project, motion: &Motion) -> Project {
@@ -133,7 +134,7 @@ pub fn add_at(project: &Project, motion: &Motion, time: f64) -> Edited {
     let span = (ts[n - 1] - ts[0]).max(1e-9);
     let eps = 1e-6 * span;
     if !time.is_finite() {
-        return Err("the playhead time is not finite".into());
+        return Err(EditError::NonFiniteTime);
     }
     if time >= ts[n - 1] - eps {
         let dt = ts[n - 1] - ts[n - 2];
@@ -153,7 +154,7 @@ pub fn add_at(project: &Project, motion: &Motion, time: f64) -> Edited {
     }
     let i = ts.partition_point(|&x| x < time);
     if (ts[i] - time).abs() < eps || (ts[i - 1] - time).abs() < eps {
-        return Err(format!("keyframe {} is already at t = {time:.4} s: move the playhead first", i));
+        return Err(EditError::KeyframeAtPlayhead { keyframe: i, time });
     }
     let pose = motion.pose_at_time(time);
     choices_on_insert(&mut p, i);
@@ -217,7 +218,7 @@ pub fn duplicate(project: &Project, motion: &Motion, selected: usize) -> Edited 
 pub fn delete(project: &Project, selected: usize) -> Edited {
     let n = project.keyframes.len();
     if n <= 2 {
-        return Err("a motion needs at least two keyframes".into());
+        return Err(EditError::TooFewKeyframes);
     }
     let mut p = project.clone();
     choices_on_delete(&mut p, selected);
@@ -249,7 +250,7 @@ fn swap_data(p: &mut Project, i: usize) {
 /// At the first keyframe.
 pub fn move_up(project: &Project, selected: usize) -> Edited {
     if selected == 0 {
-        return Err("the first keyframe cannot move up".into());
+        return Err(EditError::FirstCannotMoveUp);
     }
     let mut p = project.clone();
     swap_data(&mut p, selected - 1);
@@ -262,7 +263,7 @@ pub fn move_up(project: &Project, selected: usize) -> Edited {
 /// At the last keyframe.
 pub fn move_down(project: &Project, selected: usize) -> Edited {
     if selected + 1 >= project.keyframes.len() {
-        return Err("the last keyframe cannot move down".into());
+        return Err(EditError::LastCannotMoveDown);
     }
     let mut p = project.clone();
     swap_data(&mut p, selected);
@@ -287,7 +288,7 @@ const UNPIN_LEVELS: [(&str, [bool; 3]); 3] = [
 /// # Errors
 /// When even unpinning all three leaves a segment inadmissible, or nothing is pinned there (the
 /// pipeline already repairs unpinned data).
-pub fn repair_by_unpinning(project: &Project, segments: &[usize]) -> Result<(Project, String), String> {
+pub fn repair_by_unpinning(project: &Project, segments: &[usize]) -> Result<(Project, String), EditError> {
     let n1 = project.keyframes.len();
     let mut knots: Vec<usize> = segments.iter().flat_map(|&l| [l - 1, l]).filter(|&i| i < n1).collect();
     knots.sort_unstable();
@@ -321,13 +322,11 @@ pub fn repair_by_unpinning(project: &Project, segments: &[usize]) -> Result<(Pro
         }
         last = p;
     }
+    let (segments, keyframes) = (segs, names(&knots));
     if last == *project {
-        Err(format!("segments {segs}: no pinned rotation data at keyframes {} to release", names(&knots)))
+        Err(EditError::NothingPinned { segments, keyframes })
     } else {
-        Err(format!(
-            "segments {segs}: still inadmissible with U, U^[2] and U^[3] unpinned at keyframes {}",
-            names(&knots)
-        ))
+        Err(EditError::StillInadmissible { segments, keyframes })
     }
 }
 

@@ -14,7 +14,7 @@
 //! * [`regions_plot`]: the Fig. 1 panel (Theorem 2 regions);
 //! * [`motion_plots`]: angular speed, curvature and torsion along the motion;
 //! * [`history`]: undo/redo; [`files`]: reading, atomic saving, recovery, dialogs;
-//! * [`error`]: the typed errors of files, projects and edits;
+//! * [`error`]: the typed errors of files, projects, edits and keyframe edits;
 //! * [`export`]: File > Export (glTF); [`import`]: File > Import (glTF animations, CSV poses);
 //! * [`fields`]: validated numeric input; [`orientation`]: quaternion, axis–angle, Euler;
 //! * [`examples`]: the paper's examples and the planar turntable and door and slide, embedded;
