@@ -3,6 +3,5 @@
 
 pub mod commands;
 pub mod editor;
-pub mod load;
 pub mod pose_source;
 pub mod scene;

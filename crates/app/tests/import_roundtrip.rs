@@ -34,7 +34,7 @@ struct RoundTrip {
 
 fn round_trip(name: &str) -> RoundTrip {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../assets/examples/{name}.json"));
-    let project: Project = g3motion::load::project(&path).unwrap();
+    let project: Project = g3motion::editor::files::read_project(&path).unwrap();
     let original = Motion::new(&project).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let glb = dir.path().join(format!("{name}.glb"));
