@@ -519,6 +519,11 @@ pub fn norm_minimum(q: &TwoSidedPower<DVec4, 5>) -> (f64, f64) {
     if v < best { (t, v) } else { (best_t, best) }
 }
 
+/// The smallest `|q|^2` over `[0, 1]` of the quartic with control points `b` ([`norm_minimum`]).
+pub fn smallest_norm_squared(b: &[DVec4; 5]) -> f64 {
+    norm_minimum(&TwoSidedPower::from_bezier(b)).1
+}
+
 /// Below this smallest `|q|^2` on a segment the motion nears a pole: the centre and the point
 /// trajectories are amplified more than 100 times there. Reports warn about it, and the repair
 /// mode treats such a segment like a failing one.

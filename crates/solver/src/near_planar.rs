@@ -159,18 +159,11 @@ pub fn construct(t: &[f64], q: &[DVec4], log: &[[DVec4; 3]]) -> Option<NearPlana
     let mut lam = Vec::with_capacity(n1 - 1);
     let mut phi = Vec::with_capacity(n1 - 1);
     for l in 1..n1 {
-        let d = SegmentData {
-            q: [p[l - 1], p[l]],
-            u: [dp[l - 1][0], dp[l][0]],
-            u2: [dp[l - 1][1], dp[l][1]],
-            u3: [dp[l - 1][2], dp[l][2]],
-        };
+        let d = SegmentData::from_rotation_data([p[l - 1], p[l]], [dp[l - 1], dp[l]]);
         let c = solve_special(&d, SegmentKind::Planar, t[l] - t[l - 1]).ok()?;
         // A near pole in the plane stays one in R^4 (the check below would refuse it): stop here,
         // before solving the remaining segments.
-        if !(crate::motion::norm_minimum(&crate::bezier::TwoSidedPower::from_bezier(&c.control_points)).1
-            >= crate::motion::NORM_CAUTION)
-        {
+        if !(crate::motion::smallest_norm_squared(&c.control_points) >= crate::motion::NORM_CAUTION) {
             return None;
         }
         lam.push(c.lambda);
@@ -257,14 +250,9 @@ pub fn construct(t: &[f64], q: &[DVec4], log: &[[DVec4; 3]]) -> Option<NearPlana
     // twelve equations in R^4 lose digits that the planar six keep: the run is then left to the
     // spline estimator, which is admissible by construction.
     for l in 1..n1 {
-        let d = SegmentData {
-            q: [q[l - 1], q[l]],
-            u: [data[l - 1][0], data[l][0]],
-            u2: [data[l - 1][1], data[l][1]],
-            u3: [data[l - 1][2], data[l][2]],
-        };
+        let d = SegmentData::from_rotation_data([q[l - 1], q[l]], [data[l - 1], data[l]]);
         let c = crate::special::solve_linear_with(&d, phi[l - 1]).ok()?;
-        let low = crate::motion::norm_minimum(&crate::bezier::TwoSidedPower::from_bezier(&c.control_points)).1;
+        let low = crate::motion::smallest_norm_squared(&c.control_points);
         if !(low >= crate::motion::NORM_CAUTION) {
             return None;
         }

@@ -151,12 +151,7 @@ fn spline_keyframes(q: &[DVec4], rot: &[[DVec4; 3]], given: &[&[Option<DVec4>]; 
         }
     }
     for l in 1..n1 {
-        let d = crate::segment::SegmentData {
-            q: [q[l - 1], q[l]],
-            u: [rot[l - 1][0], rot[l][0]],
-            u2: [rot[l - 1][1], rot[l][1]],
-            u3: [rot[l - 1][2], rot[l][2]],
-        };
+        let d = crate::segment::SegmentData::from_rotation_data([q[l - 1], q[l]], [rot[l - 1], rot[l]]);
         if classify(&d).0 != SegmentKind::General {
             ok[l - 1] = false;
             ok[l] = false;
@@ -239,12 +234,7 @@ fn choose_run(
         let mut worst: f64 = 0.0;
         for k in 1..=b - a {
             let l = a + k;
-            let d = crate::segment::SegmentData {
-                q: [q[l - 1], q[l]],
-                u: [data[k - 1][0], data[k][0]],
-                u2: [data[k - 1][1], data[k][1]],
-                u3: [data[k - 1][2], data[k][2]],
-            };
+            let d = crate::segment::SegmentData::from_rotation_data([q[l - 1], q[l]], [data[k - 1], data[k]]);
             let h = t[l] - t[l - 1];
             let (kind, _) = classify(&d);
             let c = match (kind, fixed) {
@@ -254,7 +244,7 @@ fn choose_run(
             };
             // A near pole disqualifies (the planar construction can dip where the estimated
             // speeds disagree with the spacing).
-            let low = crate::motion::norm_minimum(&crate::bezier::TwoSidedPower::from_bezier(&c.control_points)).1;
+            let low = crate::motion::smallest_norm_squared(&c.control_points);
             if !(low >= crate::motion::NORM_CAUTION) {
                 return None;
             }

@@ -6,8 +6,7 @@
 //!
 //! [`U3Mode::Repair`]: crate::prepare::U3Mode::Repair
 
-use crate::bezier::TwoSidedPower;
-use crate::motion::{NORM_WARNING, norm_minimum};
+use crate::motion::{NORM_WARNING, smallest_norm_squared};
 use crate::prepare::Prepared;
 use crate::spline::SphericalSpline;
 use crate::trajectory::norm_squared_bernstein;
@@ -24,7 +23,7 @@ fn needs_repair(s: &crate::spline::SphericalSegment) -> bool {
         None => true,
         Some(c) => {
             let bound = norm_squared_bernstein(&c.control_points).into_iter().fold(f64::INFINITY, f64::min);
-            bound < NORM_WARNING && norm_minimum(&TwoSidedPower::from_bezier(&c.control_points)).1 < NORM_WARNING
+            bound < NORM_WARNING && smallest_norm_squared(&c.control_points) < NORM_WARNING
         }
     }
 }

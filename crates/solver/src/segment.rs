@@ -91,6 +91,13 @@ pub struct SegmentData {
     pub u3: [DVec4; 2],
 }
 
+impl SegmentData {
+    /// The data of a segment from its two orientations and the `[U, U^[2], U^[3]]` of each end.
+    pub fn from_rotation_data(q: [DVec4; 2], d: [[DVec4; 3]; 2]) -> Self {
+        SegmentData { q, u: [d[0][0], d[1][0]], u2: [d[0][1], d[1][1]], u3: [d[0][2], d[1][2]] }
+    }
+}
+
 pub use crate::real::Precision;
 
 /// The first check of the `f64` path (module documentation) that a result failed: why it was
