@@ -59,6 +59,7 @@ pub mod solution;
 pub mod special;
 pub mod spline;
 pub mod spline_estimator;
+pub mod subspace;
 pub mod thinning;
 pub mod timing;
 pub mod trajectory;

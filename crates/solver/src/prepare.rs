@@ -12,8 +12,11 @@
 //!    the data parameter scaled to one second per segment on average.
 //! 4. **Estimate** what is missing, by the project's estimator: the log map ([`crate::logmap`],
 //!    the default) or the paper's local polynomials ([`crate::estimate`]); `U_i, U_i^[2], U_i^[3]`
-//!    and `f_i, f_i^[2], f_i^[3]`. Then the estimated rotation data next to a rest are projected
-//!    onto the plane of the rotating neighbour (`project_next_to_rests`).
+//!    and `f_i, f_i^[2], f_i^[3]`; the spline estimator comes to rest at rests of the whole body
+//!    (`p' = p'' = 0`, its jerk free: [`crate::spline_estimator`]). Then the data next to the
+//!    other rests are made to fit them (`project_next_to_rests`: onto the plane of the rotating
+//!    neighbour, and the knot after it onto the 3-space that plane leaves), and the jerks at the
+//!    rests the spline does not cover are set (`start_from_rest_with_jerk`, `solve_jerks`).
 //! 5. **Algorithm 1** (when on): `U_i^[3]` for every keyframe whose `u3` is not given, and the
 //!    modification of `U_i^[2]` where (37) fails.
 
@@ -60,34 +63,199 @@ pub struct Sources {
 
 /// Makes the data next to a rest fit a rotating neighbour (see [`crate::special`]): a segment
 /// with a rest at one knot (zero rotation data, equal orientations on the other side) can only be
-/// planar, so the estimated rotation data at its other knot are projected onto the plane
-/// `span(Q_{l-1}, Q_l)`. A knot between two such segments whose planes differ gets zero rotation
+/// planar, so the estimated rotation data at its other knot `K` are projected onto the plane
+/// `P = span(Q_R, Q_K)`. A knot between two such segments whose planes differ gets zero rotation
 /// data (it would have to lie in both planes). Pinned data are never changed: a segment whose
 /// pinned data leave the plane fails (6) and says so.
-fn project_next_to_rests(q: &[DVec4], u: &mut [DVec4], u2: &mut [DVec4], u3: &mut [DVec4], pinned: &[[bool; 3]]) {
+///
+/// Two consequences are taken care of here:
+/// - **The speed at `K`.** Where the motion turns to another axis at `K`, the projection of an
+///   estimated velocity onto `P` can nearly vanish (a rest, 30° about z, 180° about x: the log
+///   map's `U_K` is almost normal to `P`), and the planar segment `R–K` then turns between two
+///   vanishing velocities: `|q|^2` down to 0.015. The projected `U_K` is kept where its speed
+///   along the geodesic from `Q_R` is at least the chord's, `theta / h` (`theta` the half-angle
+///   between `Q_R` and `Q_K`, `h` the segment's length); otherwise it is that chord speed along
+///   the geodesic, away from the rest (towards it where the turn ends there).
+/// - **The knot after it.** The next segment `K–L` starts with `B_0 .. B_3` in `P` (from `K`'s
+///   planar data, whatever its `phi`, `lambda`), so (3) at `L` can hold only with `L`'s data in
+///   the 3-space `P + span(Q_L)`: they are projected onto it ([`crate::subspace`] solves `K–L`),
+///   unless `L` is itself next to a rest or is constrained by two such 3-spaces that differ.
+fn project_next_to_rests(
+    t: &[f64],
+    q: &[DVec4],
+    c: &[DVec3],
+    (u, u2, u3): (&mut [DVec4], &mut [DVec4], &mut [DVec4]),
+    keep: &[[bool; 3]],
+    spline: &[bool],
+) -> Vec<usize> {
     let n1 = q.len();
     let rest = logmap::rests(n1, |j| equal_orientations(q[j - 1], q[j]));
-    // For each knot, the planes it must lie in.
-    let mut planes: Vec<Vec<[DVec4; 2]>> = vec![Vec::new(); n1];
+    let body_rests = body_rests(q, c);
+    // The knots whose data are the spline's and change here (after a planar knot, below):
+    // returned, so that they are no longer taken for the spline's.
+    let mut changed = Vec::new();
+    // The spline's knots keep their data, except where a planar knot forces them (the last
+    // step below, which only pinned data resist).
+    let pinned: Vec<[bool; 3]> = (0..n1).map(|i| if spline[i] { [false; 3] } else { keep[i] }).collect();
+    // For each knot, the planes it must lie in, with the rest keyframe of each; and the rest
+    // keyframes next to it where the whole body rests (their jerk is free: `solve_jerks`).
+    let mut planes: Vec<Vec<([DVec4; 2], usize)>> = vec![Vec::new(); n1];
+    let mut body: Vec<Vec<usize>> = vec![Vec::new(); n1];
     for l in 1..n1 {
         let (a, b) = (l - 1, l);
         // Equal orientations make both knots rests, so this also skips the rest itself.
         if rest[a] == rest[b] {
             continue;
         }
-        let moving = if rest[a] { b } else { a };
-        if let Some(basis) = plane_basis(q[a], q[b]) {
-            planes[moving].push(basis);
+        let (moving, still) = if rest[a] { (b, a) } else { (a, b) };
+        if spline[moving] || spline[still] {
+            // The spline came to rest there: the segment is the spline's own.
+            continue;
+        }
+        let Some(basis) = plane_basis(q[a], q[b]) else { continue };
+        let plane_only = (0..3).all(|k| keep[moving][k]) || keep[still][2];
+        if body_rests[still] && !plane_only {
+            body[moving].push(still);
+        } else {
+            planes[moving].push((basis, still));
         }
     }
+    // A knot next to body rests only: its data in the 3-space the rests leave (their jerk
+    // free), span(Q_R, Q_K, U_K) for one, span(Q_R, Q_K, Q_R') for two; in the plane where
+    // that 3-space degenerates.
     for i in 0..n1 {
-        let Some(first) = planes[i].first().copied() else { continue };
-        let same = planes[i].iter().all(|p| (project(&first, p[1]) - p[1]).length() < 1e-12);
+        if !planes[i].is_empty() || body[i].is_empty() {
+            continue;
+        }
+        let third = if let [_, r2] = body[i][..] { q[r2] } else { u[i] };
+        let Some(p) = plane_basis(q[body[i][0]], q[i]) else { continue };
+        let mut w = third - project(&p, third);
+        w -= project(&p, w);
+        if w.length() > 1e-9 * third.length() {
+            let space = [p[0], p[1], w / w.length()];
+            let onto = |x: DVec4| space.iter().fold(DVec4::ZERO, |acc, e| acc + *e * e.dot(x));
+            let from = if body[i].len() == 2 { 0 } else { 1 };
+            for (k, x) in [&mut u[i], &mut u2[i], &mut u3[i]].into_iter().enumerate().skip(from) {
+                if !keep[i][k] {
+                    *x = onto(*x);
+                }
+            }
+        } else {
+            let still = body[i][0];
+            planes[i].push((p, still));
+        }
+    }
+    let mut planar_knot = vec![None; n1];
+    for i in 0..n1 {
+        let Some(&(first, still)) = planes[i].first() else { continue };
+        let same = planes[i].iter().all(|(p, _)| (project(&first, p[1]) - p[1]).length() < 1e-12);
         for (k, x) in [&mut u[i], &mut u2[i], &mut u3[i]].into_iter().enumerate() {
-            if pinned[i][k] {
+            if keep[i][k] {
                 continue;
             }
             *x = if same { project(&first, *x) } else { DVec4::ZERO };
+        }
+        if same && planes[i].len() == 1 && !keep[i][0] {
+            // The speed along the geodesic from the rest (module documentation above).
+            let cos = q[i].dot(q[still]).clamp(-1.0, 1.0);
+            let away = q[i] * cos - q[still];
+            let sin = away.length();
+            if sin > 0.0 {
+                let sign = if still < i { 1.0 } else { -1.0 };
+                let dir = away * (sign / sin);
+                let chord = cos.acos() / (t[i] - t[still]).abs();
+                if !(u[i].dot(dir) >= chord) {
+                    u[i] = dir * chord;
+                }
+            }
+        }
+        if same {
+            planar_knot[i] = Some(first);
+        }
+    }
+    // The knots after a planar knot: their data in P + span(Q_L).
+    let mut spaces: Vec<Vec<[DVec4; 3]>> = vec![Vec::new(); n1];
+    for k in 0..n1 {
+        let Some(p) = planar_knot[k] else { continue };
+        for l in [k.wrapping_sub(1), k + 1] {
+            if l >= n1 || rest[l] || !planes[l].is_empty() {
+                continue;
+            }
+            let mut w = q[l] - project(&p, q[l]);
+            w -= project(&p, w);
+            let n = w.length();
+            if n > 1e-9 {
+                spaces[l].push([p[0], p[1], w / n]);
+            }
+        }
+    }
+    for l in 0..n1 {
+        let Some(first) = spaces[l].first().copied() else { continue };
+        let onto = |b: &[DVec4; 3], x: DVec4| b.iter().fold(DVec4::ZERO, |acc, e| acc + *e * e.dot(x));
+        if !spaces[l].iter().all(|b| b.iter().all(|e| (onto(&first, *e) - *e).length() < 1e-12)) {
+            continue;
+        }
+        for (k, x) in [&mut u[l], &mut u2[l], &mut u3[l]].into_iter().enumerate() {
+            if !pinned[l][k] {
+                *x = onto(&first, *x);
+            }
+        }
+        if spline[l] {
+            changed.push(l);
+        }
+    }
+    changed
+}
+
+/// For each keyframe, whether the whole body rests on one of its segments: equal orientations
+/// and equal centres (to `1e-12` of the largest coordinate) there.
+fn body_rests(q: &[DVec4], c: &[DVec3]) -> Vec<bool> {
+    let n1 = q.len();
+    let scale = c.iter().fold(0.0f64, |m, p| m.max(p.abs().max_element())).max(1.0);
+    let rests = |j: usize| equal_orientations(q[j - 1], q[j]) && (c[j] - c[j - 1]).abs().max_element() <= 1e-12 * scale;
+    (0..n1).map(|i| (i > 0 && rests(i)) || (i + 1 < n1 && rests(i + 1))).collect()
+}
+
+/// Where the whole body rests at keyframe `R` and turns on the segment `R–K` with data off the
+/// plane of `Q_R, Q_K` (the 3-space of `project_next_to_rests`), that segment is solved with
+/// its jerk free ([`crate::subspace::solve_from_rest`]): the rest keyframe's `U^[3]` becomes the
+/// jerk it needs, and the segment keeps the reparameterisation found (`phi`, solved with it
+/// again by [`crate::special::solve_linear_with`]). Pinned `U^[3]` are kept.
+fn solve_jerks(
+    t: &[f64],
+    q: &[DVec4],
+    c: &[DVec3],
+    rot: [&[DVec4]; 2],
+    u3: &mut [DVec4],
+    pinned: &[[bool; 3]],
+    phi: &mut [Option<[[f64; 3]; 2]>],
+) {
+    let n1 = q.len();
+    let body = body_rests(q, c);
+    let rest = logmap::rests(n1, |j| equal_orientations(q[j - 1], q[j]));
+    for l in 1..n1 {
+        let (a, b) = (l - 1, l);
+        if rest[a] == rest[b] {
+            continue;
+        }
+        let r = if rest[a] { 0 } else { 1 };
+        let still = [a, b][r];
+        if !body[still] || pinned[still][2] {
+            continue;
+        }
+        let d = crate::segment::SegmentData {
+            q: [q[a], q[b]],
+            u: [rot[0][a], rot[0][b]],
+            u2: [rot[1][a], rot[1][b]],
+            u3: [u3[a], u3[b]],
+        };
+        if classify(&d).0 != SegmentKind::General {
+            continue;
+        }
+        let Some(basis) = crate::subspace::basis_of(&d) else { continue };
+        if let Ok((cand, jerk)) = crate::subspace::solve_from_rest(&d, t[b] - t[a], &basis, r) {
+            u3[still] = jerk;
+            phi[l - 1] = Some(cand.phi);
         }
     }
 }
@@ -139,18 +307,29 @@ fn start_from_rest_with_jerk(t: &[f64], q: &[DVec4], c: &[DVec3], u3: &mut [DVec
 /// rotation datum that touches no planar or constant segment (as classified with the spline's
 /// data `rot`) and is neither at nor next to a rest. The others take the log map's data: exact on
 /// constant-speed turns, zero at rests.
-fn spline_keyframes(q: &[DVec4], rot: &[[DVec4; 3]], given: &[&[Option<DVec4>]; 3]) -> Vec<bool> {
+fn spline_keyframes(q: &[DVec4], rot: &[[DVec4; 3]], fitted: &[bool], given: &[&[Option<DVec4>]; 3]) -> Vec<bool> {
     let n1 = q.len();
     let mut ok: Vec<bool> = (0..n1).map(|i| given.iter().all(|g| g[i].is_none())).collect();
-    // Rests and their neighbours: the rotating neighbour's data are projected onto its plane
-    // (`project_next_to_rests`), which the spline's are not.
+    // Rests the spline did not come to rest at (`spline_estimator::rotation_data`: rests of the
+    // orientation alone, and short runs), and their neighbours: the rotating neighbour's data
+    // are projected onto its plane (`project_next_to_rests`), which the spline's are not.
     let rest = logmap::rests(n1, |j| equal_orientations(q[j - 1], q[j]));
+    let open: Vec<bool> = (0..n1).map(|i| rest[i] && !fitted[i]).collect();
     for i in 0..n1 {
-        if rest[i] || (i > 0 && rest[i - 1]) || (i + 1 < n1 && rest[i + 1]) {
-            ok[i] = false;
+        ok[i] &= !open[i];
+    }
+    for l in 1..n1 {
+        // A turning segment with an open rest at one end (not the rest segment itself).
+        if rest[l - 1] != rest[l] && (open[l - 1] || open[l]) {
+            ok[l - 1] = false;
+            ok[l] = false;
         }
     }
     for l in 1..n1 {
+        if rest[l - 1] && rest[l] {
+            // A rest: constant whatever the data at its ends (zero, or a clamped spline's jerk).
+            continue;
+        }
         let d = crate::segment::SegmentData::from_rotation_data([q[l - 1], q[l]], [rot[l - 1], rot[l]]);
         if classify(&d).0 != SegmentKind::General {
             ok[l - 1] = false;
@@ -185,6 +364,12 @@ fn choose_planar_runs(
 ) {
     let n1 = q.len();
     let rest = logmap::rests(n1, |j| equal_orientations(q[j - 1], q[j]));
+    // A keyframe next to a rest the spline came to rest at keeps the spline's data (the
+    // segment between them is the spline's own), and so does the rest of its run.
+    let by_clamped_rest = |i: usize| {
+        (i > 0 && rest[i - 1] && spline_rot[i - 1].is_some())
+            || (i + 1 < n1 && rest[i + 1] && spline_rot[i + 1].is_some())
+    };
     let free = |i: usize| !rest[i] && given.iter().all(|g| g[i].is_none());
     let mut a = 0;
     while a < n1 {
@@ -196,7 +381,8 @@ fn choose_planar_runs(
         while b + 1 < n1 && free(b + 1) {
             b += 1;
         }
-        if b > a {
+        // A run that ends next to such a rest stays the spline's: its data at that end must be.
+        if b > a && !(a..=b).any(by_clamped_rest) {
             choose_run(t, q, (a, b), spline_rot, rot, spline, phi);
         }
         a = b + 1;
@@ -434,14 +620,16 @@ impl Prepared {
                         (0..n1).any(|i| given_u[i].is_none() && given_u2[i].is_none() && given_u3[i].is_none());
                     let need_c =
                         (0..n1).any(|i| given_f[i].is_none() || given_f2[i].is_none() || given_f3[i].is_none());
+                    let body = body_rests(&q, &c);
                     let (fitted, fitted_c) = match (need_q, need_c) {
-                        (true, true) => spline_estimator::data(&param, &q, &c),
-                        (true, false) => (spline_estimator::rotation_data(&param, &q), vec![None; n1]),
-                        (false, true) => (vec![None; n1], spline_estimator::centre_data(&param, &c)),
+                        (true, true) => spline_estimator::data(&param, &q, &c, &body),
+                        (true, false) => (spline_estimator::rotation_data(&param, &q, &body), vec![None; n1]),
+                        (false, true) => (vec![None; n1], spline_estimator::centre_data(&param, &c, &body)),
                         (false, false) => (vec![None; n1], vec![None; n1]),
                     };
                     let zero_or: Vec<[DVec4; 3]> = fitted.iter().map(|d| d.unwrap_or([DVec4::ZERO; 3])).collect();
-                    spline = spline_keyframes(&q, &zero_or, &[&given_u, &given_u2, &given_u3]);
+                    let clamped: Vec<bool> = fitted.iter().map(Option::is_some).collect();
+                    spline = spline_keyframes(&q, &zero_or, &clamped, &[&given_u, &given_u2, &given_u3]);
                     for (s, d) in spline.iter_mut().zip(&fitted) {
                         *s &= d.is_some();
                     }
@@ -527,8 +715,14 @@ impl Prepared {
         };
         let pinned: Vec<[bool; 3]> =
             (0..n1).map(|i| [given_u[i].is_some(), given_u2[i].is_some(), given_u3[i].is_some()]).collect();
-        project_next_to_rests(&q, &mut u, &mut u2, &mut u3, &pinned);
-        start_from_rest_with_jerk(&param, &q, &c, &mut u3, &pinned);
+        // The spline's own data (at rests it came to rest at, too) are consistent segment by
+        // segment: the rest handling leaves them as they are, like pinned data.
+        let keep: Vec<[bool; 3]> = (0..n1).map(|i| if spline[i] { [true; 3] } else { pinned[i] }).collect();
+        for i in project_next_to_rests(&param, &q, &c, (&mut u, &mut u2, &mut u3), &keep, &spline) {
+            spline[i] = false;
+        }
+        start_from_rest_with_jerk(&param, &q, &c, &mut u3, &keep);
+        solve_jerks(&param, &q, &c, [&u, &u2], &mut u3, &keep, &mut fixed_phi);
         let sources: Vec<Sources> = (0..n1)
             .map(|i| Sources {
                 u: src(given_u[i].is_some()),

@@ -174,8 +174,29 @@ impl<const D: usize> QuarticSpline<D> {
         points: &[[f64; D]],
         reference: impl Fn(usize) -> [[f64; D]; 5] + Sync,
     ) -> Result<Self, FitError> {
+        Self::fit_clamped(breaks, points, reference, [0, 0])
+    }
+
+    /// [`QuarticSpline::fit_at_nodes`] that also comes to rest at its ends: `clamp[j]` of the
+    /// derivatives vanish at end `j` (0, 1 or 2: none, `p' = 0`, `p' = p'' = 0`; the third
+    /// always stays free). On the clamped knot vector `p'(t_0) = 4 (c_1 - c_0) / (t_1 - t_0)` and
+    /// `p''(t_0)` is a combination of `c_2 - c_1` and `c_1 - c_0`, so the conditions are `c_0 =
+    /// c_1 (= c_2)` (and `c_{m-1} = c_{m-2} (= c_{m-3})` at the end): one row of the KKT system
+    /// each, with its multiplier. Interpolation leaves three coefficients free, so the clamps
+    /// may ask for at most three conditions in all, and leave the reference something to fit
+    /// only when they ask for two or fewer.
+    ///
+    /// # Errors
+    /// As [`QuarticSpline::fit`]; [`FitError::TooFew`] when the clamps ask for more than two
+    /// conditions at an end, or more than three in all.
+    pub fn fit_clamped(
+        breaks: &[f64],
+        points: &[[f64; D]],
+        reference: impl Fn(usize) -> [[f64; D]; 5] + Sync,
+        clamp: [usize; 2],
+    ) -> Result<Self, FitError> {
         let n1 = breaks.len();
-        if n1 < 2 || points.len() != n1 {
+        if n1 < 2 || points.len() != n1 || clamp[0] > 2 || clamp[1] > 2 || clamp[0] + clamp[1] > 3 {
             return Err(FitError::TooFew);
         }
         for i in 1..n1 {
@@ -211,8 +232,15 @@ impl<const D: usize> QuarticSpline<D> {
                 m + i,
             ));
         }
+        // The clamps: rows `c_{j+1} - c_j = 0` for j = 0 (, 1) at the start and m - 2 (, m - 3)
+        // at the end.
+        let clamps: Vec<usize> = (0..clamp[0]).chain((0..clamp[1]).map(|k| m - 2 - k)).collect();
+        for (k, &j) in clamps.iter().enumerate() {
+            keys.push((j as f64 + 0.6, m + n1 + k));
+        }
+        let total = m + n1 + clamps.len();
         keys.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let mut pos = vec![0usize; m + n1];
+        let mut pos = vec![0usize; total];
         for (p, &(_, v)) in keys.iter().enumerate() {
             pos[v] = p;
         }
@@ -238,8 +266,14 @@ impl<const D: usize> QuarticSpline<D> {
                 }
             }
         }
-        let mut kkt = Banded::zeros(m + n1, kl, ku);
-        let mut rhs = vec![[0.0; D]; m + n1];
+        for (k, &j) in clamps.iter().enumerate() {
+            for c in [j, j + 1] {
+                widen(pos[m + n1 + k], pos[c]);
+                widen(pos[c], pos[m + n1 + k]);
+            }
+        }
+        let mut kkt = Banded::zeros(total, kl, ku);
+        let mut rhs = vec![[0.0; D]; total];
         // The reference at the Gauss points, on all cores for long runs (the costly part: a
         // polynomial and an exponential per point).
         let refs: Vec<[[f64; D]; 5]> = if n >= crate::spline::PARALLEL_FROM {
@@ -273,6 +307,13 @@ impl<const D: usize> QuarticSpline<D> {
                 }
             }
             rhs[pos[m + i]] = points[i];
+        }
+        for (k, &j) in clamps.iter().enumerate() {
+            let row = pos[m + n1 + k];
+            for (c, v) in [(j, -1.0), (j + 1, 1.0)] {
+                kkt.add(row, pos[c], v);
+                kkt.add(pos[c], row, v);
+            }
         }
         kkt.factor()?;
         let mut x = rhs;
@@ -391,6 +432,49 @@ mod tests {
             let x = i as f64 * 0.0125 + 0.003;
             let (v, w) = (spline.value(x), f(x));
             assert!((v[0] - w[0]).abs() < 1e-9 && (v[1] - w[1]).abs() < 1e-9, "x {x}");
+        }
+    }
+
+    /// Clamped ends: `p' = p'' = 0` there to rounding, the points interpolated, C^3 inside, the
+    /// jerk free (not zero); a quartic that starts at rest, `(x - t_0)^3 (a + b x)`, is
+    /// reproduced; both ends clamped need three segments.
+    #[test]
+    fn clamped_ends_come_to_rest_with_a_jerk() {
+        let breaks = [0.0, 0.4, 1.1, 1.5, 2.3, 3.0];
+        let f = |x: f64| x.powi(3) * (0.8 - 0.3 * x);
+        let pts: Vec<[f64; 1]> = breaks.iter().map(|&x| [f(x)]).collect();
+        let on = |l: usize, g: f64| breaks[l - 1] + (breaks[l] - breaks[l - 1]) * g;
+        let s = QuarticSpline::<1>::fit_clamped(&breaks, &pts, |l| GAUSS_NODES.map(|g| [f(on(l, g))]), [2, 0]).unwrap();
+        let j0 = s.jet_at_break(0);
+        assert!(j0[1][0].abs() < 1e-13 && j0[2][0].abs() < 1e-12, "{j0:?}");
+        assert!((j0[3][0] - 6.0 * 0.8).abs() < 1e-9, "jerk {}", j0[3][0]);
+        for (i, &x) in breaks.iter().enumerate() {
+            assert!((s.value(x)[0] - f(x)).abs() < 1e-12, "{i}");
+        }
+        // Both ends at rest (`p' = 0`; with `p'' = 0` too at one of them), a reference that is
+        // not: the clamps hold anyway, and the fit is C^3 inside.
+        let pts: Vec<[f64; 2]> = breaks.iter().map(|&x| [x.sin(), x.cos()]).collect();
+        let r = |l: usize| GAUSS_NODES.map(|g| [on(l, g).sin(), on(l, g).cos()]);
+        for clamp in [[1, 1], [2, 1], [1, 2]] {
+            let both = QuarticSpline::<2>::fit_clamped(&breaks, &pts, r, clamp).unwrap();
+            for (j, i) in [0, breaks.len() - 1].into_iter().enumerate() {
+                let jet = both.jet_at_break(i);
+                for d in 0..2 {
+                    assert!(jet[1][d].abs() < 1e-12, "{clamp:?} break {i}: {jet:?}");
+                    if clamp[j] == 2 {
+                        assert!(jet[2][d].abs() < 1e-11, "{clamp:?} break {i}: {jet:?}");
+                    }
+                }
+            }
+            for l in 1..breaks.len() - 1 {
+                let (a, b) = (both.jet_on(l, breaks[l]), both.jet_on(l + 1, breaks[l]));
+                for k in 0..4 {
+                    assert!((a[k][0] - b[k][0]).abs() < 1e-9 * (1.0 + a[k][0].abs()), "C^3 at {l}, order {k}");
+                }
+            }
+        }
+        for clamp in [[2, 2], [3, 0]] {
+            assert_eq!(QuarticSpline::<2>::fit_clamped(&breaks, &pts, r, clamp), Err(FitError::TooFew), "{clamp:?}");
         }
     }
 

@@ -39,11 +39,22 @@ pub fn repair(
 ) {
     let n1 = data.len();
     let mut mask = vec![false; n1];
+    // Knots of special segments keep their data: Algorithm 1 would move them off the plane.
+    let mut frozen = vec![false; n1];
+    for s in &spherical.segments {
+        if s.kind != crate::special::SegmentKind::General {
+            frozen[s.segment - 1] = true;
+            frozen[s.segment] = true;
+        }
+    }
     loop {
         let mut grew = false;
         for s in &spherical.segments {
             if needs_repair(s) {
                 for i in [s.segment - 1, s.segment] {
+                    if frozen[i] {
+                        continue;
+                    }
                     grew |= !mask[i];
                     mask[i] = true;
                 }

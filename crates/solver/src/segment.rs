@@ -271,14 +271,14 @@ pub enum SegmentFailure {
         /// The relative disagreement.
         residual: f64,
     },
-    /// Equal orientations (a rest) with rotation data that do not vanish: (3) at the two ends
-    /// then asks one quaternion curve to stand still and to turn.
+    /// Equal orientations (a rest) with a velocity `U` that does not vanish: (3) at the two
+    /// ends then asks one quaternion curve to stand still and to turn at speed.
     #[error(
-        "condition (3) cannot hold: the orientations are equal (a rest) but the rotation data do not \
-         vanish (largest |U|, |U^[2]|, |U^[3]| = {largest:.3e}); unpin them or give different orientations"
+        "condition (3) cannot hold: the orientations are equal (a rest) but the velocity does not \
+         vanish (largest |U| = {largest:.3e}); unpin it or give different orientations"
     )]
     RestWithRotation {
-        /// The largest norm of the segment's rotation data.
+        /// The largest `|U|` at the segment's ends.
         largest: f64,
     },
     /// A [`RootChoice::Index`] beyond the candidates.

@@ -25,9 +25,12 @@
 //! G^3 of the point trajectories only needs (3) and (4) with one `phi` per end, as in the
 //! general case: so a planar or constant segment joins any neighbour whose data at the shared
 //! knot are the same. A rest (constant segment) has zero rotation data at its knots, so the
-//! rotating neighbour comes to rest with `q', q'', q'''` along `Q` there: by (3) that forces
+//! rotating neighbour comes to rest with `q', q''` along `Q` there, and `q'''` too where the
+//! centre moves on (then (4) needs `phi_{j,1} > 0` on the constant side): by (3) that forces
 //! `B_1, B_2, B_3` of the neighbour onto the line of `Q_l`, so the neighbour is planar — its
-//! data at the other knot must lie in its plane ([`crate::prepare`] projects them there).
+//! data at the other knot must lie in its plane ([`crate::prepare`] projects them there). Where
+//! the whole body rests, the jerk is free (the constant segment takes `phi_{j,1} = 0`), and the
+//! neighbour need only lie in a 3-space: [`crate::subspace`].
 //!
 //! # Tolerances
 //! - [`REST_TOLERANCE`]: `|Q_{l-1} - Q_l|` (after sign alignment) below `1e-12` counts as equal
@@ -54,6 +57,13 @@ pub enum SegmentKind {
     Planar,
     /// Constant orientation.
     Constant,
+    /// Data spanning a 3-space of R^4 (frame (6) singular), after a rest of the orientation:
+    /// (3) solved in that 3-space ([`crate::subspace`]).
+    Subspace,
+    /// A turn into or out of a rest of the whole body: `U = 0` at the rest end (the frame (6)
+    /// singular), the spline estimator's own segment (clamped there) or (3) solved with the
+    /// jerk free ([`crate::subspace::solve_from_rest`]).
+    RestEnd,
 }
 
 impl SegmentKind {
@@ -63,6 +73,8 @@ impl SegmentKind {
             SegmentKind::General => "general",
             SegmentKind::Planar => "planar",
             SegmentKind::Constant => "constant",
+            SegmentKind::Subspace => "subspace",
+            SegmentKind::RestEnd => "rest-end",
         }
     }
 }
@@ -127,14 +139,19 @@ pub fn classify(d: &SegmentData) -> (SegmentKind, f64) {
 /// Solves a constant or planar segment of data-parameter length `h > 0`.
 ///
 /// # Errors
-/// [`SegmentFailure::RestWithRotation`] when the orientations are equal but a rotation datum is
+/// [`SegmentFailure::RestWithRotation`] when the orientations are equal but a velocity `U` is
 /// not zero; [`SegmentFailure::Unreliable`] when the planar system is singular or its solution
 /// does not satisfy (3) to [`crate::segment::MAX_CONDITIONS_RESIDUAL`].
 pub fn solve_special(d: &SegmentData, kind: SegmentKind, h: f64) -> Result<Candidate, SegmentFailure> {
     match kind {
         SegmentKind::Constant => solve_constant(d, h),
         SegmentKind::Planar => solve_planar(d, h),
-        SegmentKind::General => Err(SegmentFailure::DependentFrame { condition: f64::INFINITY }),
+        SegmentKind::Subspace => {
+            let basis =
+                crate::subspace::basis_of(d).ok_or(SegmentFailure::DependentFrame { condition: f64::INFINITY })?;
+            crate::subspace::solve_subspace(d, h, &basis)
+        }
+        SegmentKind::General | SegmentKind::RestEnd => Err(SegmentFailure::DependentFrame { condition: f64::INFINITY }),
     }
 }
 
@@ -143,15 +160,17 @@ fn linear_phi(h: f64) -> [[f64; 3]; 2] {
 }
 
 fn solve_constant(d: &SegmentData, h: f64) -> Result<Candidate, SegmentFailure> {
-    let rotation = [d.u, d.u2].iter().flatten().map(|x| x.length()).fold(0.0, f64::max);
+    let rotation = d.u.iter().map(|x| x.length()).fold(0.0, f64::max);
     if rotation > 0.0 {
         return Err(SegmentFailure::RestWithRotation { largest: rotation });
     }
-    // A `U^[3]` at an end (where the neighbouring turn starts from rest with a jerk,
-    // `crate::prepare`) enters (3) only as `phi_{j,1}^3 U^[3]`: the segment does not move, so its
+    // A `U^[3]` (or `U^[2]`) at an end, where the neighbouring turn starts from rest with a jerk
+    // (or a deceleration: `crate::prepare`, `crate::spline_estimator`), enters (3) only as
+    // `phi_{j,1}^3 U^[3]` (and `phi_{j,1}^2 U^[2]`): the segment does not move, so its
     // reparameterisation is free, and `phi_{j,1} = 0` there satisfies (3) with every `lambda`
-    // zero. The time map is then the linear one (the pose is constant).
-    let phi_end = |j: usize| if d.u3[j] == DVec4::ZERO { h } else { 0.0 };
+    // zero. The time map is then the linear one (the pose is constant). A velocity `U` cannot be
+    // met so: the body would turn into the rest at full speed.
+    let phi_end = |j: usize| if d.u2[j] == DVec4::ZERO && d.u3[j] == DVec4::ZERO { h } else { 0.0 };
     let (q0, q1) = (d.q[0], if d.q[0].dot(d.q[1]) < 0.0 { -d.q[1] } else { d.q[1] });
     // Q_0 and Q_1 agree to REST_TOLERANCE: a straight line between them (a rotation of at most
     // 2e-12 rad), so that (5) holds exactly at both ends.
@@ -271,7 +290,7 @@ const FULL: [DVec4; 4] = [DVec4::X, DVec4::Y, DVec4::Z, DVec4::W];
 
 /// The data `[[Q, U, U^[2], U^[3]]; 2]` of a segment as arrays, the derivative data projected
 /// onto the span of the orthonormal `basis`.
-fn linear_data(d: &SegmentData, basis: &[DVec4]) -> [[[f64; 4]; 4]; 2] {
+pub(crate) fn linear_data(d: &SegmentData, basis: &[DVec4]) -> [[[f64; 4]; 4]; 2] {
     let p = |x: DVec4| basis.iter().fold(DVec4::ZERO, |acc, e| acc + *e * e.dot(x)).to_array();
     [0, 1].map(|j| [d.q[j].to_array(), p(d.u[j]), p(d.u2[j]), p(d.u3[j])])
 }
@@ -280,7 +299,11 @@ fn linear_data(d: &SegmentData, basis: &[DVec4]) -> [[[f64; 4]; 4]; 2] {
 /// three for the left end), if its control points from the two ends agree to
 /// [`crate::segment::MAX_RESIDUAL`] and (3) holds from them to
 /// [`crate::segment::MAX_CONDITIONS_RESIDUAL`].
-fn finish_linear(data: &[[[f64; 4]; 4]; 2], phi: [[f64; 3]; 2], x: [f64; 6]) -> Result<Candidate, SegmentFailure> {
+pub(crate) fn finish_linear(
+    data: &[[[f64; 4]; 4]; 2],
+    phi: [[f64; 3]; 2],
+    x: [f64; 6],
+) -> Result<Candidate, SegmentFailure> {
     let (u, v) = (phi[0][0] * phi[1][0], phi[0][0].powi(3) / phi[1][0]);
     let phi_rows = phi.map(|p| [0.0, p[0], p[1], p[2]]);
     let lam = [[1.0, x[0], x[1], x[2]], [1.0, x[3], x[4], x[5]]];

@@ -48,18 +48,34 @@ impl SphericalSegment {
             None
         };
         let solved_linear = linear.is_some();
-        let analysis = match (kind, linear) {
+        let mut kind = kind;
+        let mut analysis = match (kind, linear) {
             // The quartic's other roots are only reported, computed on demand
             // ([`SphericalSegment::reported`]).
             (SegmentKind::General, Some(c)) => Ok(single(c)),
             (SegmentKind::General, None) => solve_segment(&d),
             _ => solve_special(&d, kind, h).map(single),
         };
-        let chosen = match &analysis {
+        let mut chosen = match &analysis {
             Ok(_) if kind != SegmentKind::General => Ok(0),
             Ok(a) => a.choose(choice),
             Err(e) => Err(e.clone()),
         };
+        // Where Section 4 has no candidate because the data span only a 3-space (next to a
+        // rest: frame (6) singular, or (28) failing), (3) solved in that 3-space
+        // ([`crate::subspace`]). Only then: no verdict of the paper's construction changes.
+        let rest_end = (0..2).any(|j| d.u[j] == glam::DVec4::ZERO);
+        if kind == SegmentKind::General && solved_linear && chosen.is_ok() && rest_end {
+            // Into or out of a rest of the whole body: the spline's own segment there, or one
+            // solved with the jerk free in [`crate::prepare`].
+            kind = SegmentKind::RestEnd;
+        } else if kind == SegmentKind::General
+            && chosen.is_err()
+            && crate::subspace::basis_of(&d).is_some()
+            && let Ok(c) = solve_special(&d, SegmentKind::Subspace, h)
+        {
+            (kind, analysis, chosen) = (SegmentKind::Subspace, Ok(single(c)), Ok(0));
+        }
         SphericalSegment { segment: l, kind, out_of_plane, analysis, choice, chosen, linear: solved_linear }
     }
 

@@ -27,9 +27,16 @@
 //! Centres are estimated the same way (a C^3 quartic spline fitted to the polynomial through the
 //! window's centres); their data enter (4) only, which any data satisfy.
 //!
-//! Runs between rests (equal consecutive orientations, or centres) are fitted separately; rest
-//! keyframes are left to the caller ([`crate::prepare`] gives them the log map's data, like the
-//! keyframes of planar segments, where the log map is exact on constant-speed turns).
+//! Runs between rests (equal consecutive orientations, or centres) are fitted separately. Where
+//! the whole body rests at a run's end (the caller says where), the spline is **clamped**
+//! there ([`QuarticSpline::fit_clamped`], `clamps`): `p' = p'' = 0` at a run's one rest, so the
+//! body comes to rest with its jerk free and the rest keyframe gets `[0, 0, p''']`; `p' = 0` at
+//! each of a run's two rests (`[0, p'', p''']`: four conditions cannot hold). The constant
+//! segment beyond meets (3) with `phi_{j,1} = 0` whatever `U^[2], U^[3]` are
+//! ([`crate::special`]). The segment into the
+//! rest is then the spline's own, like every other. Other rest keyframes are left to the caller
+//! ([`crate::prepare`] gives them the log map's data, like the keyframes of planar segments,
+//! where the log map is exact on constant-speed turns).
 
 use crate::logmap::{exp, log, rests};
 use crate::quartic_spline::{GAUSS_NODES, QuarticSpline};
@@ -225,32 +232,70 @@ fn centre_reference<'a>(
     }
 }
 
-/// The first three derivatives at every keyframe of the run `a..=b` not at rest, into `out`.
-fn store<const D: usize, V>(
+/// The first three derivatives at every keyframe of the run `a..=b` not at rest, into `out`;
+/// at a rest end the spline was clamped at (`clamp`), `[0, 0, p''']` or `[0, p'', p''']`: the
+/// zeros exact (the constant segment beyond tests them).
+fn store<const D: usize, V: Default>(
     spline: &QuarticSpline<D>,
     (a, b): (usize, usize),
     rest: &[bool],
+    clamp: [usize; 2],
     out: &mut [Option<[V; 3]>],
     make: impl Fn(&[f64; D]) -> V,
 ) {
     for i in a..=b {
-        if !rest[i] {
+        let vanishing = if i == a {
+            clamp[0]
+        } else if i == b {
+            clamp[1]
+        } else {
+            0
+        };
+        if vanishing > 0 {
+            let j = spline.jet_at_break(i - a);
+            let second = if vanishing >= 2 { V::default() } else { make(&j[2]) };
+            out[i] = Some([V::default(), second, make(&j[3])]);
+        } else if !rest[i] {
             let j = spline.jet_at_break(i - a);
             out[i] = Some([make(&j[1]), make(&j[2]), make(&j[3])]);
         }
     }
 }
 
+/// How the spline comes to rest at the ends of the run `a..=b` of `n` keyframes
+/// ([`QuarticSpline::fit_clamped`]: how many derivatives vanish), at the ends that are rests of
+/// the whole body (`body_rest`, from the caller; the first and last keyframes are not rests):
+///
+/// - one such end: `p' = p'' = 0` there (the body stops with its jerk: C^2 in time);
+/// - both, on two segments or more: `p' = 0` at each (the body stops with its deceleration: C^1
+///   in time). Interpolation leaves the spline three coefficients, so four conditions cannot
+///   hold, and three would leave nothing for the reference to decide (a run then follows
+///   interpolation alone, whose alternating mode `c_j = (-1)^j` is not damped);
+/// - both, on one segment: none; the caller's jerk rule gives that turn its shape
+///   (`prepare::start_from_rest_with_jerk`).
+fn clamps((a, b): (usize, usize), n: usize, body_rest: &[bool]) -> [usize; 2] {
+    match (a > 0 && body_rest[a], b + 1 < n && body_rest[b]) {
+        (true, true) if b - a >= 2 => [1, 1],
+        (true, true) => [0, 0],
+        (start, end) => [2 * usize::from(start), 2 * usize::from(end)],
+    }
+}
+
 /// `U_i, U_i^[2], U_i^[3]` of every keyframe from unit, sign-aligned orientations `q` at the
 /// strictly increasing parameters `t` (of a run): the derivatives of the spline. `None` at
 /// rest keyframes, and everywhere when a run's parameters do not increase.
-pub fn rotation_data(t: &[f64], q: &[DVec4]) -> Vec<Option<[DVec4; 3]>> {
+///
+/// `body_rest[i]`: the whole body rests at keyframe `i` (its orientation and centre equal a
+/// neighbour's). A run ending at such a rest comes to rest there (`p' = p'' = 0`, see
+/// [`clamps`]), and that keyframe gets `[0, 0, p''']`.
+pub fn rotation_data(t: &[f64], q: &[DVec4], body_rest: &[bool]) -> Vec<Option<[DVec4; 3]>> {
     let (rest, runs) = rotation_rests(q);
     let mut out = vec![None; q.len()];
     for run in runs {
         let pts: Vec<[f64; 4]> = q[run.0..=run.1].iter().copied().map(to4).collect();
-        if let Ok(spline) = QuarticSpline::fit_at_nodes(&t[run.0..=run.1], &pts, rotation_reference(t, q, run)) {
-            store(&spline, run, &rest, &mut out, |v| DVec4::from_array(*v));
+        let clamp = clamps(run, q.len(), body_rest);
+        if let Ok(spline) = QuarticSpline::fit_clamped(&t[run.0..=run.1], &pts, rotation_reference(t, q, run), clamp) {
+            store(&spline, run, &rest, clamp, &mut out, |v| DVec4::from_array(*v));
         }
     }
     out
@@ -258,13 +303,16 @@ pub fn rotation_data(t: &[f64], q: &[DVec4]) -> Vec<Option<[DVec4; 3]>> {
 
 /// `f_i, f_i^[2], f_i^[3]` of every keyframe from the centres `c` (module documentation);
 /// `None` where the centre rests or a run's parameters do not increase.
-pub fn centre_data(t: &[f64], c: &[DVec3]) -> Vec<Option<[DVec3; 3]>> {
+/// Clamped at rests of the whole body as [`rotation_data`].
+pub fn centre_data(t: &[f64], c: &[DVec3], body_rest: &[bool]) -> Vec<Option<[DVec3; 3]>> {
     let (rest, runs, corner) = centre_structure(c);
     let mut out = vec![None; c.len()];
     for run in runs {
         let pts: Vec<[f64; 3]> = c[run.0..=run.1].iter().map(|p| p.to_array()).collect();
-        if let Ok(spline) = QuarticSpline::fit_at_nodes(&t[run.0..=run.1], &pts, centre_reference(t, c, run, &corner)) {
-            store(&spline, run, &rest, &mut out, |v| DVec3::from_array(*v));
+        let clamp = clamps(run, c.len(), body_rest);
+        let fit = QuarticSpline::fit_clamped(&t[run.0..=run.1], &pts, centre_reference(t, c, run, &corner), clamp);
+        if let Ok(spline) = fit {
+            store(&spline, run, &rest, clamp, &mut out, |v| DVec3::from_array(*v));
         }
     }
     out
@@ -275,11 +323,16 @@ pub fn centre_data(t: &[f64], c: &[DVec3]) -> Vec<Option<[DVec3; 3]>> {
 /// R^7 is fitted per run: the KKT system depends only on the parameters, so it is factored once
 /// for both (the results equal the separate fits to rounding).
 #[allow(clippy::type_complexity)]
-pub fn data(t: &[f64], q: &[DVec4], c: &[DVec3]) -> (Vec<Option<[DVec4; 3]>>, Vec<Option<[DVec3; 3]>>) {
+pub fn data(
+    t: &[f64],
+    q: &[DVec4],
+    c: &[DVec3],
+    body_rest: &[bool],
+) -> (Vec<Option<[DVec4; 3]>>, Vec<Option<[DVec3; 3]>>) {
     let (rest_q, runs_q) = rotation_rests(q);
     let (rest_c, runs_c, corner) = centre_structure(c);
     if runs_q != runs_c {
-        return (rotation_data(t, q), centre_data(t, c));
+        return (rotation_data(t, q, body_rest), centre_data(t, c, body_rest));
     }
     let (mut rot, mut cen) = (vec![None; q.len()], vec![None; c.len()]);
     for run in runs_q {
@@ -290,16 +343,22 @@ pub fn data(t: &[f64], q: &[DVec4], c: &[DVec3]) -> (Vec<Option<[DVec4; 3]>>, Ve
             })
             .collect();
         let (rr, cr) = (rotation_reference(t, q, run), centre_reference(t, c, run, &corner));
-        let fit = QuarticSpline::fit_at_nodes(&t[run.0..=run.1], &pts, |k| {
-            let (a, b) = (rr(k), cr(k));
-            core::array::from_fn(|g| {
-                let (a, b) = (a[g], b[g]);
-                [a[0], a[1], a[2], a[3], b[0], b[1], b[2]]
-            })
-        });
+        let clamp = clamps(run, q.len(), body_rest);
+        let fit = QuarticSpline::fit_clamped(
+            &t[run.0..=run.1],
+            &pts,
+            |k| {
+                let (a, b) = (rr(k), cr(k));
+                core::array::from_fn(|g| {
+                    let (a, b) = (a[g], b[g]);
+                    [a[0], a[1], a[2], a[3], b[0], b[1], b[2]]
+                })
+            },
+            clamp,
+        );
         if let Ok(spline) = fit {
-            store(&spline, run, &rest_q, &mut rot, |v| DVec4::new(v[0], v[1], v[2], v[3]));
-            store(&spline, run, &rest_c, &mut cen, |v| DVec3::new(v[4], v[5], v[6]));
+            store(&spline, run, &rest_q, clamp, &mut rot, |v| DVec4::new(v[0], v[1], v[2], v[3]));
+            store(&spline, run, &rest_c, clamp, &mut cen, |v| DVec3::new(v[4], v[5], v[6]));
         }
     }
     (rot, cen)
@@ -341,7 +400,7 @@ mod tests {
                 q[i] = -q[i];
             }
         }
-        let d = rotation_data(&t, &q);
+        let d = rotation_data(&t, &q, &[false; 17]);
         let e = 1e-5;
         for i in 1..16 {
             let [u, ..] = d[i].unwrap();

@@ -287,6 +287,13 @@ const ZERO_VELOCITY: f64 = 1e-12;
 /// the sum of the norms of the terms), after asserting that the recovered `phi_{j,1..3}` are the
 /// linear reparameterisation `(h, 0, 0)` and the recovered `lambda_{j,k}` the candidate's.
 fn verify_end(data: &SegmentData, cand: &Candidate, j: usize, h: f64, what: &str) -> f64 {
+    verify_end_with(data, cand, j, h, what, true)
+}
+
+/// [`verify_end`]; with `linear` false the candidate's reparameterisation may be any (a
+/// subspace segment's): the recovered `phi` are compared with the candidate's own, and the
+/// bounds on `phi_{j,1}` and the zeros of `phi_{j,2}, phi_{j,3}` are not asked for.
+fn verify_end_with(data: &SegmentData, cand: &Candidate, j: usize, h: f64, what: &str, linear: bool) -> f64 {
     let d = end_derivatives(&cand.control_points)[j];
     let noise = derivative_noise(&cand.control_points)[j];
     let (q, u, u2, u3) = (data.q[j], data.u[j], data.u2[j], data.u3[j]);
@@ -295,8 +302,19 @@ fn verify_end(data: &SegmentData, cand: &Candidate, j: usize, h: f64, what: &str
         if e > 0.0 { e / size } else { 0.0 }
     };
     let moving = u.length() > ZERO_VELOCITY;
+    // phi_{j,1} = 0 only at the end of a constant segment where the turn beside it starts from
+    // rest with a jerk or a deceleration (U = 0, U^[2] or U^[3] != 0): the segment does not
+    // move, so (3) holds there with any reparameterisation.
+    let jerk_end = cand.phi[j][0] == 0.0
+        && cand.control_points.iter().all(|b| (*b - cand.control_points[0]).length() <= 1e-12)
+        && u.length() == 0.0
+        && (u2.length() > 0.0 || u3.length() > 0.0);
     let (lambda, phi, residual): ([f64; 3], [Option<f64>; 3], [f64; 3]);
-    if moving {
+    if jerk_end {
+        // q', q'', q''' vanish: (3) with every lambda zero.
+        let e = |k: usize| excess(d[k + 1], k, d[k + 1].length());
+        (lambda, phi, residual) = ([0.0; 3], [None; 3], [e(0), e(1), e(2)]);
+    } else if moving {
         let ([l1, f1], r1) = lstsq([q, u], d[1]);
         let e1 = excess(r1, 0, d[1].length() + (q * l1).length() + (u * f1).length());
         let t2 = u2 * (f1 * f1);
@@ -335,17 +353,9 @@ fn verify_end(data: &SegmentData, cand: &Candidate, j: usize, h: f64, what: &str
     // The reparameterisation is linear, except at the moving end of a segment next to a rest,
     // where phi_{j,1} may be stretched (special::rest_adjacent): phi_{j,2} = phi_{j,3} = 0
     // always.
-    let want = [cand.phi[j][0], 0.0, 0.0];
-    // phi_{j,1} = 0 only at the end of a constant segment where the turn beside it starts from
-    // rest with a jerk (U = U^[2] = 0, U^[3] != 0): the segment does not move, so (3) holds there
-    // with any reparameterisation.
-    let jerk_end = cand.phi[j][0] == 0.0
-        && cand.control_points.iter().all(|b| (*b - cand.control_points[0]).length() <= 1e-12)
-        && u.length() == 0.0
-        && u2.length() == 0.0
-        && u3.length() > 0.0;
+    let want = if linear { [cand.phi[j][0], 0.0, 0.0] } else { cand.phi[j] };
     assert!(
-        jerk_end || (cand.phi[j][0] >= h / 4.0 - 1e-15 && cand.phi[j][0] <= 4.0 * h + 1e-15),
+        jerk_end || !linear || (cand.phi[j][0] >= h / 4.0 - 1e-15 && cand.phi[j][0] <= 4.0 * h + 1e-15),
         "{what} end {j}: phi {:?}",
         cand.phi[j]
     );
@@ -357,8 +367,7 @@ fn verify_end(data: &SegmentData, cand: &Candidate, j: usize, h: f64, what: &str
         if let Some(f) = phi[k] {
             assert!(
                 (f - want[k]).abs() <= verify_common::PARAM_TOL * want[k].abs().max(scale),
-                "{what} end {j}: recovered phi {phi:?}, want ({}, 0, 0)",
-                want[0]
+                "{what} end {j}: recovered phi {phi:?}, want {want:?}"
             );
         }
         assert!(
@@ -681,6 +690,26 @@ fn near_planar_segments_meet_condition_3_and_are_g3() {
 /// admissible root (`docs/special-motions.md`, *Not covered yet*).
 #[test]
 fn hand_typed_turns_with_pauses_measured() {
+    let (bad_body, rest_body) = hand_typed(true);
+    let (bad_orientation, rest_orientation) = hand_typed(false);
+    // The known gap (docs/special-motions.md), asserted at the level measured so that it cannot
+    // grow unnoticed: without a rest at most 1 case in 155; with a pause of the whole body 7 of
+    // the 245 with a rest (116 before the clamped spline and the subspace segments); with the
+    // centre sliding on through the pauses, 156 (178 before).
+    assert!(bad_body.0 <= 1 && bad_orientation.0 <= 1, "{} / {} cases without a rest", bad_body.0, bad_orientation.0);
+    assert!(bad_body.1 <= 7, "{} of {rest_body} cases with a pause of the whole body", bad_body.1);
+    assert!(
+        bad_orientation.1 <= 156,
+        "{} of {rest_orientation} cases with a pause of the orientation",
+        bad_orientation.1
+    );
+}
+
+/// The 400 cases of [`hand_typed_turns_with_pauses_measured`]; with `body_pause` the centre
+/// stays too where the orientation pauses (a pause of the whole body), otherwise it goes on to
+/// its random grid point. Returns the numbers of bad cases (a segment failing or `|q|^2 <
+/// 0.25`) without a rest and with one, and the number of cases with a rest.
+fn hand_typed(body_pause: bool) -> ((usize, usize), usize) {
     let mut rng = verify_common::Rng::new(5);
     let mut bad = 0;
     let (mut bad_rest, mut total_rest) = (0, 0);
@@ -703,7 +732,13 @@ fn hand_typed_turns_with_pauses_measured() {
             }
             let q =
                 glam::DQuat::from_euler(glam::EulerRot::XYZ, e[0].to_radians(), e[1].to_radians(), e[2].to_radians());
-            let c = [rng.range(-1.0, 1.0).round(), rng.range(-1.0, 1.0).round(), 0.0];
+            let mut c = [rng.range(-1.0, 1.0).round(), rng.range(-1.0, 1.0).round(), 0.0];
+            if body_pause
+                && let Some(last) = keyframes.last().map(|k: &Keyframe| (k.q, k.c))
+                && last.0 == [q.w, q.x, q.y, q.z]
+            {
+                c = last.1;
+            }
             let timed = k % 2 == 0;
             keyframes.push(Keyframe { time: timed.then_some(t), ..Keyframe::pose([q.w, q.x, q.y, q.z], c) });
             t += rng.range(0.5, 2.0);
@@ -740,15 +775,13 @@ fn hand_typed_turns_with_pauses_measured() {
         total_rest += usize::from(rest);
     }
     println!(
-        "hand-typed: {bad} of 400 with a failing segment or |q|^2 < 0.25 ({bad_rest} of the {total_rest} with a \
-         rest, {} of the {} without); smallest |q|^2 {worst_norm:.3e}",
+        "hand-typed, pauses of the {}: {bad} of 400 with a failing segment or |q|^2 < 0.25 ({bad_rest} of the \
+         {total_rest} with a rest, {} of the {} without); smallest |q|^2 {worst_norm:.3e}",
+        if body_pause { "whole body" } else { "orientation alone" },
         bad - bad_rest,
         400 - total_rest
     );
-    // The known gap (docs/special-motions.md), asserted at the level measured so that it cannot
-    // grow unnoticed: without a rest at most 1 case in 155, with one 178 in 245.
-    assert!(bad - bad_rest <= 1, "{} cases without a rest", bad - bad_rest);
-    assert!(bad_rest <= 178, "{bad_rest} cases with a rest");
+    ((bad - bad_rest, bad_rest), total_rest)
 }
 
 /// Pause, a quarter turn about z (the centre moving one unit along x), pause: the door opening
@@ -780,4 +813,147 @@ fn pause_turn_pause_has_no_near_pole() {
     );
     assert!(norm >= 0.5, "|q|^2 {norm}");
     assert!(rest_turn <= 1e-9 && at_keys <= 1e-12, "{rest_turn:e} {at_keys:e}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rests inside general motions.
+
+/// Keyframes from a list of turns about the coordinate axes, one second apart: `(axis, degrees,
+/// centre)`; `degrees = 0` keeps the orientation (a rest of the orientation; of the whole body
+/// when the centre stays too).
+fn stepped(steps: &[(char, f64, [f64; 3])]) -> Project {
+    let mut q = DQuat::IDENTITY;
+    let mut keyframes = vec![Keyframe { time: Some(0.0), ..Keyframe::pose([1.0, 0.0, 0.0, 0.0], [0.0; 3]) }];
+    for (i, &(axis, deg, c)) in steps.iter().enumerate() {
+        let n = match axis {
+            'x' => DVec3::X,
+            'y' => DVec3::Y,
+            _ => DVec3::Z,
+        };
+        q = DQuat::from_axis_angle(n, deg.to_radians()) * q;
+        keyframes.push(Keyframe { time: Some((i + 1) as f64), ..Keyframe::pose([q.w, q.x, q.y, q.z], c) });
+    }
+    Project { keyframes, ..Project::default() }
+}
+
+/// The torque-free body of `examples::TorqueFreeBody` at `keyframes` keyframes over 4 s, with
+/// the whole body held for one second at the middle keyframe (every later keyframe one second
+/// later, its pose unchanged).
+fn tumble_with_pause(keyframes: usize) -> Project {
+    let body = g3motion_solver::examples::TorqueFreeBody::new(keyframes - 1, 4.0 / (keyframes - 1) as f64);
+    let mut p = body.project(1);
+    let mid = (keyframes - 1) / 2;
+    let mut held = p.keyframes[mid].clone();
+    held.time = held.time.map(|t| t + 1.0);
+    for k in p.keyframes.iter_mut().skip(mid + 1) {
+        k.time = k.time.map(|t| t + 1.0);
+    }
+    p.keyframes.insert(mid + 1, held);
+    p
+}
+
+/// The largest rotation angle of the body during each rest (equal consecutive orientations),
+/// on 101 times per rest.
+fn drift_during_rests(m: &Motion) -> f64 {
+    let d = m.data();
+    let mut worst: f64 = 0.0;
+    for l in 1..d.len() {
+        if g3motion_solver::special::equal_orientations(d.q[l - 1], d.q[l]) {
+            let (t0, t1) = (m.time_at_param((l - 1) as f64), m.time_at_param(l as f64));
+            let first = m.pose_at_time(t0).rotation;
+            for i in 0..=100 {
+                let r = m.pose_at_time(t0 + (t1 - t0) * i as f64 / 100.0).rotation;
+                worst = worst.max(rotation_distance(first, r));
+            }
+        }
+    }
+    worst
+}
+
+/// Rests inside motions that turn about changing axes: the torque-free body with a one-second
+/// pause of the whole body, and hand-typed turns about different axes around a pause of the
+/// whole body or of the orientation alone (the centre sliding on). Every segment is solved,
+/// with no near pole; the orientation is constant during each rest; (3) holds from the control
+/// points at both ends of every segment that is not general (one end at a time: at a rest end
+/// `U = 0`); the trajectories of body points are G^3 at every interior knot.
+///
+/// How: a run of keyframes ending at a pause of the whole body is fitted by the spline
+/// estimator clamped there (`p' = p'' = 0`, its jerk free), so its segment into the rest is the
+/// spline's own; a keyframe next to a rest of the orientation alone has data in the plane of the
+/// two (G^3 forces it), and the keyframe after it has data in the 3-space that plane leaves,
+/// solved by `subspace` (docs/special-motions.md).
+#[test]
+fn rests_inside_general_motions_are_g3_and_admissible() {
+    let o = [0.0; 3];
+    let x1 = [1.0, 0.0, 0.0];
+    let mut motions: Vec<(String, Project)> = vec![
+        (
+            "z45 x45 rest y45 z45".into(),
+            stepped(&[('z', 45.0, o), ('x', 45.0, o), ('z', 0.0, o), ('y', 45.0, o), ('z', 45.0, o)]),
+        ),
+        (
+            "z30 y30 x30 rest x30 y30 z30".into(),
+            stepped(&[
+                ('z', 30.0, o),
+                ('y', 30.0, o),
+                ('x', 30.0, o),
+                ('x', 0.0, o),
+                ('x', 30.0, o),
+                ('y', 30.0, o),
+                ('z', 30.0, o),
+            ]),
+        ),
+        ("slide, z90, z90".into(), stepped(&[('z', 0.0, x1), ('z', 90.0, x1), ('z', 90.0, x1)])),
+        (
+            "rest z45 x45 y45 rest".into(),
+            stepped(&[('z', 0.0, o), ('z', 45.0, o), ('x', 45.0, o), ('y', 45.0, o), ('y', 0.0, o)]),
+        ),
+        ("rest z45 x45 rest".into(), stepped(&[('z', 0.0, o), ('z', 45.0, o), ('x', 45.0, o), ('x', 0.0, o)])),
+        (
+            "x45 z45 rest z45 rest x45".into(),
+            stepped(&[('x', 45.0, o), ('z', 45.0, o), ('z', 0.0, o), ('z', 45.0, o), ('z', 0.0, o), ('x', 45.0, o)]),
+        ),
+    ];
+    for n in [9, 17, 33] {
+        motions.push((format!("torque-free body, {n} keyframes, a pause"), tumble_with_pause(n)));
+    }
+    for (name, p) in &motions {
+        let m = Motion::new(p).unwrap();
+        assert_admissible(&m, name);
+        let norm = min_norm(&m);
+        let drift = drift_during_rests(&m);
+        let mut worst_end: f64 = 0.0;
+        for s in &m.spherical().segments {
+            if s.kind == SegmentKind::General {
+                continue;
+            }
+            let l = s.segment;
+            let data = m.data().segment_data(l);
+            let h = m.data().param[l] - m.data().param[l - 1];
+            let cand = s.candidate().unwrap();
+            for j in 0..2 {
+                let what = format!("{name} segment {l} ({}) end {j}", s.kind.label());
+                let e = verify_end_with(
+                    &data,
+                    cand,
+                    j,
+                    h,
+                    &what,
+                    !matches!(s.kind, SegmentKind::Subspace | SegmentKind::RestEnd),
+                );
+                assert!(e <= verify_common::RESIDUAL_TOL, "{what}: residual of (3) {e:e}");
+                worst_end = worst_end.max(e);
+            }
+        }
+        let (w, compared, resting) = g3_jumps(&m, &body_points(), name);
+        let kinds: Vec<&str> = kinds(&m).iter().map(|k| k.label()).collect();
+        println!(
+            "{name}: kinds {kinds:?}; smallest |q|^2 {norm:.3}; drift during the rests {drift:.1e} rad; (3) from the \
+             control points {worst_end:.1e}; G^3 at {compared} knots ({resting} at rest): {:.1e} {:.1e} {:.1e} {:.1e}",
+            w[0], w[1], w[2], w[3]
+        );
+        assert!(norm >= 0.25, "{name}: |q|^2 {norm}");
+        assert!(drift <= 1e-9, "{name}: the body turns by {drift:e} rad during a rest");
+        assert!(w.iter().all(|x| *x <= 1e-8), "{name}: G^3 jumps {w:?}");
+    }
 }

@@ -120,12 +120,14 @@ pub fn report(solution: &Solution) -> String {
     out
 }
 
-/// The kind of a planar or constant segment in words; `None` for a general one.
+/// The kind of a planar, constant or subspace segment in words; `None` for a general one.
 fn kind_words(kind: SegmentKind) -> Option<&'static str> {
     match kind {
         SegmentKind::General => None,
         SegmentKind::Planar => Some("planar (turn about one axis)"),
         SegmentKind::Constant => Some("constant (rest)"),
+        SegmentKind::Subspace => Some("subspace (data in a 3-space after a rest, frame (6) singular)"),
+        SegmentKind::RestEnd => Some("rest end (into or out of a rest, frame (6) singular)"),
     }
 }
 

@@ -43,18 +43,21 @@ pub struct SegmentStatus {
 
 impl SegmentStatus {
     /// The kind's name in the segment list and the status bar, `None` for a general segment:
-    /// "planar" or "constant (rest)".
+    /// "planar", "constant (rest)", "3-space" or "into/out of a rest".
     pub fn kind_name(&self) -> Option<&'static str> {
         kind_name(self.kind)
     }
 }
 
-/// The name of a non-general segment kind: "planar" or "constant (rest)".
+/// The name of a non-general segment kind: "planar", "constant (rest)", "3-space" or "into/out
+/// of a rest".
 pub fn kind_name(kind: SegmentKind) -> Option<&'static str> {
     match kind {
         SegmentKind::General => None,
         SegmentKind::Planar => Some("planar"),
         SegmentKind::Constant => Some("constant (rest)"),
+        SegmentKind::Subspace => Some("3-space"),
+        SegmentKind::RestEnd => Some("into/out of a rest"),
     }
 }
 
@@ -64,6 +67,8 @@ pub fn kind_meaning(kind: SegmentKind) -> Option<&'static str> {
         SegmentKind::General => None,
         SegmentKind::Planar => Some("a turn about one axis"),
         SegmentKind::Constant => Some("a rest, no rotation"),
+        SegmentKind::Subspace => Some("after a rest of the orientation: its data span a 3-space, where (6) fails"),
+        SegmentKind::RestEnd => Some("turning into or out of a rest, where (6) fails"),
     }
 }
 
