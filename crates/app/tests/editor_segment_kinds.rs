@@ -1,7 +1,8 @@
 //! Segment kinds in the editor: the turntable (opened from the Examples menu) and the door and
 //! slide are planar everywhere and admissible, named "planar" in the segment list and the status
 //! bar, with an explanation instead of a Fig. 1 region; a project with a rest (two equal
-//! consecutive orientations) opens admissible with a "constant (rest)" segment.
+//! consecutive orientations) opens admissible with a "constant (rest)" segment, and pauses around
+//! turns about changing axes with "into/out of a rest" segments.
 
 mod editor_common;
 
@@ -240,4 +241,60 @@ fn repair_button_unpins_only_what_segment_3_of_example_1_needs() {
     h.state_mut().undo();
     h.run_steps(2);
     assert_eq!(h.state().project(), &before);
+}
+
+/// A pause at each end of turns about three different axes (the whole body at rest: centre
+/// and orientation). The turns into and out of the pauses are "into/out of a rest" segments, the
+/// turn between them general; everything is admissible, the Fig. 1 panel explains the knots of
+/// the rest segments, and nothing on screen fails or is not a number.
+#[test]
+fn pauses_around_turns_about_changing_axes_open_admissible() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("pauses.json");
+    std::fs::write(
+        &path,
+        r#"{"keyframes": [
+            {"time": 0, "q": [1, 0, 0, 0]},
+            {"time": 1, "q": [1, 0, 0, 0]},
+            {"time": 2, "q": [0.9238795325112867, 0, 0, 0.3826834323650898]},
+            {"time": 3, "q": [0.8535533905932737, 0.3535533905932738, -0.1464466094067262, 0.3535533905932738]},
+            {"time": 4, "q": [0.8446231986207332, 0.4619397662556434, 0.1913417161825449, 0.1913417161825449]},
+            {"time": 5, "q": [0.8446231986207332, 0.4619397662556434, 0.1913417161825449, 0.1913417161825449]}
+        ]}"#,
+    )
+    .unwrap();
+    let mut h = harness(config(dir.path()));
+    h.state_mut().open_path(&path).unwrap();
+    h.run_steps(3);
+    let doc = h.state().document();
+    assert_eq!(doc.failing_count(), 0);
+    let kinds: Vec<SegmentKind> = doc.segments.iter().map(|s| s.kind).collect();
+    use SegmentKind::{Constant, General, RestEnd};
+    assert_eq!(kinds, vec![Constant, RestEnd, General, RestEnd, Constant]);
+    for (l, name) in [(2, "into/out of a rest"), (3, ""), (4, "into/out of a rest")] {
+        let label = if name.is_empty() {
+            format!("Segment {l}: admissible")
+        } else {
+            format!("Segment {l}: {name}, admissible")
+        };
+        assert!(h.query_by_label(&label).is_some(), "{label}");
+    }
+    let summary = doc.kinds_summary().unwrap();
+    assert!(summary.contains("2 into/out of a rest"), "{summary}");
+    assert_nothing_fails_or_is_nan(&h, "pauses");
+    // Knot 1 (the first pause's end) touches the constant segment and the turn out of it.
+    h.state_mut().select(1);
+    h.run_steps(2);
+    let notes = h.state().document().knot_notes(1);
+    assert_eq!(notes.len(), 2, "{notes:?}");
+    assert!(
+        notes[1]
+            == "segment 2 is a turn out of or into a rest (the frame (6) is singular at the rest): no region of Theorem 2 \
+                is needed, it is admissible",
+        "{notes:?}"
+    );
+    for note in &notes {
+        assert!(h.query_by_label(note).is_some(), "{note}");
+    }
+    assert_nothing_fails_or_is_nan(&h, "pauses, knot 1");
 }

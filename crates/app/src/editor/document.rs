@@ -67,8 +67,8 @@ pub fn kind_meaning(kind: SegmentKind) -> Option<&'static str> {
         SegmentKind::General => None,
         SegmentKind::Planar => Some("a turn about one axis"),
         SegmentKind::Constant => Some("a rest, no rotation"),
-        SegmentKind::Subspace => Some("after a rest of the orientation: its data span a 3-space, where (6) fails"),
-        SegmentKind::RestEnd => Some("turning into or out of a rest, where (6) fails"),
+        SegmentKind::Subspace => Some("after a rest of the orientation, the frame (6) is singular"),
+        SegmentKind::RestEnd => Some("the frame (6) is singular at the rest"),
     }
 }
 
@@ -251,16 +251,17 @@ impl Document {
         ))
     }
 
-    /// How many segments are planar and constant, e.g. "3 planar, 1 constant (rest)"; `None`
-    /// when every segment is general.
+    /// How many segments are of each kind but general, e.g. "3 planar, 1 constant (rest)";
+    /// `None` when every segment is general.
     pub fn kinds_summary(&self) -> Option<String> {
         let count = |k: SegmentKind| self.segments.iter().filter(|s| s.kind == k).count();
-        let items: Vec<String> = [SegmentKind::Planar, SegmentKind::Constant]
-            .into_iter()
-            .filter_map(|k| Some((count(k), kind_name(k)?)))
-            .filter(|(c, _)| *c > 0)
-            .map(|(c, name)| format!("{c} {name}"))
-            .collect();
+        let items: Vec<String> =
+            [SegmentKind::Planar, SegmentKind::Constant, SegmentKind::RestEnd, SegmentKind::Subspace]
+                .into_iter()
+                .filter_map(|k| Some((count(k), kind_name(k)?)))
+                .filter(|(c, _)| *c > 0)
+                .map(|(c, name)| format!("{c} {name}"))
+                .collect();
         (!items.is_empty()).then(|| items.join(", "))
     }
 
@@ -283,7 +284,12 @@ impl Document {
             .into_iter()
             .filter_map(|s| {
                 let meaning = kind_meaning(s.kind)?;
-                let (l, kind) = (s.segment, s.kind.label());
+                let kind = match s.kind {
+                    SegmentKind::RestEnd => "a turn out of or into a rest",
+                    SegmentKind::Subspace => "in a 3-space",
+                    other => other.label(),
+                };
+                let l = s.segment;
                 Some(match &s.error {
                     None => {
                         format!("segment {l} is {kind} ({meaning}): no region of Theorem 2 is needed, it is admissible")
