@@ -364,13 +364,10 @@ fn choose_planar_runs(
 ) {
     let n1 = q.len();
     let rest = logmap::rests(n1, |j| equal_orientations(q[j - 1], q[j]));
-    // A keyframe next to a rest the spline came to rest at keeps the spline's data (the
-    // segment between them is the spline's own), and so does the rest of its run.
-    let by_clamped_rest = |i: usize| {
-        (i > 0 && rest[i - 1] && spline_rot[i - 1].is_some())
-            || (i + 1 < n1 && rest[i + 1] && spline_rot[i + 1].is_some())
-    };
-    let free = |i: usize| !rest[i] && given.iter().all(|g| g[i].is_none());
+    // A rest the spline came to rest at belongs to the run beside it: the run takes the
+    // spline's data there too, or the planar construction's (zero, with the jerk rule after).
+    let clamped = |i: usize| rest[i] && spline_rot[i].is_some();
+    let free = |i: usize| (!rest[i] || clamped(i)) && given.iter().all(|g| g[i].is_none());
     let mut a = 0;
     while a < n1 {
         if !free(a) {
@@ -381,8 +378,7 @@ fn choose_planar_runs(
         while b + 1 < n1 && free(b + 1) {
             b += 1;
         }
-        // A run that ends next to such a rest stays the spline's: its data at that end must be.
-        if b > a && !(a..=b).any(by_clamped_rest) {
+        if b > a {
             choose_run(t, q, (a, b), spline_rot, rot, spline, phi);
         }
         a = b + 1;
@@ -405,8 +401,16 @@ fn choose_run(
     if !(distance <= crate::near_planar::NEAR_PLANAR) {
         return;
     }
-    let none = vec![None; b - a + 1];
-    let log = logmap::rotation_data(tr, qr, &none);
+    // The log map of the run's keyframes; where the run starts or ends at a rest (one the
+    // spline came to rest at, `choose_planar_runs`), of all the keyframes, which knows it.
+    let at_rest = |i: usize| {
+        (i > 0 && equal_orientations(q[i - 1], q[i])) || (i + 1 < q.len() && equal_orientations(q[i], q[i + 1]))
+    };
+    let log = if at_rest(a) || at_rest(b) {
+        logmap::rotation_data(t, q, &vec![None; q.len()])[a..=b].to_vec()
+    } else {
+        logmap::rotation_data(tr, qr, &vec![None; b - a + 1])
+    };
     // The planar construction's data and reparameterisations (None: the planar solve picks its
     // own), or the near-planar construction's.
     // On exactly planar keyframes the near-planar construction is the planar one (its
