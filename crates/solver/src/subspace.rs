@@ -11,6 +11,12 @@
 //! [`crate::prepare`] projects them there. The paper's construction then fails by (6) or (28);
 //! this module solves (3) in that subspace instead.
 //!
+//! The same solve serves a turn out of a rest of the whole body where the spline estimator does
+//! not come to rest ([`solve_from_rest`]): there `U = U^[2] = 0` at the rest and the jerk is
+//! free (the constant segment beyond takes `phi_{j,1} = 0`), so its three coordinates join the
+//! unknowns, and the moving keyframe's data need only lie in the 3-space of `Q_R`, `Q_K` and its
+//! velocity.
+//!
 //! # The solve
 //! Unknowns `x = (phi_{0,1..3}, phi_{1,1..3}, lambda_{0,1..3}, lambda_{1,1..3})`, scaled by
 //! `(h, h^2, h^3)` for the `phi` (`h` the segment's data-parameter length). The residual is the
