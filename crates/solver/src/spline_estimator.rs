@@ -286,8 +286,9 @@ fn clamps((a, b): (usize, usize), n: usize, body_rest: &[bool]) -> [usize; 2] {
 /// rest keyframes, and everywhere when a run's parameters do not increase.
 ///
 /// `body_rest[i]`: the whole body rests at keyframe `i` (its orientation and centre equal a
-/// neighbour's). A run ending at such a rest comes to rest there (`p' = p'' = 0`, see
-/// [`clamps`]), and that keyframe gets `[0, 0, p''']`.
+/// neighbour's). A run ending at such a rest comes to rest there (`p' = p'' = 0`, or `p' = 0`
+/// at each end of a run between two: the module documentation), and that keyframe gets
+/// `[0, 0, p''']` (or `[0, p'', p''']`).
 pub fn rotation_data(t: &[f64], q: &[DVec4], body_rest: &[bool]) -> Vec<Option<[DVec4; 3]>> {
     let (rest, runs) = rotation_rests(q);
     let mut out = vec![None; q.len()];
