@@ -28,7 +28,7 @@
 //! then `phi_{j,1}` stretched on the grid `h 4^(k/12)`, `k = 0, ±4, ±8, ±12`, in order of the
 //! total stretch, until `|q|^2 >=` [`crate::special::REST_NORM`] on 33 points (the planar
 //! construction's rule, `special::stretched`). The result is accepted only as a candidate of
-//! [`crate::special::finish_linear`]: its control points from the two ends agree to
+//! `special::finish_linear`: its control points from the two ends agree to
 //! [`crate::segment::MAX_RESIDUAL`] and (3) holds from them to
 //! [`crate::segment::MAX_CONDITIONS_RESIDUAL`] — the same a-posteriori check as every other
 //! candidate. A moving end needs `phi_{j,1}` within a factor [`STRETCH_LIMIT`] of `h`; at an end
