@@ -281,6 +281,19 @@ pub enum SegmentFailure {
         /// The largest `|U|` at the segment's ends.
         largest: f64,
     },
+    /// The data span a 3-space of R^4 (the frame (6) singular), and (3) solved in that 3-space
+    /// ([`crate::subspace`]) has no solution at a pace within a factor `limit` of the spacing.
+    #[error(
+        "assumption (6) fails: the data span a 3-space of R^4, and (3) has no solution in it at a \
+         pace within a factor {limit} of the keyframe spacing. After a rest of the orientation alone \
+         (the centre moving on), G^3 holds the turn out of it on one axis to third order at every \
+         knot on that axis, and one quartic cannot leave the axis here: let the centre rest with \
+         the orientation (a pause of the whole body), or let the body turn during the slide"
+    )]
+    NoSubspaceSolution {
+        /// [`crate::subspace::STRETCH_LIMIT`].
+        limit: f64,
+    },
     /// A [`RootChoice::Index`] beyond the candidates.
     #[error("root choice {index} is out of range: the segment has {count} admissible candidates")]
     ChoiceOutOfRange {
@@ -298,7 +311,7 @@ impl SegmentFailure {
     /// or `"root choice"`.
     pub fn condition(&self) -> &'static str {
         match self {
-            SegmentFailure::DependentFrame { .. } => "(6)",
+            SegmentFailure::DependentFrame { .. } | SegmentFailure::NoSubspaceSolution { .. } => "(6)",
             SegmentFailure::Alpha03Vanishes { .. } | SegmentFailure::Alpha12Vanishes { .. } => "(28)",
             SegmentFailure::VanishingDenominator { .. } => "(20)",
             SegmentFailure::NoRealRoot { .. } => "(21)",

@@ -957,3 +957,28 @@ fn rests_inside_general_motions_are_g3_and_admissible() {
         assert!(w.iter().all(|x| *x <= 1e-8), "{name}: G^3 jumps {w:?}");
     }
 }
+
+/// A slide (the orientation resting, the centre moving), a quarter turn about z, a quarter turn
+/// about x: G^3 holds the turn out of the slide on the z axis to third order at keyframe 2, and
+/// no quartic leaves that axis for x within the stretch limit. The segment fails with a failure
+/// that says so and what to do; with the centre resting too (a pause of the whole body) the
+/// same orientations solve.
+#[test]
+fn a_turn_onto_another_axis_after_a_slide_says_why_it_fails() {
+    let x1 = [1.0, 0.0, 0.0];
+    let slide = stepped(&[('z', 0.0, x1), ('z', 90.0, x1), ('x', 90.0, x1)]);
+    let m = Motion::new(&slide).unwrap();
+    let s = &m.spherical().segments[2];
+    match s.status() {
+        Err(e @ g3motion_solver::SegmentFailure::NoSubspaceSolution { .. }) => {
+            assert_eq!(e.condition(), "(6)");
+            assert!(e.to_string().contains("let the centre rest with the orientation"), "{e}");
+        }
+        other => panic!("segment 3: {other:?}"),
+    }
+    let mut pause = slide.clone();
+    pause.keyframes[1].c = pause.keyframes[0].c;
+    let m = Motion::new(&pause).unwrap();
+    assert_admissible(&m, "the same with a pause of the whole body");
+    assert!(min_norm(&m) >= 0.25, "{}", min_norm(&m));
+}
