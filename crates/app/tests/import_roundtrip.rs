@@ -7,27 +7,34 @@
 //! * at the exported sample times: the thinned motion is within 1e-4 of the samples (measured by
 //!   the import) and the samples within the export's measured error of the original, so the bar
 //!   is the sum of the two;
-//! * between the samples, at 20,001 times: the issue's bar, 1e-3 rad and 1e-3 of the scene size.
-//!   Examples 1 and 2 meet it. Example 3 does not (4.7e-3 rad measured): its motion changes
-//!   speed tenfold within 0.1 s after t = 0 and t = 4 (its time map, Algorithm 1 with
-//!   gamma = 1200), which the poses-alone pipeline does not follow between the samples the
-//!   export placed there even with every sample a keyframe (4.9e-3). Its test asserts the level
-//!   measured (6e-3 rad, 6e-3 of the scene), so that the gap cannot grow unnoticed, and names the
-//!   bar it misses; the issue stays open on it.
+//! * between the samples, at 20,001 times: the issue's bar, 1e-3 rad and 1e-3 of the scene size,
+//!   for Examples 1, 2 and 3.
+//!
+//! Example 3 is the hard one. Its time map (Algorithm 1, gamma = 1200) makes the body spin up at
+//! its keyframes (5.7 rad/s at t = 0 against 0.78 at t = 0.1; 2.26 at t = 4 against 0.37 at
+//! t = 4.1), so slerp needs samples 1 ms apart there and up to 62.5 ms apart between. The spline the import's G^3 motion comes from interpolates the samples
+//! with a mode that alternates from interval to interval and does not decay, of size `a h^2` in an
+//! interval of length `h`. The speed spikes excite it, and in the wide intervals it grew to
+//! 4.8e-3 rad with every sample a keyframe, and 4.73e-3 rad (3.93e-3 of the scene) thinned,
+//! against 1e-4 at the samples. Since the export checks its own re-import and adds samples where
+//! that leaves the tolerance (`commands::export`, module documentation), the file has 1,191
+//! samples instead of 461, and the thinned import keeps 1,159 of them. Measured here: 1.77e-4 rad
+//! and 1.04e-4 of the scene between the samples, 9.6e-5 rad at them.
 #![allow(clippy::unwrap_used)] // helpers outside #[test] functions unwrap too: this is test code
 
-use g3motion::commands::export::{Extras, Rate, Timing, export_file};
+use g3motion::commands::export::{Exported, Extras, Rate, Timing, export_file};
 use g3motion::commands::import::{ImportSettings, Imported, import_file};
 use g3motion_solver::thinning::rotation_error;
 use g3motion_solver::{Motion, Project};
 use glam::DVec3;
 use std::path::Path;
+use std::sync::OnceLock;
 
 struct RoundTrip {
     imported: Imported,
-    export_rotation: f64,
-    export_position: f64,
-    /// Largest errors against the original at the sample times and at 20,001 times.
+    exported: Exported,
+    /// Largest errors against the original at the sample times (rotation, position / scene
+    /// size) and at 20,001 times (the same, and the time of the rotation's).
     at_samples: (f64, f64),
     between: (f64, f64, f64),
 }
@@ -39,7 +46,7 @@ fn round_trip(name: &str) -> RoundTrip {
     let dir = tempfile::tempdir().unwrap();
     let glb = dir.path().join(format!("{name}.glb"));
     let extras = Extras { keyframes: false, trajectories: false };
-    let st = export_file(
+    let exported = export_file(
         &project,
         &original,
         &glb,
@@ -71,16 +78,21 @@ fn round_trip(name: &str) -> RoundTrip {
     }
     let size = imported.scene_size;
     let rt = RoundTrip {
-        export_rotation: st.stats.max_rotation_error_rad,
-        export_position: st.stats.max_position_error,
         at_samples: (at_samples.0, at_samples.1 / size),
         between: (between.0, between.1 / size, between.2),
         imported,
+        exported,
     };
+    let reimport = rt.exported.reimport.as_ref().unwrap();
     eprintln!(
-        "{name}: {} samples -> {} keyframes in {} solves, {:.2} s; at the samples {:.2e} rad, {:.2e} of the scene; \
-         between them {:.2e} rad (t = {:.4} s), {:.2e} of the scene (scene size {:.3})",
+        "{name}: export {} samples ({} from the sampler, {} rounds for the re-import; its check {:.2e} rad, {:.2e} of \
+         the scene) -> {} keyframes in {} solves, {:.2} s; at the samples {:.2e} rad, {:.2e} of the scene; between \
+         them {:.2e} rad (t = {:.4} s), {:.2e} of the scene (scene size {:.3})",
         rt.imported.samples,
+        reimport.sampler_samples,
+        reimport.rounds,
+        reimport.rotation_rad,
+        reimport.position / rt.exported.stats.scene_size,
         rt.imported.fit.keyframes.len(),
         rt.imported.fit.solves,
         rt.imported.elapsed.as_secs_f64(),
@@ -94,20 +106,41 @@ fn round_trip(name: &str) -> RoundTrip {
     rt
 }
 
+/// Example 3's round trip, made once for the tests that look at it (the thinning takes about a
+/// minute in a debug build).
+fn example3() -> &'static RoundTrip {
+    static RT: OnceLock<RoundTrip> = OnceLock::new();
+    RT.get_or_init(|| round_trip("example3"))
+}
+
 #[test]
 fn example3_round_trip_meets_the_tolerances_at_the_samples() {
-    let rt = round_trip("example3");
+    let rt = example3();
     let fit = &rt.imported.fit;
     assert!(fit.within_tolerance && fit.all_admissible, "{fit:?}");
     assert!(fit.keyframes.len() < rt.imported.samples, "no keyframe was dropped");
     let size = rt.imported.scene_size;
+    let st = &rt.exported.stats;
     // Thinning (1e-4) plus the export's own error, each measured, plus f32 storage (1e-6).
-    assert!(rt.at_samples.0 <= 1e-4 + rt.export_rotation + 1e-6, "rotation {:.2e} rad", rt.at_samples.0);
+    assert!(rt.at_samples.0 <= 1e-4 + st.max_rotation_error_rad + 1e-6, "rotation {:.2e} rad", rt.at_samples.0);
     assert!(
-        rt.at_samples.1 <= 1e-4 + rt.export_position / size + 1e-6,
+        rt.at_samples.1 <= 1e-4 + st.max_position_error / size + 1e-6,
         "position {:.2e} of the scene",
         rt.at_samples.1
     );
+}
+
+/// Example 3 between the samples: the issue's bar, 1e-3 rad and 1e-3 of the scene (module
+/// documentation). The export's re-import check converged, with every interval within the
+/// tolerance: the file's samples carry the motion for the G^3 re-import, not only for slerp.
+#[test]
+fn example3_round_trip_within_1e3_between_the_samples() {
+    let rt = example3();
+    let reimport = rt.exported.reimport.as_ref().unwrap();
+    assert!(reimport.converged && reimport.within_tolerance(), "{reimport:?}");
+    assert!(rt.imported.samples > reimport.sampler_samples, "{reimport:?}");
+    assert!(rt.between.0 <= 1e-3, "rotation {:.2e} rad at t = {} s", rt.between.0, rt.between.2);
+    assert!(rt.between.1 <= 1e-3, "position {:.2e} of the scene", rt.between.1);
 }
 
 #[test]
@@ -117,20 +150,4 @@ fn examples_1_and_2_round_trip_within_1e3_between_the_samples() {
         assert!(rt.between.0 <= 1e-3, "{name}: rotation {:.2e} rad at t = {} s", rt.between.0, rt.between.2);
         assert!(rt.between.1 <= 1e-3, "{name}: position {:.2e} of the scene", rt.between.1);
     }
-}
-
-/// Example 3 between the samples: the issue's bar is 1e-3 rad and 1e-3 of the scene; measured
-/// 4.7e-3 rad and 3.9e-3 (module documentation). Asserted at the measured level.
-#[test]
-fn example3_round_trip_between_the_samples_at_the_measured_level() {
-    let rt = round_trip("example3");
-    println!(
-        "example 3 between the samples: {:.2e} rad at t = {} s, {:.2e} of the scene (bar 1e-3: {})",
-        rt.between.0,
-        rt.between.2,
-        rt.between.1,
-        if rt.between.0 <= 1e-3 && rt.between.1 <= 1e-3 { "met" } else { "missed" }
-    );
-    assert!(rt.between.0 <= 6e-3, "rotation {:.2e} rad at t = {} s", rt.between.0, rt.between.2);
-    assert!(rt.between.1 <= 6e-3, "position {:.2e} of the scene", rt.between.1);
 }

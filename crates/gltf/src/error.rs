@@ -32,6 +32,17 @@ pub enum ExportError {
         /// End of the range, seconds.
         end: f64,
     },
+    /// An extra sample time ([`crate::ExportOptions::extra_sample_times`]) is NaN, infinite or
+    /// outside the time range.
+    #[error("extra sample time t = {time} s is outside the time range [{start}, {end}] s")]
+    SampleTimeOutsideRange {
+        /// The time, seconds.
+        time: f64,
+        /// Start of the range, seconds.
+        start: f64,
+        /// End of the range, seconds.
+        end: f64,
+    },
     /// The source returned a pose with a NaN or infinite component.
     #[error("non-finite pose at t = {time} s: rotation (xyzw) {rotation:?}, translation {translation:?}")]
     NonFinitePose {

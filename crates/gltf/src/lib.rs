@@ -22,8 +22,8 @@
 //!
 //! # Sampling
 //!
-//! The keyframe times of the source always appear as samples (up to rounding to `f32`, the only
-//! time type glTF has). Between them the motion is sampled either at a fixed rate or adaptively
+//! The keyframe times of the source, and [`ExportOptions::extra_sample_times`], always appear as
+//! samples (up to rounding to `f32`, the only time type glTF has). Between them the motion is sampled either at a fixed rate or adaptively
 //! ([`Sampling`]): an interval is bisected until glTF's interpolation between its end samples —
 //! slerp for rotations (glTF's `LINEAR` on a rotation *is* slerp) and lerp for translations —
 //! stays within the tolerance of the exact pose at 7 interior test points, and then at 8 more
@@ -243,6 +243,12 @@ pub struct ExportOptions {
     /// that are merged into the earlier one; the end time is always kept). `None` turns the
     /// spacing off (samples may then be as close as `f32` times allow).
     pub fps_hint: Option<f64>,
+    /// Source times (seconds, within the time range, any order) that must appear as samples
+    /// besides [`PoseSource::keyframe_times`], spaced like them (default none). Unlike keyframe
+    /// times they get no keyframe cuboid: they are for a consumer that interpolates the samples
+    /// differently from glTF and needs them denser somewhere (`g3motion export` adds them where
+    /// its own import, a G^3 motion through every sample, would leave the tolerance).
+    pub extra_sample_times: Vec<f64>,
 }
 
 impl Default for ExportOptions {
@@ -258,6 +264,7 @@ impl Default for ExportOptions {
             time_origin: TimeOrigin::Source,
             max_samples: 1_000_000,
             fps_hint: Some(DEFAULT_FPS_HINT),
+            extra_sample_times: Vec::new(),
         }
     }
 }

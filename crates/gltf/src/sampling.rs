@@ -229,21 +229,30 @@ fn f32_at_most(x: f64) -> f64 {
     if f64::from(f) > x { f64::from(f.next_down()) } else { f64::from(f) }
 }
 
-/// Sorted, de-duplicated file times of the keyframes, always including both ends; with a
+/// Sorted, de-duplicated file times of the keyframes and the `extra` sample times, always
+/// including both ends; with a
 /// minimum spacing `min_dt > 0`, a knot closer than that to the previous one is dropped (the end
 /// is kept, dropping its predecessor instead; the start always stays).
 fn knot_times(
     source: &dyn PoseSource,
+    extra: &[f64],
     grid: &TimeGrid,
     start: f64,
     end: f64,
     min_dt: f64,
 ) -> Result<Vec<f64>, ExportError> {
     let slack = 1e-9 * (start.abs() + end.abs() + (end - start));
+    let inside = |t: f64| t.is_finite() && t >= start - slack && t <= end + slack;
     let mut knots = vec![grid.lo, grid.hi];
     for t in source.keyframe_times() {
-        if !(t.is_finite() && t >= start - slack && t <= end + slack) {
+        if !inside(t) {
             return Err(ExportError::KeyframeOutsideRange { time: t, start, end });
+        }
+        knots.push(grid.file_time(t));
+    }
+    for &t in extra {
+        if !inside(t) {
+            return Err(ExportError::SampleTimeOutsideRange { time: t, start, end });
         }
         knots.push(grid.file_time(t));
     }
@@ -293,7 +302,7 @@ pub(crate) fn sample(
     let (start, end) = source.time_range();
     let grid = TimeGrid::new(start, end, opts.time_origin)?;
     let min_dt = opts.fps_hint.map_or(0.0, |fps| min_sample_spacing(fps, grid.hi));
-    let knots = knot_times(source, &grid, start, end, min_dt)?;
+    let knots = knot_times(source, &opts.extra_sample_times, &grid, start, end, min_dt)?;
     let size = scene_size(source, opts)?;
     if !progress(0.0) {
         return Err(ExportError::Cancelled);

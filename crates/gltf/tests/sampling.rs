@@ -96,6 +96,33 @@ fn keyframe_times_appear_as_samples_and_times_increase() {
 }
 
 #[test]
+fn extra_sample_times_appear_as_samples_without_keyframe_cuboids() {
+    let motion = DemoMotion::new();
+    let plain = ExportOptions { keyframe_cuboids: true, ..ExportOptions::default() };
+    let base = export_ok(&motion, &plain);
+    // Times between the samples of the plain export, not keyframes.
+    let extra: Vec<f64> =
+        base.samples().windows(2).step_by(7).map(|w| f64::from((0.5 * (w[0] + w[1])) as f32)).collect();
+    for sampling in [Sampling::default(), Sampling::FixedRate { fps: 7.0 }] {
+        let opts = ExportOptions { sampling, extra_sample_times: extra.clone(), ..plain.clone() };
+        let exported = export_ok(&motion, &opts);
+        for &t in &extra {
+            assert!(exported.samples().contains(&t), "{sampling:?}: extra time {t} is not a sample");
+        }
+        assert!(exported.samples().windows(2).all(|w| w[0] < w[1]), "{sampling:?}: times not strictly increasing");
+        let nodes = |e: &g3motion_gltf::Export| -> usize {
+            let glb = e.to_glb().unwrap();
+            gltf::Gltf::from_slice(&glb).unwrap().nodes().count()
+        };
+        let plain_sampled = export_ok(&motion, &ExportOptions { sampling, ..plain.clone() });
+        assert_eq!(nodes(&exported), nodes(&plain_sampled), "{sampling:?}: extra times got keyframe cuboids");
+    }
+    let outside = ExportOptions { extra_sample_times: vec![1.0, 6.5], ..ExportOptions::default() };
+    let err = export(&motion, &outside, &mut |_| true).unwrap_err();
+    assert_eq!(err.to_string(), "extra sample time t = 6.5 s is outside the time range [0, 6] s");
+}
+
+#[test]
 fn rotations_are_sign_continuous_even_when_the_source_flips_signs() {
     let motion = Canonical(DemoMotion::new());
     let exported = export_ok(&motion, &ExportOptions::default());

@@ -7,6 +7,15 @@
 //! Tolerances: `--tolerance RAD` bounds the rotation error at every sample; positions are held to
 //! `RAD × scene size`, the scene size being the diagonal of the samples' bounding box (at least
 //! the body's diagonal), so 1e-4 means 1e-4 rad and 1e-4 of the scene.
+//!
+//! Between the samples: the tolerance is measured at the samples, the only poses the file
+//! states. The G^3 motion through unevenly spaced samples can stray further between them (the
+//! spline estimator's alternating mode, `commands::export`'s module documentation: 4.8e-3 rad
+//! on Example 3's 461 slerp samples with every one a keyframe). The file's own interpolation
+//! cannot fill them in: slerp between samples turns at every sample, and those turns excite the
+//! same mode (Example 3 with a slerp midpoint added in every interval: 2.5e-2 rad off). What
+//! helps is more samples of the motion itself where the mode is large, so `g3motion export`
+//! writes them (its re-import check).
 
 use anyhow::{Context, Result, anyhow, bail};
 use g3motion_gltf::{ImportOptions, import as gltf_import};
