@@ -34,6 +34,8 @@ fn file_export_writes_a_gltf_through_the_menu() {
     let text = last.expect("the export succeeded");
     assert!(text.contains("samples"), "{text}");
     assert!(saw_running || text.contains("wrote"));
+    // The re-import check of the adaptive sampling, met: with the summary.
+    assert!(text.contains("g3motion import of the file (every sample a keyframe)"), "{text}");
     let bytes = std::fs::read(&out).unwrap();
     let (doc, _, _) = gltf::import_slice(&bytes).unwrap();
     assert_eq!(doc.animations().count(), 1);
@@ -86,15 +88,24 @@ fn file_export_shows_the_near_pole_warnings_of_example_4() {
         let summary = export_and_wait(&mut h);
         assert!(summary.contains("samples"), "{summary}");
         let warnings = h.state_mut().export_panel().warnings.clone();
-        assert_eq!(warnings.len(), 2, "{warnings:?}");
+        // Two near-pole spans for Blender, and the re-import check, which the near poles
+        // keep out of the tolerance (the file keeps the sampler's samples).
+        assert_eq!(warnings.len(), 3, "{warnings:?}");
         let needle = format!("Blender's timeline at {fps} fps");
-        assert!(warnings.iter().all(|w| w.contains(&needle) && w.contains("m off there")), "{warnings:?}");
+        assert!(warnings[..2].iter().all(|w| w.contains(&needle) && w.contains("m off there")), "{warnings:?}");
+        assert!(
+            warnings[2].contains("g3motion import of the file") && warnings[2].contains("keeps the sampler's samples")
+        );
         // Shown in the window, each one.
         assert_eq!(h.query_all_by_label_contains(&needle).count(), 2);
+        assert!(h.query_by_label_contains("g3motion import of the file").is_some());
     }
     // 0 turns the spacing off: no warnings.
     h.state_mut().export_panel().fps_hint = 0.0;
     h.run_steps(2);
     export_and_wait(&mut h);
-    assert!(h.state_mut().export_panel().warnings.is_empty());
+    // No Blender warning; the re-import check's stays (the near poles are the motion's).
+    let warnings = h.state_mut().export_panel().warnings.clone();
+    assert!(warnings.iter().all(|w| !w.contains("Blender's timeline")), "{warnings:?}");
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
 }

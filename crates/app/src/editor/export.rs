@@ -99,7 +99,20 @@ impl ExportPanel {
                     !stop.load(Ordering::Relaxed)
                 };
                 export_file(&project, &motion, &out, timing, extras, None, &mut progress)
-                    .map(|done| (summary(&out, &done.stats, motion.all_admissible()), done.warnings()))
+                    .map(|done| {
+                        // The re-import check's line (adaptive sampling): with the summary where
+                        // it holds, with the warnings where it does not.
+                        let (mut summary, mut warnings) =
+                            (summary(&out, &done.stats, motion.all_admissible()), done.warnings());
+                        if let Some(r) = &done.reimport {
+                            if r.within_tolerance() {
+                                summary = format!("{summary}\n{}", r.line(&done.stats));
+                            } else {
+                                warnings.push(r.line(&done.stats));
+                            }
+                        }
+                        (summary, warnings)
+                    })
                     .map_err(|e| format!("{e:#}"))
             });
             let _ = tx.send(Msg::Done(result));
