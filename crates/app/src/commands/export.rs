@@ -15,7 +15,7 @@
 //! 62.5 ms apart between, then leave the re-import 4.8e-3 rad off in the wide intervals, where
 //! slerp is within 1e-4.
 //!
-//! So the export checks the re-import too ([`check_reimport`]): the motion `Motion::new` makes of
+//! So the export checks the re-import too (`check_reimport`): the motion `Motion::new` makes of
 //! every sample (times and poses as written, `f32`; every setting at `Project::default()`, as
 //! `g3motion import` has) is compared with the exact pose at [`REIMPORT_FRACTIONS`] of every
 //! sample interval, and each interval out of [`REIMPORT_MARGIN`] × the tolerance gets its
