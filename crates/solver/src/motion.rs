@@ -17,10 +17,13 @@ use crate::project::{InputError, Project};
 use crate::quat::{angular_velocity, to_dquat};
 use crate::segment::SegmentFailure;
 use crate::spline::{SphericalSpline, locate};
-use crate::timing::TimeMap;
+use crate::timing::{Inversion, TimeMap};
 use crate::trajectory::RationalBezier8;
 use crate::translation::translation_control_points;
 use glam::{DQuat, DVec3, DVec4};
+
+/// Times per block of [`Motion::poses_at_times`] on AVX2/FMA CPUs (located first, then posed).
+const BLOCK: usize = 64;
 
 /// A rigid pose: the unit rotation and the position of the body's origin.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -354,82 +357,162 @@ impl Motion {
         (self.data.times[0], self.data.times[self.data.len() - 1])
     }
 
-    /// The spline parameter at time `time` (clamped to the time range).
-    pub fn param_at_time(&self, time: f64) -> f64 {
-        let s = (time - self.time_offset) / self.time_scale;
-        let p = &self.data.param;
-        let n = self.segments.len();
-        if !(s > p[0]) {
-            return 0.0;
-        }
-        if !(s < p[n]) {
-            return n as f64;
-        }
-        let l = self.segment_of(s, 1);
-        let map = &self.segments[l - 1].time_map;
-        #[cfg(target_arch = "x86_64")]
-        if has_avx2_fma() {
-            // SAFETY: the CPU has FMA (checked at run time).
-            return (l - 1) as f64 + unsafe { map.invert_fma(s) };
-        }
-        (l - 1) as f64 + map.invert(s)
+    /// The data parameter of a time: `(time - time_offset) * (1 / time_scale)`, the one formula of
+    /// every time path (so that a single pose and a batch agree bit for bit).
+    #[inline(always)]
+    fn data_param(&self, time: f64, inv_scale: f64) -> f64 {
+        (time - self.time_offset) * inv_scale
     }
 
-    /// Poses at many times (seconds) into `out`. Times in increasing order are served fastest
-    /// (the segment is searched from the previous one); any order is correct.
+    /// The segment index `i` (segment `i + 1`) of data parameter `s` and the inversion of its time
+    /// map there ([`TimeMap::locate`]), searched from `hint` (a segment `l`, updated); `s` before
+    /// the first keyframe (or NaN) gives the start, from the last keyframe on the end.
+    #[inline(always)]
+    fn locate_param<const FMA: bool>(&self, s: f64, hint: &mut usize) -> (usize, Inversion) {
+        let p = &self.data.param;
+        let n = self.segments.len();
+        let end = |side| Inversion { side, x: 0.0, steps: 0, certified: true };
+        if !(s >= p[0]) {
+            return (0, end(0));
+        }
+        if !(s < p[n]) {
+            return (n - 1, end(1));
+        }
+        let mut l = *hint;
+        // Times in order stay in one segment for many poses: that test is inlined, the search is
+        // not.
+        if !(p[l - 1] <= s && s < p[l]) {
+            l = self.segment_of(s, l);
+            *hint = l;
+        }
+        (l - 1, self.segments[l - 1].time_map.locate_with::<FMA>(s))
+    }
+
+    /// The pose of segment index `i` at an inversion's half and `x`, portable.
+    #[inline(always)]
+    fn pose_at_inversion(&self, i: usize, inv: Inversion) -> Pose {
+        self.segments[i].pose(inv.t())
+    }
+
+    /// [`Motion::pose_at_inversion`] with the AVX2/FMA kernel for solved segments, into `out`: each
+    /// arm stores its pose directly (a shared temporary is copied by overlapping moves that defeat
+    /// store forwarding: a third of a batch's time).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn write_at_inversion_fma(&self, i: usize, inv: Inversion, out: &mut Pose) {
+        match &self.kernels[i] {
+            Some(k) => *out = k.pose_fma_half(inv.side, inv.x),
+            None => *out = self.segments[i].pose(inv.t()),
+        }
+    }
+
+    /// The spline parameter at time `time` (clamped to the time range): the segment's time map
+    /// inverted to [`crate::timing::INVERSE_BOUND`] in its local parameter (see
+    /// [`TimeMap::locate`]), then `l - 1 + t` (which rounds to an ulp of `l`).
+    pub fn param_at_time(&self, time: f64) -> f64 {
+        let s = self.data_param(time, 1.0 / self.time_scale);
+        let mut hint = 1;
+        #[cfg(target_arch = "x86_64")]
+        if has_avx2_fma() {
+            // SAFETY: the CPU has AVX2 and FMA (checked at run time).
+            let (i, inv) = unsafe { self.locate_param_fma(s, &mut hint) };
+            return i as f64 + inv.t();
+        }
+        let (i, inv) = self.locate_param::<false>(s, &mut hint);
+        i as f64 + inv.t()
+    }
+
+    /// [`Motion::locate_param`] compiled with FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn locate_param_fma(&self, s: f64, hint: &mut usize) -> (usize, Inversion) {
+        self.locate_param::<true>(s, hint)
+    }
+
+    /// Poses at many times (seconds) into `out` (`out.len()` must equal `times.len()`; extra
+    /// entries of the longer one are ignored). Times in increasing order are served fastest (the
+    /// segment is searched from the previous one); any order is correct. Each pose equals
+    /// [`Motion::pose_at_time`] of its time bit for bit.
     pub fn poses_at_times(&self, times: &[f64], out: &mut [Pose]) {
         #[cfg(target_arch = "x86_64")]
         if has_avx2_fma() {
             // SAFETY: the CPU has AVX2 and FMA (checked at run time).
             return unsafe { self.poses_at_times_fma(times, out) };
         }
-        self.poses_at_times_with(times, out, |seg, s| seg.time_map.invert(s), |l, t| self.segments[l - 1].pose(t));
+        let inv_scale = 1.0 / self.time_scale;
+        let mut l = 1;
+        for (time, o) in times.iter().zip(out.iter_mut()) {
+            let (i, inv) = self.locate_param::<false>(self.data_param(*time, inv_scale), &mut l);
+            *o = self.pose_at_inversion(i, inv);
+        }
     }
 
-    /// [`Motion::poses_at_times`] compiled for AVX2 and FMA.
+    /// [`Motion::poses_at_times`] with AVX2 and FMA, in blocks of [`BLOCK`] times: first every time
+    /// of the block is located (segment, half, `x`), four at a time — when the four fall in the
+    /// current segment, [`TimeMap::locate4_fma`] inverts its map in the lanes of one register (a
+    /// lane it does not certify is located again by the scalar path), otherwise each takes the
+    /// scalar path — then the block's poses are evaluated by the kernels. The two passes keep the
+    /// inversion's long chain of dependent operations apart from the kernel's, so that the
+    /// processor overlaps many of each (interleaved per pose they would fill its reorder window).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn poses_at_times_fma(&self, times: &[f64], out: &mut [Pose]) {
-        self.poses_at_times_with(
-            times,
-            out,
-            // Inlined here, where FMA is enabled.
-            |seg, s| seg.time_map.invert_fused_inline(s),
-            |l, t| match &self.kernels[l - 1] {
-                Some(k) => k.pose_fma(t),
-                None => self.segments[l - 1].pose(t),
-            },
-        );
-    }
-
-    /// The loop of [`Motion::poses_at_times`] with the inversion and pose evaluation given.
-    #[inline(always)]
-    fn poses_at_times_with(
-        &self,
-        times: &[f64],
-        out: &mut [Pose],
-        invert: impl Fn(&MotionSegment, f64) -> f64,
-        pose: impl Fn(usize, f64) -> Pose,
-    ) {
+        use std::arch::x86_64::*;
+        let m = times.len().min(out.len());
+        let (times, out) = (&times[..m], &mut out[..m]);
         let p = &self.data.param;
-        let n = self.segments.len();
+        let inv_scale = 1.0 / self.time_scale;
+        let (offset, scale) = (_mm256_set1_pd(self.time_offset), _mm256_set1_pd(inv_scale));
         let mut l = 1;
-        for (time, o) in times.iter().zip(out.iter_mut()) {
-            let s = (time - self.time_offset) / self.time_scale;
-            if !(s > p[0]) {
-                *o = pose(1, 0.0);
-                continue;
+        let mut seg = [0usize; BLOCK];
+        let mut side = [0usize; BLOCK];
+        let mut xs = [0.0f64; BLOCK];
+        for (tb, ob) in times.chunks(BLOCK).zip(out.chunks_mut(BLOCK)) {
+            let mut groups = tb.chunks_exact(4);
+            let mut k = 0;
+            for t4 in &mut groups {
+                // SAFETY: `t4` holds four readable `f64`.
+                let sv = _mm256_mul_pd(_mm256_sub_pd(unsafe { _mm256_loadu_pd(t4.as_ptr()) }, offset), scale);
+                let mut s = [0.0; 4];
+                // SAFETY: `s` is four writable `f64`.
+                unsafe { _mm256_storeu_pd(s.as_mut_ptr(), sv) };
+                let inside = _mm256_and_pd(
+                    _mm256_cmp_pd::<_CMP_LE_OQ>(_mm256_set1_pd(p[l - 1]), sv),
+                    _mm256_cmp_pd::<_CMP_LT_OQ>(sv, _mm256_set1_pd(p[l])),
+                );
+                if _mm256_movemask_pd(inside) == 0b1111 {
+                    let map = &self.segments[l - 1].time_map;
+                    let (sides, x, certified) = map.locate4_fma(s);
+                    for j in 0..4 {
+                        (seg[k + j], side[k + j], xs[k + j]) = (l - 1, (sides >> j & 1) as usize, x[j]);
+                    }
+                    // Rare (one lane in a few hundred): tested once per group, as a branch taken
+                    // seldom is predicted well.
+                    if certified != 0b1111 {
+                        for j in (0..4).filter(|j| certified >> j & 1 == 0) {
+                            let inv = map.locate_with::<true>(s[j]);
+                            (side[k + j], xs[k + j]) = (inv.side, inv.x);
+                        }
+                    }
+                } else {
+                    for j in 0..4 {
+                        let (i, inv) = self.locate_param::<true>(s[j], &mut l);
+                        (seg[k + j], side[k + j], xs[k + j]) = (i, inv.side, inv.x);
+                    }
+                }
+                k += 4;
             }
-            if !(s < p[n]) {
-                *o = pose(n, 1.0);
-                continue;
+            for time in groups.remainder() {
+                let (i, inv) = self.locate_param::<true>(self.data_param(*time, inv_scale), &mut l);
+                (seg[k], side[k], xs[k]) = (i, inv.side, inv.x);
+                k += 1;
             }
-            // Times in order stay in one segment for many poses: that test is inlined, the search
-            // is not.
-            if !(p[l - 1] <= s && s < p[l]) {
-                l = self.segment_of(s, l);
+            for (j, o) in ob.iter_mut().enumerate() {
+                let inv = Inversion { side: side[j], x: xs[j], steps: 0, certified: true };
+                self.write_at_inversion_fma(seg[j], inv, o);
             }
-            *o = pose(l, invert(&self.segments[l - 1], s));
         }
     }
 
@@ -468,9 +551,30 @@ impl Motion {
         self.time_scale * self.segments[l - 1].time_map.eval(t).0 + self.time_offset
     }
 
-    /// The pose at a time in seconds.
+    /// The pose at a time in seconds: the pose at the local parameter of
+    /// [`Motion::param_at_time`], evaluated at the segment's half and `x` directly (as
+    /// [`Motion::poses_at_times`] does, bit for bit).
     pub fn pose_at_time(&self, time: f64) -> Pose {
-        self.pose(self.param_at_time(time))
+        let s = self.data_param(time, 1.0 / self.time_scale);
+        let mut hint = 1;
+        #[cfg(target_arch = "x86_64")]
+        if has_avx2_fma() {
+            // SAFETY: the CPU has AVX2 and FMA (checked at run time).
+            return unsafe { self.pose_at_time_fma(s, &mut hint) };
+        }
+        let (i, inv) = self.locate_param::<false>(s, &mut hint);
+        self.pose_at_inversion(i, inv)
+    }
+
+    /// [`Motion::pose_at_time`] compiled for AVX2 and FMA, from the data parameter.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn pose_at_time_fma(&self, s: f64, hint: &mut usize) -> Pose {
+        let (i, inv) = self.locate_param::<true>(s, hint);
+        let mut out = Pose::default();
+        self.write_at_inversion_fma(i, inv, &mut out);
+        out
     }
 
     /// The pose and velocities with respect to time (seconds).

@@ -12,7 +12,76 @@
 //! derivatives `phi_{j,1}` limited by the rule of Fritsch and Carlson (C^1), and if even that is
 //! not monotone, to the linear map. Playback time is an affine function of `s` (the identity when
 //! the project gives times). Every segment records which map it uses.
+//!
+//! # The inverse `t(s)`
+//!
+//! Evaluation by time needs `t = sigma^-1(s)` for every pose. The maps of Algorithm 1 data are far
+//! from linear (on the benchmark motion `sigma'` varies by a factor 4 within a median segment, by
+//! more than 40 in one segment of a hundred, by 1450 in the worst), so no piecewise polynomial of
+//! moderate size reaches `1e-13` directly: degree-7 Hermite panels, their error bounded by Cauchy's
+//! majorants, need about 120 per segment there. Instead the inverse is a Newton iteration whose
+//! every step is checked a posteriori, from data built once in [`TimeMap::new`]:
+//!
+//! - **Two halves, centred.** `P_0(x) = sigma(x) - sigma(0)` and `P_1(x) = sigma(1) - sigma(1 - x)`,
+//!   both increasing on `x` in `[0, 1/2]` (the half with `s < sigma(1/2)` is the first), each in
+//!   powers of `v = x - 1/4`. With `|v| <= 1/4` the terms' magnitudes `sum |c_j| |v|^j` are about
+//!   half the segment's length `s1 - s0`, against 50–190 times it for the power form in `t` on
+//!   `[0, 1]` (the cancellation of a strongly curved map): the rounding of a residual is 100 times
+//!   smaller, which is what brings `1e-13` within reach. The coefficients come from the Bernstein
+//!   coefficients by forward differences (the first exact, by TwoSum) and two Taylor shifts (by
+//!   1/4, then by 1/2: exact scalings) in double-double ([`crate::ddouble`]), rounded once: each is
+//!   the coefficient of the stored map to `u` relative (`u = 2^-53`), the double-double error
+//!   (about 120 operations of `3u^2`) bounded by `1e-24` of their magnitude.
+//! - **A first guess per quarter** (`x` below or above 1/4, i.e. `y` below or above `P(1/4)`): the
+//!   polynomial of degree 7 in the quarter's normalised target `w` through the points
+//!   `(w(P(v_i)), v_i)` at the Chebyshev–Lobatto nodes `v_i` of the quarter — no inversion needed;
+//!   where it swings out of the quarter (its Bernstein coefficients more than an eighth of the
+//!   quarter's width outside it: `P` very far from linear there), the nodes are taken in `w`
+//!   instead and found by bisection; failing that too, a line. Only a starting point.
+//! - **Error constants per half**: `ER` bounds the error of a computed residual `P(v) - y`: the
+//!   target's subtraction `y = s - s0` or `s1 - s` (`u y`), `a0 = c_0 - y` (`u |a0|`), the
+//!   coefficients (`u` each) and Estrin's scheme, which rounds each term at most 10 times
+//!   (`gamma_10 (|a0| + sum |c_j| |v|^j)`, Higham §5.1), over `|v| <= 1/4 + 1/256`; `ED` bounds
+//!   that of `P'(v)` likewise; `M2 >= max |P''|` there (`sum j (j-1) |c_j| |v|^(j-2)`). Each is
+//!   inflated by `64u` for its own rounding.
+//!
+//! A target is solved from the guess `v_0` by Newton steps `v_{k+1} = v_k - r/d`, `r = P(v_k) - y`,
+//! `d = P'(v_k)`. The first step is taken unchecked; every later one is **certified a posteriori**
+//! when `v_k` lies in the range where `P` is proved increasing (`[v_lo, 1/4 + 1/256]`, `v_lo` the
+//! lower end `-1/4 - 1/256` where `P' > 0` is proved below `x = 0`, else `-1/4`) and, with
+//! `delta = |r/d|` as computed and `eta = 2.001 delta + 2 tau`,
+//!
+//! `ER + eta ED + 4 M2 eta^2 <= (tau - 4u)(1 - 8u) d`,   `tau = 1e-13`:
+//!
+//! then `|x_{k+1} - x*| <= tau` for the exact root `x*` of the stored map at the given `s`. Why:
+//! the check gives `ER <= tau d`, and `ER >= 2 tau ED` by construction, so `d >= 2 ED` and the exact
+//! derivative `p = P'(v_k) >= d/2`; the exact step `eta_0 = |r_exact / p|` is then at most `eta`.
+//! With `4 M2 eta^2 <= tau d` and `eta >= 2 tau`, `M2 eta / p <= 1/4`: within `p / (2 M2)` of `v_k`
+//! the slope stays above `p / 2`, so `P` moves by more than the residual there and, `P` being
+//! monotone on the range, the root lies within `2 eta` of `v_k`; Taylor's remainder puts the exact
+//! Newton point within `M2 (2 eta)^2 / (2p) <= 4 M2 eta^2 / d` of the root. The computed step
+//! differs from the exact one by at most `(ER + eta ED) / d` and three roundings (the quotient, the
+//! difference, the final `x = v + 1/4`: `4u` with room); `1 - 8u` covers the rounding of the check
+//! itself. The check does not depend on how good the guess was: it fails, and the iteration goes
+//! on, until a step is short enough. On the benchmark motion the second step certifies 99.2% of
+//! the poses (the guesses are within about `1e-3`). A target not certified within four steps
+//! continues with Newton's method safeguarded by bisection, which stops certified or at the
+//! residual's rounding level (`|r| <= ER`, reported as not certified: only where `sigma'` is so small
+//! that `ER / sigma'` exceeds `tau`; the residual is then as small as `f64` can make it).
+//!
+//! **Affine maps** (every segment of the spline estimator, and the linear fallback) are inverted by
+//! one multiplication: a map is affine when each Bernstein coefficient is within
+//! `64 u (max(|s0|, |s1|) + (s1 - s0))` of the line through its ends — the rounding of the
+//! coefficients' own construction at the magnitude of `s`: the map is that line, and
+//! `x = y / (s1 - s0)` is its inverse to `2u`.
+//!
+//! The pose kernel ([`crate::pose_kernel`]) takes the half and `x` directly (`t = x` or `1 - x`),
+//! so evaluation by time never rounds `1 - x` (only [`Inversion::t`] does, one rounding more).
+//! [`TimeMap::locate4_fma`] runs the same operations on four targets in the lanes of AVX2
+//! registers, bit for bit: a lane certified at step `k` keeps that step's result.
 
+use crate::ddouble::DoubleDouble;
+use crate::real::Real;
 use serde::Serialize;
 
 /// Which map a segment uses.
@@ -34,81 +103,310 @@ pub struct TimeMap {
     pub bezier: [f64; 8],
     /// Which rule produced it.
     pub kind: TimeMapKind,
-    /// What [`TimeMap::invert`] needs, derived from `bezier`.
+    /// What the inversion needs, derived from `bezier` (module documentation).
     #[serde(skip)]
     inverse: Inverse,
 }
 
-/// The panels of the inversion table.
-const INVERSE_PANELS: usize = 8;
+/// The bound the inversion certifies: `|t - sigma^-1(s)| <= 1e-13` (`t` in `[0, 1]`, so relative
+/// to the segment), for the stored map and the given `s`.
+pub const INVERSE_BOUND: f64 = 1e-13;
 
-/// The data of the inversion: power coefficients of `sigma(t) - sigma(0)` and of `sigma'`, and
-/// per panel `[t_i, t_{i+1}]`, `t_i = i / 8`: `sigma(t_i) - sigma(0)`, `1 / (sigma(t_{i+1}) -
-/// sigma(t_i))` and the power coefficients `c1, c2, c3` of the cubic Hermite interpolant of the
-/// inverse on the panel in normalised variables (`y` in `[0, 1]` to `(t - t_i) / h`), with
-/// the slopes `1 / sigma'` at its ends — linear where a slope is not usable.
+/// The unit roundoff `u = 2^-53`.
+const U: f64 = f64::EPSILON / 2.0;
+/// Where the halves are centred (`v = x - CENTRE`).
+const CENTRE: f64 = 0.25;
+/// The range of `v` the bounds hold on: `x` in `[-1/256, 1/2 + 1/256]` (the root of a half lies
+/// in `[0, 1/2]`, a rounding beyond at most; the margin lets iterates near an end be certified).
+/// Below `x = 0` a half uses it only where `P' > 0` is proved there ([`Half::v_lo`]).
+const V_LO: f64 = -0.25 - 1.0 / 256.0;
+/// See [`V_LO`].
+const V_HI: f64 = 0.25 + 1.0 / 256.0;
+/// Largest `x` returned.
+const X_MAX: f64 = CENTRE + V_HI;
+/// Newton steps before a lane leaves the fast path (scalar and AVX2 alike).
+const FAST_STEPS: usize = 4;
+/// Steps of the safeguarded continuation at most.
+const MAX_STEPS: usize = 64;
+/// `eta = ETA_FACTOR delta + 2 tau` (module documentation).
+const ETA_FACTOR: f64 = 2.001;
+/// The right-hand side factor of the certificate: `(tau - 4u)(1 - 8u)`.
+const CERT_RHS: f64 = (INVERSE_BOUND - 4.0 * U) * (1.0 - 8.0 * U);
+/// `gamma_10 = 10u / (1 - 10u)`: Estrin's scheme of degree 7 rounds each term at most 10 times
+/// without fused multiply-adds (7 with them; one constant serves both builds).
+const GAMMA_10: f64 = 10.0 * U / (1.0 - 10.0 * U);
+
+/// One half of the map as seen from its end (module documentation).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
-struct Inverse {
-    value: [f64; 8],
-    slope: [f64; 7],
-    panels: [[f64; 5]; INVERSE_PANELS],
-    /// `12 u sum |value_k|`: a bound of the rounding error of `sigma(t) - sigma(0)` evaluated from
-    /// `value` on `[0, 1]` by Estrin's scheme (a term meets the rounding of `t^2`, `t^4` and of
-    /// three multiply-adds, twice each without FMA: at most about 10 roundings; Higham §5.1),
-    /// and the residual at which the iteration stops.
-    tolerance: f64,
-    /// `1 / sigma'` when `sigma` is affine (every power coefficient of degree 2 to 7 at most
-    /// `64 u (sigma'(0) + max(|s0|, |s1|))`, the rounding of the Bernstein coefficients: the map
-    /// of a segment solved with the linear reparameterisation, as every segment of the spline
-    /// estimator is), `0` otherwise. The inverse is then `(s - sigma(0)) / sigma'` with no
-    /// iteration; the neglected terms move `sigma` by at most `6 * 64 u` of that scale on
-    /// `[0, 1]`, the order of the rounding of `s` itself.
-    affine_inverse: f64,
+struct Half {
+    /// `P(x) = sum c_j v^j`, `v = x - 1/4`.
+    c: [f64; 8],
+    /// `P'(x) = sum d_j v^j`, `d_j = (j + 1) c_{j+1}` (`d_7 = 0`).
+    d: [f64; 8],
+    /// The first guesses, one per quarter (`y < c_0 = P(1/4)`, `y >= c_0`): `v = sum g_j w^j`,
+    /// `w = y * scale + offset` in `[0, 1]` on the quarter.
+    guess: [[f64; 8]; 2],
+    /// `(scale, offset)` of each quarter's `w`.
+    local: [[f64; 2]; 2],
+    /// `ER`: bound on the error of a computed residual.
+    er: f64,
+    /// `ED`: bound on the error of a computed `P'`.
+    ed: f64,
+    /// `4 M2`, `M2 >= max |P''|` on `[V_LO, V_HI]`.
+    m2: f64,
+    /// The lower end of the range where `P` is proved increasing: `V_LO` when
+    /// `P'(-1/4) - ED - M2 / 256 > 0` (then `P' > 0` on `[V_LO, -1/4]`; on `[-1/4, V_HI]`, inside
+    /// `t` in `[0, 1]`, the Bernstein coefficients increase), `-1/4` otherwise.
+    v_lo: f64,
 }
 
-impl Inverse {
-    fn new(bezier: &[f64; 8]) -> Self {
-        let rel: [f64; 8] = core::array::from_fn(|i| bezier[i] - bezier[0]);
-        let value = crate::bezier::to_power(&rel);
-        let slope = core::array::from_fn(|k| (k + 1) as f64 * value[k + 1]);
-        let h = 1.0 / INVERSE_PANELS as f64;
-        let at = |i: usize| estrin_d1::<false>(&value, &slope, i as f64 * h);
-        let panels = core::array::from_fn(|i| {
-            let ((s0, v0), (s1, v1)) = (at(i), at(i + 1));
-            let ds = s1 - s0;
-            // A panel of zero width in floating point (the map increases, so only by rounding)
-            // gets the guess `t_i`: `inv_ds = 0` keeps `y` finite.
-            let inv_ds = if ds > 0.0 { 1.0 / ds } else { 0.0 };
-            let (d0, d1) = (ds / (h * v0), ds / (h * v1));
-            let c = if d0 > 0.0 && d1 > 0.0 && d0.max(d1) < 8.0 {
-                [d0, 3.0 - 2.0 * d0 - d1, d0 + d1 - 2.0]
-            } else {
-                [1.0, 0.0, 0.0]
-            };
-            [s0, inv_ds, c[0], c[1], c[2]]
-        });
-        let tolerance = 12.0 * f64::EPSILON * value.iter().map(|v| v.abs()).sum::<f64>();
-        // The coefficients of degree 2 to 7 of an affine map are rounding: of `bezier`, whose
-        // entries are rounded to their own magnitude (up to `max(|s0|, |s1|)`), not to the
-        // segment's length.
-        let scale = value[1] + bezier[0].abs().max(bezier[7].abs());
-        let affine = value[1] > 0.0 && value[2..].iter().all(|v| v.abs() <= 64.0 * f64::EPSILON * scale);
-        let affine_inverse = if affine { 1.0 / value[1] } else { 0.0 };
-        Inverse { value, slope, panels, tolerance, affine_inverse }
+/// The inversion data of a map (module documentation).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+struct Inverse {
+    /// `P_0` and `P_1`.
+    half: [Half; 2],
+    /// `y = s - sigma(0) >= split` selects half 1 (`split = P_0(1/2)`).
+    split: f64,
+    /// Whether the map is affine (then `x = y * inv_len`).
+    linear: bool,
+    /// `1 / (s1 - s0)` for an affine map (`0` for a degenerate one).
+    inv_len: f64,
+}
+
+/// Where a data parameter falls in a segment: the result of [`TimeMap::locate`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inversion {
+    /// The half: `0` for `t = x`, `1` for `t = 1 - x`.
+    pub side: usize,
+    /// `x` in `[0, 1/2 + 1/256]`.
+    pub x: f64,
+    /// Newton steps taken (0 for an affine map or a clamped parameter).
+    pub steps: usize,
+    /// Whether `|t - sigma^-1(s)| <= INVERSE_BOUND` is certified (always, except where the map is
+    /// so slow that the residual's rounding alone exceeds it; see the module documentation).
+    pub certified: bool,
+}
+
+impl Inversion {
+    /// The local parameter `t` in `[0, 1]`.
+    pub fn t(&self) -> f64 {
+        if self.side == 0 { self.x } else { 1.0 - self.x }
     }
 }
 
-/// `(p(t), p'(t))` from the power coefficients of `p` and of `p'`, by Estrin's scheme (a
-/// critical path of three multiply-adds for each; fused where `FMA`, which only code compiled
-/// with the `fma` target feature may ask for: elsewhere `mul_add` is a slow library call).
+/// `x * y + z`, fused where `FMA` (which only code compiled with the `fma` target feature may ask
+/// for: elsewhere `mul_add` is a slow library call).
 #[inline(always)]
-fn estrin_d1<const FMA: bool>(a: &[f64; 8], d: &[f64; 7], t: f64) -> (f64, f64) {
-    let m = |x: f64, y: f64, z: f64| if FMA { x.mul_add(y, z) } else { x * y + z };
-    let t2 = t * t;
-    let t4 = t2 * t2;
-    let v = m(m(m(a[7], t, a[6]), t2, m(a[5], t, a[4])), t4, m(m(a[3], t, a[2]), t2, m(a[1], t, a[0])));
-    let dv = m(m(d[6], t2, m(d[5], t, d[4])), t4, m(m(d[3], t, d[2]), t2, m(d[1], t, d[0])));
-    (v, dv)
+fn mad<const FMA: bool>(x: f64, y: f64, z: f64) -> f64 {
+    if FMA { x.mul_add(y, z) } else { x * y + z }
+}
+
+/// `sum a_j x^j` (degree 7) by Estrin's scheme: three levels of multiply-adds.
+#[inline(always)]
+fn estrin7<const FMA: bool>(a: &[f64; 8], x: f64) -> f64 {
+    let m = mad::<FMA>;
+    let x2 = x * x;
+    let x4 = x2 * x2;
+    m(m(m(a[7], x, a[6]), x2, m(a[5], x, a[4])), x4, m(m(a[3], x, a[2]), x2, m(a[1], x, a[0])))
+}
+
+/// `(P(v) - y, P'(v))` of a half with `a0 = c_0 - y`, by Estrin's scheme (the rounding of either is
+/// at most `gamma_10` times its terms' magnitudes).
+#[inline(always)]
+fn residual<const FMA: bool>(h: &Half, a0: f64, v: f64) -> (f64, f64) {
+    let m = mad::<FMA>;
+    let (c, d) = (&h.c, &h.d);
+    let v2 = v * v;
+    let v4 = v2 * v2;
+    let r = m(m(m(c[7], v, c[6]), v2, m(c[5], v, c[4])), v4, m(m(c[3], v, c[2]), v2, m(c[1], v, a0)));
+    let dr = m(m(d[6], v2, m(d[5], v, d[4])), v4, m(m(d[3], v, d[2]), v2, m(d[1], v, d[0])));
+    (r, dr)
+}
+
+/// The certificate of the step `q = r / d` (module documentation).
+#[inline(always)]
+fn certify<const FMA: bool>(h: &Half, q: f64, d: f64) -> bool {
+    let m = mad::<FMA>;
+    let eta = m(ETA_FACTOR, q.abs(), 2.0 * INVERSE_BOUND);
+    let lhs = m(h.m2 * eta, eta, m(eta, h.ed, h.er));
+    lhs <= CERT_RHS * d
+}
+
+/// `v` clamped to `[V_LO, V_HI]` (NaN to `V_LO`: `max` returns the other operand).
+#[inline(always)]
+fn clamp_v(v: f64) -> f64 {
+    #[allow(clippy::manual_clamp)]
+    v.max(V_LO).min(V_HI)
+}
+
+/// `x * 2^k` for a double-double (exact: a power of two).
+fn scale2(x: DoubleDouble, h: f64) -> DoubleDouble {
+    DoubleDouble { hi: x.hi * h, lo: x.lo * h }
+}
+
+/// Taylor shift `p(v) -> p(v + h)` in place (Horner's scheme, `h` a power of two: exact scaling).
+fn shift(a: &mut [DoubleDouble; 8], h: f64) {
+    for k in 0..7 {
+        for i in (k..7).rev() {
+            a[i] += scale2(a[i + 1], h);
+        }
+    }
+}
+
+impl Half {
+    /// A half from its exact centred coefficients (double-double), its range `y_max = P(1/2)` and
+    /// the magnitude `mag` of the double-double work (for its error term).
+    fn new(exact: &[DoubleDouble; 8], y_max: f64, mag: f64) -> Self {
+        let c: [f64; 8] = exact.map(|x| x.hi + x.lo);
+        let d: [f64; 8] = core::array::from_fn(|j| if j < 7 { (j + 1) as f64 * c[j + 1] } else { 0.0 });
+        let r = V_HI;
+        let pow = |j: usize| r.powi(j as i32);
+        let terms: f64 = (1..8).map(|j| c[j].abs() * pow(j)).sum();
+        let dterms: f64 = (0..7).map(|j| d[j].abs() * pow(j)).sum();
+        let m2: f64 = (2..8).map(|j| (j * (j - 1)) as f64 * c[j].abs() * pow(j - 2)).sum::<f64>() * (1.0 + 4.0 * U);
+        // The double-double work: about 120 operations of relative error 3u^2 on magnitudes up to
+        // `mag`, amplified at most 50 times by the remaining shifts: 1e-24 mag is far above it.
+        let dd = 1e-24 * mag;
+        // The targets of the half: up to `y_max` and the rounding of the side's choice.
+        let y_hi = y_max + 8.0 * U * mag;
+        let w = c[0].abs().max((y_hi - c[0]).abs());
+        // The target's subtraction (u y), `a0 = c0 - y` (u |a0|), the coefficients (u each, and
+        // `c0`), Estrin's scheme; every bound inflated by 64u for its own rounding.
+        let grow = 1.0 + 64.0 * U;
+        let er = (GAMMA_10 * (w + terms) + U * (y_hi + w + c[0].abs() + terms) + dd) * grow;
+        // `d_j = (j + 1) c_{j+1}` rounds twice (the coefficient, the product).
+        let ed = ((GAMMA_10 + 2.0 * U) * dterms + dd) * grow;
+        // `ER >= 2 tau ED` makes `d >= 2 ED` follow from the certificate.
+        let er = er.max(2.0 * INVERSE_BOUND * ed * grow);
+        let (g0, l0) = Self::guess(&c, [-CENTRE, 0.0], [0.0, c[0]]);
+        let (g1, l1) = Self::guess(&c, [0.0, CENTRE], [c[0], y_max]);
+        let start = estrin7::<false>(&d, -CENTRE) - ed - m2 * (1.0 / 256.0) * grow;
+        let v_lo = if start > 0.0 { V_LO } else { -CENTRE };
+        Half { c, d, guess: [g0, g1], local: [l0, l1], er, ed, m2: 4.0 * m2 * grow, v_lo }
+    }
+
+    /// The first guess of `v(y)` on the quarter `v` in `[vs[0], vs[1]]` (`y` from `ys[0]` to
+    /// `ys[1]`), in powers of the quarter's `w = (y - ys[0]) / (ys[1] - ys[0])`, with `w`'s
+    /// `(scale, offset)`: the polynomial of degree 7 through the points `(w(P(v_i)), v_i)` at the
+    /// Chebyshev–Lobatto nodes `v_i` of the quarter (no inversion needed). Where `P` is far from
+    /// linear on the quarter (its `w` at those nodes crowd at one end) that polynomial can swing far
+    /// outside the quarter between nodes; it is kept only when its Bernstein coefficients (which
+    /// bound it) stay within an eighth of the quarter's width of it. Otherwise the nodes are taken
+    /// at the Lobatto points in `w` instead, each `v_i` found by bisection on `P` (50 steps: rare,
+    /// and only a guess), and the same test applies; failing it again, the guess is linear.
+    fn guess(c: &[f64; 8], vs: [f64; 2], ys: [f64; 2]) -> ([f64; 8], [f64; 2]) {
+        let scale = 1.0 / (ys[1] - ys[0]);
+        let local = [scale, -ys[0] * scale];
+        let linear = [vs[0], vs[1] - vs[0], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        if !(scale > 0.0 && scale.is_finite()) {
+            return (linear, [0.0, 0.0]);
+        }
+        let lobatto =
+            |i: usize, a: f64, b: f64| 0.5 * (a + b) - 0.5 * (b - a) * (i as f64 * core::f64::consts::PI / 7.0).cos();
+        let w_of = |v: f64| (estrin7::<false>(c, v) - ys[0]) * scale;
+        let sane = |g: &[f64; 8]| {
+            let margin = 0.125 * (vs[1] - vs[0]);
+            let b = to_bernstein(g);
+            b.iter().all(|x| *x >= vs[0] - margin && *x <= vs[1] + margin)
+        };
+        let v: [f64; 8] = core::array::from_fn(|i| lobatto(i, vs[0], vs[1]));
+        let mut w: [f64; 8] = v.map(w_of);
+        (w[0], w[7]) = (0.0, 1.0);
+        if let Some(g) = interpolate(&w, &v).filter(sane) {
+            return (g, local);
+        }
+        let w: [f64; 8] = core::array::from_fn(|i| lobatto(i, 0.0, 1.0));
+        let v: [f64; 8] = core::array::from_fn(|i| {
+            let (mut lo, mut hi) = (vs[0], vs[1]);
+            for _ in 0..50 {
+                let mid = 0.5 * (lo + hi);
+                if w_of(mid) < w[i] { lo = mid } else { hi = mid }
+            }
+            0.5 * (lo + hi)
+        });
+        match interpolate(&w, &v).filter(sane) {
+            Some(g) => (g, local),
+            None => (linear, local),
+        }
+    }
+}
+
+/// The Bernstein coefficients (degree 7, on `[0, 1]`) of `sum a_k w^k`:
+/// `b_i = sum_{k <= i} C(i, k) / C(7, k) a_k`.
+fn to_bernstein(a: &[f64; 8]) -> [f64; 8] {
+    use crate::bezier::binomial;
+    core::array::from_fn(|i| (0..=i).map(|k| binomial(i, k) / binomial(7, k) * a[k]).sum())
+}
+
+/// The power coefficients of the polynomial of degree 7 through `(w_i, v_i)` (Newton's divided
+/// differences, expanded), if the `w_i` increase and the result is finite.
+fn interpolate(w: &[f64; 8], v: &[f64; 8]) -> Option<[f64; 8]> {
+    if !w.windows(2).all(|p| p[1] > p[0]) {
+        return None;
+    }
+    let mut dd = *v;
+    for j in 1..8 {
+        for i in (j..8).rev() {
+            dd[i] = (dd[i] - dd[i - 1]) / (w[i] - w[i - j]);
+        }
+    }
+    let mut g = [0.0; 8];
+    g[0] = dd[7];
+    for k in (0..7).rev() {
+        // g <- g (w - w_k) + dd_k
+        for i in (1..8).rev() {
+            g[i] = g[i - 1] - w[k] * g[i];
+        }
+        g[0] = dd[k] - w[k] * g[0];
+    }
+    g.iter().all(|x| x.is_finite()).then_some(g)
+}
+
+impl Inverse {
+    fn new(b: &[f64; 8]) -> Self {
+        let (s0, s1) = (b[0], b[7]);
+        let len = s1 - s0;
+        let tol = 64.0 * U * (s0.abs().max(s1.abs()) + len.abs());
+        let affine = (1..7).all(|i| ((b[i] - s0) - len * (i as f64 / 7.0)).abs() <= tol);
+        // Every map `TimeMap::new` makes increases; were one not to, the argument of the
+        // certificate would not hold: it is then inverted as the line through its ends.
+        if affine || !increasing(b) || !(len > 0.0) || !len.is_finite() {
+            let inv_len = if len > 0.0 && len.is_finite() { 1.0 / len } else { 0.0 };
+            return Inverse { linear: true, inv_len, split: 0.5 * len, ..Default::default() };
+        }
+        // Power coefficients of `sigma - s0` by forward differences (the first exact: TwoSum).
+        let mut diff = [DoubleDouble::ZERO; 8];
+        for i in 0..7 {
+            diff[i] = DoubleDouble::sum(b[i + 1], -b[i]);
+        }
+        let mut a = [DoubleDouble::ZERO; 8];
+        a[1] = diff[0].scale(7.0);
+        for j in 2..8 {
+            for i in 0..8 - j {
+                diff[i] = diff[i + 1] - diff[i];
+            }
+            a[j] = diff[0].scale(crate::bezier::binomial(7, j));
+        }
+        let mag: f64 = a.iter().map(|x| x.hi.abs()).sum::<f64>() + len;
+        // Centred at t = 1/4 (half 0) and at t = 3/4 (half 1, mirrored).
+        let mut c0 = a;
+        shift(&mut c0, 0.25);
+        let mut c3 = c0;
+        shift(&mut c3, 0.5);
+        let full = DoubleDouble::sum(s1, -s0);
+        let mut c1 = [DoubleDouble::ZERO; 8];
+        c1[0] = full - c3[0];
+        for j in 1..8 {
+            c1[j] = if j % 2 == 1 { c3[j] } else { -c3[j] };
+        }
+        // y_max of half 0: P_0(1/2) = sum c0_j 4^-j.
+        let mut mid = c0[7];
+        for j in (0..7).rev() {
+            mid = scale2(mid, 0.25) + c0[j];
+        }
+        let (y0, y1) = (mid.to_f64(), (full - mid).to_f64());
+        Inverse { half: [Half::new(&c0, y0, mag), Half::new(&c1, y1, mag)], split: y0, linear: false, inv_len: 0.0 }
+    }
 }
 
 impl TimeMap {
@@ -194,16 +492,39 @@ impl TimeMap {
         (b[0] * s + b[1] * t, 7.0 * (b[1] - b[0]))
     }
 
-    /// The `t` in `[0, 1]` with `sigma(t) = s` (clamped): Newton's method safeguarded by
-    /// bisection on the increasing map, on `sigma - sigma(0)` so that the residual is resolved
-    /// relative to the segment's own length, not to the magnitude of the time; it stops when a step
-    /// or the residual reaches the rounding level (of the evaluation: `12 u sum |a_k|` for the
-    /// power coefficients `a_k`). A table of `sigma` and `sigma'` at `t = i / 8`
-    /// gives the bracket (the panel holding `s`) and the first guess (the cubic Hermite
-    /// interpolant of the inverse on that panel), close enough that one to three steps reach
-    /// the rounding level (the test `time_map_inversion_steps` counts them).
+    /// The inversion of `s` (module documentation): the half, `x`, the steps taken and whether the
+    /// bound [`INVERSE_BOUND`] is certified. `s` below `sigma(0)` (or NaN) gives `t = 0`, above
+    /// `sigma(1)` gives `t = 1`. On x86_64 CPUs with FMA this runs the fused build, the one the batch
+    /// evaluation ([`TimeMap::locate4_fma`]) matches bit for bit.
+    pub fn locate(&self, s: f64) -> Inversion {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has FMA (checked on the line above).
+            return unsafe { self.locate_fma(s) };
+        }
+        self.locate_with::<false>(s)
+    }
+
+    /// [`TimeMap::locate`] compiled with fused multiply-adds.
+    ///
+    /// # Safety
+    /// The CPU must support FMA (`std::arch::is_x86_feature_detected!("fma")`).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma")]
+    #[inline]
+    pub fn locate_fma(&self, s: f64) -> Inversion {
+        self.locate_with::<true>(s)
+    }
+
+    /// [`TimeMap::locate`] without fused multiply-adds (any CPU).
+    pub fn locate_portable(&self, s: f64) -> Inversion {
+        self.locate_with::<false>(s)
+    }
+
+    /// The `t` in `[0, 1]` with `sigma(t) = s` (clamped), certified to [`INVERSE_BOUND`] as
+    /// [`TimeMap::locate`] reports it; without fused multiply-adds (any CPU).
     pub fn invert(&self, s: f64) -> f64 {
-        self.invert_with::<false>(s).0
+        self.locate_with::<false>(s).t()
     }
 
     /// [`TimeMap::invert`] compiled with fused multiply-adds (x86_64 CPUs with FMA).
@@ -214,68 +535,227 @@ impl TimeMap {
     #[target_feature(enable = "fma")]
     #[inline]
     pub fn invert_fma(&self, s: f64) -> f64 {
-        self.invert_with::<true>(s).0
-    }
-
-    /// [`TimeMap::invert`] with fused multiply-adds, inlined into its caller, which must be
-    /// compiled with the `fma` target feature (a `#[target_feature]` function cannot be
-    /// `#[inline(always)]`, and [`TimeMap::invert_fma`] called per pose costs a call).
-    #[inline(always)]
-    pub(crate) fn invert_fused_inline(&self, s: f64) -> f64 {
-        self.invert_with::<true>(s).0
+        self.locate_with::<true>(s).t()
     }
 
     /// [`TimeMap::invert`] and the number of Newton steps it took.
     pub fn invert_counting(&self, s: f64) -> (f64, usize) {
-        self.invert_with::<false>(s)
+        let r = self.locate_with::<false>(s);
+        (r.t(), r.steps)
+    }
+
+    /// Whether the map is affine, inverted by one multiplication (module documentation).
+    pub fn is_affine(&self) -> bool {
+        self.inverse.linear
     }
 
     #[inline(always)]
-    fn invert_with<const FMA: bool>(&self, s: f64) -> (f64, usize) {
-        let (lo_s, hi_s) = (self.bezier[0], self.bezier[7]);
-        if !(s > lo_s) {
-            return (0.0, 0);
+    pub(crate) fn locate_with<const FMA: bool>(&self, s: f64) -> Inversion {
+        let (s0, s1) = (self.bezier[0], self.bezier[7]);
+        let clamped = |side| Inversion { side, x: 0.0, steps: 0, certified: true };
+        if !(s >= s0) {
+            return clamped(0);
         }
-        if !(s < hi_s) {
-            return (1.0, 0);
+        if !(s <= s1) {
+            return clamped(1);
         }
-        let target = s - lo_s;
         let inv = &self.inverse;
-        if inv.affine_inverse > 0.0 {
-            return ((target * inv.affine_inverse).min(1.0), 0);
+        let y0 = s - s0;
+        let side = usize::from(y0 >= inv.split);
+        let y = if side == 0 { y0 } else { s1 - s };
+        if inv.linear {
+            return Inversion { side, x: (y * inv.inv_len).min(X_MAX), steps: 0, certified: true };
         }
-        // The panel [t_i, t_{i+1}] holding the target brackets the root (the map increases);
-        // the Hermite interpolant of the inverse on it is the first guess.
-        let i = (1..INVERSE_PANELS).filter(|&k| target >= inv.panels[k][0]).count();
-        let [s0, inv_ds, c1, c2, c3] = inv.panels[i];
-        let h = 1.0 / INVERSE_PANELS as f64;
-        let (mut lo, mut hi) = (i as f64 * h, (i + 1) as f64 * h);
-        // `max` before `min`: NaN becomes 0 (`clamp` would keep it).
-        #[allow(clippy::manual_clamp)]
-        let y = ((target - s0) * inv_ds).max(0.0).min(1.0);
-        let mut t = (lo + h * (y * (c1 + y * (c2 + y * c3)))).clamp(lo, hi);
-        for step in 0..60 {
-            let (v, d) = estrin_d1::<FMA>(&inv.value, &inv.slope, t);
-            let r = v - target;
-            if r.abs() <= inv.tolerance {
-                return (t, step);
+        let h = &inv.half[side];
+        let a0 = h.c[0] - y;
+        let q = usize::from(y >= h.c[0]);
+        let w = mad::<FMA>(y, h.local[q][0], h.local[q][1]);
+        let v0 = estrin7::<FMA>(&h.guess[q], w);
+        // The first step is not certified (it seldom would be, and the batch path does not test it:
+        // a test whose outcome varies is a mispredicted branch).
+        let (r, d) = residual::<FMA>(h, a0, v0);
+        let mut v = v0 - r / d;
+        for step in 2..=FAST_STEPS {
+            let (r, d) = residual::<FMA>(h, a0, v);
+            let q = r / d;
+            let next = v - q;
+            // The certificate's argument needs `v` in the clamp range (not clamped on the way: a
+            // clamp would lengthen every pose's chain of dependent operations).
+            if certify::<FMA>(h, q, d) && (h.v_lo..=V_HI).contains(&v) {
+                return Inversion { side, x: next + CENTRE, steps: step, certified: true };
+            }
+            v = next;
+        }
+        Self::safeguarded::<FMA>(h, side, a0, clamp_v(v))
+    }
+
+    /// Newton's method safeguarded by bisection on the bracket `[v_lo, V_HI]` (`P` increases), from
+    /// `v` after the fast steps: until a step is certified, or the residual reaches its rounding
+    /// level `ER` (not certified), or `MAX_STEPS`.
+    #[cold]
+    #[inline(never)]
+    fn safeguarded<const FMA: bool>(h: &Half, side: usize, a0: f64, mut v: f64) -> Inversion {
+        let (mut lo, mut hi) = (h.v_lo, V_HI);
+        v = v.max(lo);
+        for step in FAST_STEPS + 1..=MAX_STEPS {
+            let (r, d) = residual::<FMA>(h, a0, v);
+            let q = r / d;
+            let newton = v - q;
+            let inside = newton >= lo && newton <= hi;
+            if inside && certify::<FMA>(h, q, d) {
+                return Inversion { side, x: newton + CENTRE, steps: step, certified: true };
+            }
+            if !(r.abs() > h.er) {
+                return Inversion { side, x: v + CENTRE, steps: step, certified: false };
             }
             if r < 0.0 {
-                lo = t;
+                lo = v;
             } else {
-                hi = t;
+                hi = v;
             }
-            let mut next = t - r / d;
-            if !(next > lo && next < hi) {
-                next = 0.5 * (lo + hi);
+            let next = if newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+            if next == v {
+                return Inversion { side, x: v + CENTRE, steps: step, certified: false };
             }
-            if (next - t).abs() <= 4.0 * f64::EPSILON {
-                return (next, step + 1);
-            }
-            t = next;
+            v = next;
         }
-        (t, 60)
+        Inversion { side, x: v + CENTRE, steps: MAX_STEPS, certified: false }
     }
+
+    /// [`TimeMap::locate`] of four data parameters at once in the lanes of AVX2 registers, all in
+    /// `[sigma(0), sigma(1)]`: the halves (a bit per lane), the `x` and the lanes certified within
+    /// the fast steps (a bit per lane). A lane certified reproduces [`TimeMap::locate_fma`] bit
+    /// for bit; one that is not must be located again by it (it then continues safeguarded).
+    ///
+    /// # Safety
+    /// The CPU must support AVX2 and FMA ([`crate::pose_kernel::has_avx2_fma`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub fn locate4_fma(&self, s: [f64; 4]) -> (u32, [f64; 4], u32) {
+        use std::arch::x86_64::*;
+        let inv = &self.inverse;
+        // SAFETY: `s` is four readable `f64`.
+        let sv = unsafe { _mm256_loadu_pd(s.as_ptr()) };
+        let y0 = _mm256_sub_pd(sv, _mm256_set1_pd(self.bezier[0]));
+        let upper = _mm256_cmp_pd::<_CMP_GE_OQ>(y0, _mm256_set1_pd(inv.split));
+        let y = _mm256_blendv_pd(y0, _mm256_sub_pd(_mm256_set1_pd(self.bezier[7]), sv), upper);
+        let sides = _mm256_movemask_pd(upper) as u32;
+        let mut out = [0.0; 4];
+        if inv.linear {
+            let x = _mm256_min_pd(_mm256_mul_pd(y, _mm256_set1_pd(inv.inv_len)), _mm256_set1_pd(X_MAX));
+            // SAFETY: `out` is four writable `f64`.
+            unsafe { _mm256_storeu_pd(out.as_mut_ptr(), x) };
+            return (sides, out, 0b1111);
+        }
+        let [h0, h1] = &inv.half;
+        let quarter = _mm256_blendv_pd(_mm256_set1_pd(h0.c[0]), _mm256_set1_pd(h1.c[0]), upper);
+        let second = _mm256_cmp_pd::<_CMP_GE_OQ>(y, quarter);
+        let quarters = _mm256_movemask_pd(second) as u32;
+        let (x, done) = match (sides, quarters) {
+            // Every lane in one half and one quarter (almost every group of times in order): the
+            // coefficients are broadcast from memory where they are used.
+            (0 | 0b1111, 0 | 0b1111) => {
+                let h = &inv.half[(sides & 1) as usize];
+                let q = (quarters & 1) as usize;
+                let k = [h.local[q][0], h.local[q][1], h.er, h.ed, h.m2, h.v_lo];
+                newton4(
+                    |j| _mm256_set1_pd(h.c[j]),
+                    |j| _mm256_set1_pd(h.d[j]),
+                    |j| _mm256_set1_pd(h.guess[q][j]),
+                    |j| _mm256_set1_pd(k[j]),
+                    y,
+                )
+            }
+            _ => {
+                let pick = |a: f64, b: f64| _mm256_blendv_pd(_mm256_set1_pd(a), _mm256_set1_pd(b), upper);
+                let pick4 = |a: [f64; 4]| {
+                    let q0 = _mm256_blendv_pd(_mm256_set1_pd(a[0]), _mm256_set1_pd(a[1]), second);
+                    let q1 = _mm256_blendv_pd(_mm256_set1_pd(a[2]), _mm256_set1_pd(a[3]), second);
+                    _mm256_blendv_pd(q0, q1, upper)
+                };
+                let quad = |f: fn(&Half, usize) -> f64| pick4([f(h0, 0), f(h0, 1), f(h1, 0), f(h1, 1)]);
+                let c: [__m256d; 8] = core::array::from_fn(|j| pick(h0.c[j], h1.c[j]));
+                let d: [__m256d; 8] = core::array::from_fn(|j| pick(h0.d[j], h1.d[j]));
+                let g: [__m256d; 8] =
+                    core::array::from_fn(|j| pick4([h0.guess[0][j], h0.guess[1][j], h1.guess[0][j], h1.guess[1][j]]));
+                let k = [
+                    quad(|h, q| h.local[q][0]),
+                    quad(|h, q| h.local[q][1]),
+                    pick(h0.er, h1.er),
+                    pick(h0.ed, h1.ed),
+                    pick(h0.m2, h1.m2),
+                    pick(h0.v_lo, h1.v_lo),
+                ];
+                newton4(|j| c[j], |j| d[j], |j| g[j], |j| k[j], y)
+            }
+        };
+        let x = _mm256_add_pd(x, _mm256_set1_pd(CENTRE));
+        // SAFETY: `out` is four writable `f64`.
+        unsafe { _mm256_storeu_pd(out.as_mut_ptr(), x) };
+        (sides, out, _mm256_movemask_pd(done) as u32)
+    }
+}
+
+/// The guess and the steps of [`TimeMap::locate4_fma`] on four lanes (those of
+/// [`TimeMap::locate`], operation for operation), the coefficients of each lane's half given by
+/// `c(j)` (`c_j`), `d(j)` (`d_j`), `g(j)` (the guess's) and `k(j)`
+/// (`w`'s scale and offset, `ER`, `ED`, `4 M2`, `v_lo`): each lane's certified `v` (before adding `1/4`)
+/// and the certified lanes.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+fn newton4(
+    c: impl Fn(usize) -> std::arch::x86_64::__m256d,
+    d: impl Fn(usize) -> std::arch::x86_64::__m256d,
+    g: impl Fn(usize) -> std::arch::x86_64::__m256d,
+    k: impl Fn(usize) -> std::arch::x86_64::__m256d,
+    y: std::arch::x86_64::__m256d,
+) -> (std::arch::x86_64::__m256d, std::arch::x86_64::__m256d) {
+    use std::arch::x86_64::*;
+    let fma = |a, b, c| _mm256_fmadd_pd(a, b, c);
+    let w = fma(y, k(0), k(1));
+    let w2 = _mm256_mul_pd(w, w);
+    let w4 = _mm256_mul_pd(w2, w2);
+    let v0 = fma(fma(fma(g(7), w, g(6)), w2, fma(g(5), w, g(4))), w4, fma(fma(g(3), w, g(2)), w2, fma(g(1), w, g(0))));
+    let a0 = _mm256_sub_pd(c(0), y);
+    // `(P(v) - y, P'(v))`.
+    let residual = |v: __m256d| {
+        let v2 = _mm256_mul_pd(v, v);
+        let v4 = _mm256_mul_pd(v2, v2);
+        let r = fma(fma(fma(c(7), v, c(6)), v2, fma(c(5), v, c(4))), v4, fma(fma(c(3), v, c(2)), v2, fma(c(1), v, a0)));
+        let dr = fma(fma(d(6), v2, fma(d(5), v, d(4))), v4, fma(fma(d(3), v, d(2)), v2, fma(d(1), v, d(0))));
+        (r, dr)
+    };
+    // The first step, not certified.
+    let v1 = {
+        let (r, dr) = residual(v0);
+        _mm256_sub_pd(v0, _mm256_div_pd(r, dr))
+    };
+    // A Newton step and its certificate, on `(v, x, done)`: a lane certified earlier keeps its
+    // result `x`.
+    let step = |(v, x, done): (__m256d, __m256d, __m256d)| {
+        let (r, dr) = residual(v);
+        let q = _mm256_div_pd(r, dr);
+        let next = _mm256_sub_pd(v, q);
+        let abs = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX));
+        let eta = fma(_mm256_set1_pd(ETA_FACTOR), _mm256_and_pd(q, abs), _mm256_set1_pd(2.0 * INVERSE_BOUND));
+        let lhs = fma(_mm256_mul_pd(k(4), eta), eta, fma(eta, k(3), k(2)));
+        let inside =
+            _mm256_and_pd(_mm256_cmp_pd::<_CMP_GE_OQ>(v, k(5)), _mm256_cmp_pd::<_CMP_LE_OQ>(v, _mm256_set1_pd(V_HI)));
+        let ok = _mm256_and_pd(_mm256_cmp_pd::<_CMP_LE_OQ>(lhs, _mm256_mul_pd(_mm256_set1_pd(CERT_RHS), dr)), inside);
+        (next, _mm256_blendv_pd(x, next, _mm256_andnot_pd(done, ok)), _mm256_or_pd(done, ok))
+    };
+    // The first Newton step without a branch (it certifies almost every lane), then more only if
+    // needed.
+    let mut state = step((v1, _mm256_setzero_pd(), _mm256_setzero_pd()));
+    for _ in 3..=FAST_STEPS {
+        if _mm256_movemask_pd(state.2) == 0b1111 {
+            break;
+        }
+        state = step(state);
+    }
+    (state.1, state.2)
 }
 
 #[cfg(test)]
