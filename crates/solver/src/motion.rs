@@ -22,6 +22,83 @@ use crate::trajectory::RationalBezier8;
 use crate::translation::translation_control_points;
 use glam::{DQuat, DVec3, DVec4};
 
+/// The body of [`Motion::poses_at_times_fma`] and [`Motion::poses_at_times_avx512`]: one source,
+/// compiled for two sets of target features, each with its module of the four-lane inversion.
+#[cfg(target_arch = "x86_64")]
+macro_rules! poses_at_times_body {
+    ($this:ident, $times:ident, $out:ident, $lanes:path) => {{
+        use $lanes as lanes;
+        let (times, out): (&[f64], &mut [Pose]) = ($times, $out);
+        use std::arch::x86_64::*;
+        let m = times.len().min(out.len());
+        let (times, out) = (&times[..m], &mut out[..m]);
+        let p = &$this.data.param;
+        let inv_scale = 1.0 / $this.time_scale;
+        let (offset, scale) = (_mm256_set1_pd($this.time_offset), _mm256_set1_pd(inv_scale));
+        let mut l = 1;
+        let mut seg = [0usize; BLOCK];
+        let mut side = [0usize; BLOCK];
+        let mut xs = [0.0f64; BLOCK];
+        for (tb, ob) in times.chunks(BLOCK).zip(out.chunks_mut(BLOCK)) {
+            let mut groups = tb.chunks_exact(4);
+            let mut k = 0;
+            for t4 in &mut groups {
+                // SAFETY: `t4` holds four readable `f64`.
+                let sv = _mm256_mul_pd(_mm256_sub_pd(unsafe { _mm256_loadu_pd(t4.as_ptr()) }, offset), scale);
+                let mut s = [0.0; 4];
+                // SAFETY: `s` is four writable `f64`.
+                unsafe { _mm256_storeu_pd(s.as_mut_ptr(), sv) };
+                let inside = _mm256_and_pd(
+                    _mm256_cmp_pd::<_CMP_LE_OQ>(_mm256_set1_pd(p[l - 1]), sv),
+                    _mm256_cmp_pd::<_CMP_LT_OQ>(sv, _mm256_set1_pd(p[l])),
+                );
+                if _mm256_movemask_pd(inside) == 0b1111 {
+                    let map = &$this.segments[l - 1].time_map;
+                    let (sides, xv, certified) = lanes::locate4(map, sv);
+                    // Through a small array lane by lane: measured faster than one vector store
+                    // into `xs` (which the poses read back 8 bytes at a time).
+                    let mut x = [0.0; 4];
+                    // SAFETY: `x` is four writable `f64`.
+                    unsafe { _mm256_storeu_pd(x.as_mut_ptr(), xv) };
+                    for j in 0..4 {
+                        (seg[k + j], side[k + j], xs[k + j]) = (l - 1, (sides >> j & 1) as usize, x[j]);
+                    }
+                    // Rare (one lane in a few hundred): tested once per group, as a branch taken
+                    // seldom is predicted well.
+                    if certified != 0b1111 {
+                        for j in (0..4).filter(|j| certified >> j & 1 == 0) {
+                            let inv = map.locate_with::<true>(s[j]);
+                            (side[k + j], xs[k + j]) = (inv.side, inv.x);
+                        }
+                    }
+                } else {
+                    for j in 0..4 {
+                        let (i, inv) = $this.locate_param::<true>(s[j], &mut l);
+                        (seg[k + j], side[k + j], xs[k + j]) = (i, inv.side, inv.x);
+                    }
+                }
+                k += 4;
+            }
+            for time in groups.remainder() {
+                let (i, inv) = $this.locate_param::<true>($this.data_param(*time, inv_scale), &mut l);
+                (seg[k], side[k], xs[k]) = (i, inv.side, inv.x);
+                k += 1;
+            }
+            for (j, o) in ob.iter_mut().enumerate() {
+                let inv = Inversion { side: side[j], x: xs[j], steps: 0, certified: true };
+                $this.write_at_inversion_fma(seg[j], inv, o);
+            }
+        }
+    }};
+}
+
+/// Whether this CPU has AVX-512F and AVX-512VL (checked once, then a cached load).
+#[cfg(target_arch = "x86_64")]
+#[inline]
+fn has_avx512() -> bool {
+    std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl")
+}
+
 /// Times per block of [`Motion::poses_at_times`] on AVX2/FMA CPUs (located first, then posed).
 const BLOCK: usize = 64;
 
@@ -438,6 +515,10 @@ impl Motion {
     pub fn poses_at_times(&self, times: &[f64], out: &mut [Pose]) {
         #[cfg(target_arch = "x86_64")]
         if has_avx2_fma() {
+            if has_avx512() {
+                // SAFETY: the CPU has AVX2, FMA, AVX-512F and AVX-512VL (checked at run time).
+                return unsafe { self.poses_at_times_avx512(times, out) };
+            }
             // SAFETY: the CPU has AVX2 and FMA (checked at run time).
             return unsafe { self.poses_at_times_fma(times, out) };
         }
@@ -459,61 +540,17 @@ impl Motion {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn poses_at_times_fma(&self, times: &[f64], out: &mut [Pose]) {
-        use std::arch::x86_64::*;
-        let m = times.len().min(out.len());
-        let (times, out) = (&times[..m], &mut out[..m]);
-        let p = &self.data.param;
-        let inv_scale = 1.0 / self.time_scale;
-        let (offset, scale) = (_mm256_set1_pd(self.time_offset), _mm256_set1_pd(inv_scale));
-        let mut l = 1;
-        let mut seg = [0usize; BLOCK];
-        let mut side = [0usize; BLOCK];
-        let mut xs = [0.0f64; BLOCK];
-        for (tb, ob) in times.chunks(BLOCK).zip(out.chunks_mut(BLOCK)) {
-            let mut groups = tb.chunks_exact(4);
-            let mut k = 0;
-            for t4 in &mut groups {
-                // SAFETY: `t4` holds four readable `f64`.
-                let sv = _mm256_mul_pd(_mm256_sub_pd(unsafe { _mm256_loadu_pd(t4.as_ptr()) }, offset), scale);
-                let mut s = [0.0; 4];
-                // SAFETY: `s` is four writable `f64`.
-                unsafe { _mm256_storeu_pd(s.as_mut_ptr(), sv) };
-                let inside = _mm256_and_pd(
-                    _mm256_cmp_pd::<_CMP_LE_OQ>(_mm256_set1_pd(p[l - 1]), sv),
-                    _mm256_cmp_pd::<_CMP_LT_OQ>(sv, _mm256_set1_pd(p[l])),
-                );
-                if _mm256_movemask_pd(inside) == 0b1111 {
-                    let map = &self.segments[l - 1].time_map;
-                    let (sides, x, certified) = map.locate4_fma(s);
-                    for j in 0..4 {
-                        (seg[k + j], side[k + j], xs[k + j]) = (l - 1, (sides >> j & 1) as usize, x[j]);
-                    }
-                    // Rare (one lane in a few hundred): tested once per group, as a branch taken
-                    // seldom is predicted well.
-                    if certified != 0b1111 {
-                        for j in (0..4).filter(|j| certified >> j & 1 == 0) {
-                            let inv = map.locate_with::<true>(s[j]);
-                            (side[k + j], xs[k + j]) = (inv.side, inv.x);
-                        }
-                    }
-                } else {
-                    for j in 0..4 {
-                        let (i, inv) = self.locate_param::<true>(s[j], &mut l);
-                        (seg[k + j], side[k + j], xs[k + j]) = (i, inv.side, inv.x);
-                    }
-                }
-                k += 4;
-            }
-            for time in groups.remainder() {
-                let (i, inv) = self.locate_param::<true>(self.data_param(*time, inv_scale), &mut l);
-                (seg[k], side[k], xs[k]) = (i, inv.side, inv.x);
-                k += 1;
-            }
-            for (j, o) in ob.iter_mut().enumerate() {
-                let inv = Inversion { side: side[j], x: xs[j], steps: 0, certified: true };
-                self.write_at_inversion_fma(seg[j], inv, o);
-            }
-        }
+        poses_at_times_body!(self, times, out, crate::timing::lanes_avx2)
+    }
+
+    /// [`Motion::poses_at_times_fma`] compiled with AVX-512 (F and VL) as well, for CPUs that have
+    /// it: the same 256-bit operations, with AVX-512's 32 vector registers and embedded broadcasts
+    /// (a coefficient's load folds into its multiply-add) — the same results, bit for bit, in fewer
+    /// instructions.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+    fn poses_at_times_avx512(&self, times: &[f64], out: &mut [Pose]) {
+        poses_at_times_body!(self, times, out, crate::timing::lanes_avx512)
     }
 
     /// The segment `l` with `p[l-1] <= s < p[l]` for a data parameter `s` strictly inside
@@ -653,5 +690,50 @@ fn fallback(data: &Prepared, l: usize, failure: Option<SegmentFailure>) -> Motio
         w_bezier: None,
         failure,
         time_map: TimeMap::linear(data.param[l - 1], data.param[l]),
+    }
+}
+
+#[cfg(test)]
+mod time_tests {
+    use super::*;
+
+    /// Both SIMD builds of `poses_at_times` (whichever this CPU does not dispatch to is tested here)
+    /// give the single pose by time bit for bit, on a motion with strongly curved time maps and on
+    /// one of affine maps, in order and scrambled (segments change within groups of four).
+    #[test]
+    #[allow(clippy::unwrap_used)]
+    fn every_batch_build_equals_the_single_pose() {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if !has_avx2_fma() {
+                return;
+            }
+            let p = crate::examples::smooth_motion_project(80, 0.5, 50.0);
+            let alone = Project {
+                keyframes: p
+                    .keyframes
+                    .iter()
+                    .map(|k| crate::project::Keyframe { time: k.time, ..crate::project::Keyframe::pose(k.q, k.c) })
+                    .collect(),
+                ..Project::default()
+            };
+            for m in [Motion::new(&p).unwrap(), Motion::new(&alone).unwrap()] {
+                let (t0, t1) = m.time_range();
+                let mut times: Vec<f64> = (0..=4003).map(|i| t0 - 0.3 + (t1 - t0 + 0.6) * i as f64 / 4003.0).collect();
+                for pass in 0..2 {
+                    let single: Vec<Pose> = times.iter().map(|t| m.pose_at_time(*t)).collect();
+                    let mut out = vec![Pose::default(); times.len()];
+                    // SAFETY: AVX2 and FMA checked above.
+                    unsafe { m.poses_at_times_fma(&times, &mut out) };
+                    assert_eq!(out, single, "AVX2 build, pass {pass}");
+                    if has_avx512() {
+                        // SAFETY: AVX-512F and AVX-512VL checked on the line above.
+                        unsafe { m.poses_at_times_avx512(&times, &mut out) };
+                        assert_eq!(out, single, "AVX-512 build, pass {pass}");
+                    }
+                    times.sort_by(|a, b| (a * 7.3).sin().total_cmp(&(b * 7.3).sin()));
+                }
+            }
+        }
     }
 }

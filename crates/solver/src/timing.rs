@@ -28,10 +28,11 @@
 //!   half the segment's length `s1 - s0`, against 50–190 times it for the power form in `t` on
 //!   `[0, 1]` (the cancellation of a strongly curved map): the rounding of a residual is 100 times
 //!   smaller, which is what brings `1e-13` within reach. The coefficients come from the Bernstein
-//!   coefficients by forward differences (the first exact, by TwoSum) and two Taylor shifts (by
-//!   1/4, then by 1/2: exact scalings) in double-double ([`crate::ddouble`]), rounded once: each is
-//!   the coefficient of the stored map to `u` relative (`u = 2^-53`), the double-double error
-//!   (about 120 operations of `3u^2`) bounded by `1e-24` of their magnitude.
+//!   coefficients by forward differences (the first exact, by TwoSum; half 1 from the coefficients
+//!   reversed) and a Taylor shift by 1/4 (exact scalings), in pairs of `f64` with Dekker's additions
+//!   (error at most `3u^2` of the operands' magnitude), rounded once: each is the coefficient of
+//!   the stored map to `u` relative (`u = 2^-53`), the pairs' error (about 90 operations) bounded
+//!   by `1e-24` of the largest magnitude.
 //! - **A first guess per quarter** (`x` below or above 1/4, i.e. `y` below or above `P(1/4)`): the
 //!   polynomial of degree 7 in the quarter's normalised target `w` through the points
 //!   `(w(P(v_i)), v_i)` at the Chebyshev–Lobatto nodes `v_i` of the quarter — no inversion needed;
@@ -48,26 +49,29 @@
 //! A target is solved from the guess `v_0` by Newton steps `v_{k+1} = v_k - r/d`, `r = P(v_k) - y`,
 //! `d = P'(v_k)`. The first step is taken unchecked; every later one is **certified a posteriori**
 //! when `v_k` lies in the range where `P` is proved increasing (`[v_lo, 1/4 + 1/256]`, `v_lo` the
-//! lower end `-1/4 - 1/256` where `P' > 0` is proved below `x = 0`, else `-1/4`) and, with
-//! `delta = |r/d|` as computed and `eta = 2.001 delta + 2 tau`,
+//! lower end `-1/4 - 1/256` where `P' > 0` is proved below `x = 0`, else `-1/4`), `d > 0`, and,
+//! with `a = 2.001 (|r| + tau d)` (that is `eta d` for `eta = 2.001 (|r|/d + tau)`),
 //!
-//! `ER + eta ED + 4 M2 eta^2 <= (tau - 4u)(1 - 8u) d`,   `tau = 1e-13`:
+//! `ER d^2 + a ED d + 4 M2 a^2 <= (tau - 4u)(1 - 16u) d^3`,   `tau = 1e-13`
 //!
-//! then `|x_{k+1} - x*| <= tau` for the exact root `x*` of the stored map at the given `s`. Why:
-//! the check gives `ER <= tau d`, and `ER >= 2 tau ED` by construction, so `d >= 2 ED` and the exact
-//! derivative `p = P'(v_k) >= d/2`; the exact step `eta_0 = |r_exact / p|` is then at most `eta`.
-//! With `4 M2 eta^2 <= tau d` and `eta >= 2 tau`, `M2 eta / p <= 1/4`: within `p / (2 M2)` of `v_k`
-//! the slope stays above `p / 2`, so `P` moves by more than the residual there and, `P` being
-//! monotone on the range, the root lies within `2 eta` of `v_k`; Taylor's remainder puts the exact
-//! Newton point within `M2 (2 eta)^2 / (2p) <= 4 M2 eta^2 / d` of the root. The computed step
-//! differs from the exact one by at most `(ER + eta ED) / d` and three roundings (the quotient, the
-//! difference, the final `x = v + 1/4`: `4u` with room); `1 - 8u` covers the rounding of the check
-//! itself. The check does not depend on how good the guess was: it fails, and the iteration goes
-//! on, until a step is short enough. On the benchmark motion the second step certifies 99.2% of
-//! the poses (the guesses are within about `1e-3`). A target not certified within four steps
-//! continues with Newton's method safeguarded by bisection, which stops certified or at the
-//! residual's rounding level (`|r| <= ER`, reported as not certified: only where `sigma'` is so small
-//! that `ER / sigma'` exceeds `tau`; the residual is then as small as `f64` can make it).
+//! (the check `ER + eta ED + 4 M2 eta^2 <= (tau - 4u)(1 - 16u) d` multiplied by `d^2`, so that it
+//! needs no quotient and runs beside the step's division): then `|x_{k+1} - x*| <= tau` for the
+//! exact root `x*` of the stored map at the given `s`. Why: the check gives `ER <= tau d`, and
+//! `ER >= 2 tau ED` by construction, so `d >= 2 ED` and the exact derivative `p = P'(v_k) >= d/2`;
+//! the exact step `|r_exact / p| <= 2 (|r| + ER) / d` is then at most `eta`. With
+//! `4 M2 eta^2 <= tau d` and `eta >= 2 tau`, `M2 eta / p <= 1/4`: within `p / (2 M2)` of `v_k` the
+//! slope stays above `p / 2`, so `P` moves by more than the residual there and, `P` being monotone
+//! on the range, the root lies within `2 eta` of `v_k`; Taylor's remainder puts the exact Newton
+//! point within `M2 (2 eta)^2 / (2p) <= 4 M2 eta^2 / d` of the root. The computed step differs
+//! from the exact one by at most `(ER + eta ED) / d` and three roundings (the quotient, the
+//! difference, the final `x = v + 1/4`: `4u` with room); `1 - 16u` covers the rounding of the
+//! check itself (at most five roundings a term). The check does not depend on how good the guess
+//! was: it fails, and the iteration goes on, until a step is short enough. On the benchmark motion
+//! the second step certifies 99.2% of the poses (the guesses are within about `1e-4`). A target not
+//! certified within four steps continues with Newton's method safeguarded by bisection, which
+//! stops certified or at the residual's rounding level (`|r| <= ER`, reported as not certified:
+//! only where `sigma'` is so small that `ER / sigma'` exceeds `tau`; the residual is then as small
+//! as `f64` can make it).
 //!
 //! **Affine maps** (every segment of the spline estimator, and the linear fallback) are inverted by
 //! one multiplication: a map is affine when each Bernstein coefficient is within
@@ -78,10 +82,11 @@
 //! The pose kernel ([`crate::pose_kernel`]) takes the half and `x` directly (`t = x` or `1 - x`),
 //! so evaluation by time never rounds `1 - x` (only [`Inversion::t`] does, one rounding more).
 //! [`TimeMap::locate4_fma`] runs the same operations on four targets in the lanes of AVX2
-//! registers, bit for bit: a lane certified at step `k` keeps that step's result.
+//! registers, bit for bit: a lane certified at step `k` keeps that step's result (the same source
+//! is also compiled for AVX-512, [`TimeMap::locate4_avx512`]: its 32 registers and embedded
+//! broadcasts, the same 256-bit arithmetic).
 
 use crate::ddouble::DoubleDouble;
-use crate::real::Real;
 use serde::Serialize;
 
 /// Which map a segment uses.
@@ -128,10 +133,12 @@ const X_MAX: f64 = CENTRE + V_HI;
 const FAST_STEPS: usize = 4;
 /// Steps of the safeguarded continuation at most.
 const MAX_STEPS: usize = 64;
-/// `eta = ETA_FACTOR delta + 2 tau` (module documentation).
+/// `eta d = ETA_FACTOR (|r| + tau d)` (module documentation).
 const ETA_FACTOR: f64 = 2.001;
-/// The right-hand side factor of the certificate: `(tau - 4u)(1 - 8u)`.
-const CERT_RHS: f64 = (INVERSE_BOUND - 4.0 * U) * (1.0 - 8.0 * U);
+/// `ETA_FACTOR tau`.
+const ETA_TAU: f64 = ETA_FACTOR * INVERSE_BOUND;
+/// The right-hand side factor of the certificate: `(tau - 4u)(1 - 16u)`.
+const CERT_RHS: f64 = (INVERSE_BOUND - 4.0 * U) * (1.0 - 16.0 * U);
 /// `gamma_10 = 10u / (1 - 10u)`: Estrin's scheme of degree 7 rounds each term at most 10 times
 /// without fused multiply-adds (7 with them; one constant serves both builds).
 const GAMMA_10: f64 = 10.0 * U / (1.0 - 10.0 * U);
@@ -225,11 +232,11 @@ fn residual<const FMA: bool>(h: &Half, a0: f64, v: f64) -> (f64, f64) {
 
 /// The certificate of the step `q = r / d` (module documentation).
 #[inline(always)]
-fn certify<const FMA: bool>(h: &Half, q: f64, d: f64) -> bool {
+fn certify<const FMA: bool>(h: &Half, r: f64, d: f64) -> bool {
     let m = mad::<FMA>;
-    let eta = m(ETA_FACTOR, q.abs(), 2.0 * INVERSE_BOUND);
-    let lhs = m(h.m2 * eta, eta, m(eta, h.ed, h.er));
-    lhs <= CERT_RHS * d
+    let a = m(ETA_FACTOR, r.abs(), ETA_TAU * d);
+    let lhs = m(m(h.er, d, a * h.ed), d, h.m2 * a * a);
+    d > 0.0 && lhs <= CERT_RHS * d * (d * d)
 }
 
 /// `v` clamped to `[V_LO, V_HI]` (NaN to `V_LO`: `max` returns the other operand).
@@ -239,28 +246,118 @@ fn clamp_v(v: f64) -> f64 {
     v.max(V_LO).min(V_HI)
 }
 
-/// `x * 2^k` for a double-double (exact: a power of two).
-fn scale2(x: DoubleDouble, h: f64) -> DoubleDouble {
-    DoubleDouble { hi: x.hi * h, lo: x.lo * h }
+/// Two unevaluated sums `hi + lo`, one per half (lane 0: the map from `t = 0`; lane 1: from
+/// `t = 1`), for the conversion of the Bernstein coefficients: each operation acts on both lanes
+/// (which the compiler pairs into SSE2 instructions). The additions are Dekker's (TwoSum of the
+/// leading parts, the trailing parts added, FastTwoSum), whose error is at most
+/// `3u^2 (|a| + |b|)` — absolute, in the operands' magnitude, which is all the bound of
+/// [`Half::new`] needs (it counts `1e-24` of the largest magnitude), at half the cost of the
+/// relative-accurate addition of [`crate::ddouble`].
+#[derive(Clone, Copy, Debug, Default)]
+struct Pair {
+    hi: [f64; 2],
+    lo: [f64; 2],
+}
+
+/// Knuth's TwoSum: `a + b = s + e` exactly.
+#[inline(always)]
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
+}
+
+impl Pair {
+    /// The exact `a - b`, lane by lane.
+    #[inline(always)]
+    fn diff(a: [f64; 2], b: [f64; 2]) -> Self {
+        let mut r = Pair::default();
+        for k in 0..2 {
+            (r.hi[k], r.lo[k]) = two_sum(a[k], -b[k]);
+        }
+        r
+    }
+    #[inline(always)]
+    fn add(self, b: Pair) -> Pair {
+        let mut r = Pair::default();
+        for k in 0..2 {
+            let (s, e) = two_sum(self.hi[k], b.hi[k]);
+            let e = e + (self.lo[k] + b.lo[k]);
+            r.hi[k] = s + e;
+            r.lo[k] = e - (r.hi[k] - s);
+        }
+        r
+    }
+    #[inline(always)]
+    fn neg(self) -> Pair {
+        Pair { hi: self.hi.map(|x| -x), lo: self.lo.map(|x| -x) }
+    }
+    /// Times a power of two (exact).
+    #[inline(always)]
+    fn scale2(self, h: f64) -> Pair {
+        Pair { hi: self.hi.map(|x| x * h), lo: self.lo.map(|x| x * h) }
+    }
+    /// Times a small integer `k` (the leading product exact by Dekker's TwoProduct).
+    #[inline(always)]
+    fn times(self, k: f64) -> Pair {
+        let mut p = Pair::default();
+        for l in 0..2 {
+            let t = DoubleDouble::product(self.hi[l], k);
+            (p.hi[l], p.lo[l]) = (t.hi, t.lo + self.lo[l] * k);
+        }
+        // Renormalise (FastTwoSum), as the additions expect.
+        let mut r = Pair::default();
+        for l in 0..2 {
+            r.hi[l] = p.hi[l] + p.lo[l];
+            r.lo[l] = p.lo[l] - (r.hi[l] - p.hi[l]);
+        }
+        r
+    }
+    /// Lane `k` rounded to `f64`.
+    fn value(self, k: usize) -> f64 {
+        self.hi[k] + self.lo[k]
+    }
 }
 
 /// Taylor shift `p(v) -> p(v + h)` in place (Horner's scheme, `h` a power of two: exact scaling).
-fn shift(a: &mut [DoubleDouble; 8], h: f64) {
+fn shift(a: &mut [Pair; 8], h: f64) {
     for k in 0..7 {
         for i in (k..7).rev() {
-            a[i] += scale2(a[i + 1], h);
+            a[i] = a[i].add(a[i + 1].scale2(h));
         }
     }
 }
 
+/// `C(7, j)`.
+const BINOMIAL_7: [f64; 8] = [1.0, 7.0, 21.0, 35.0, 35.0, 21.0, 7.0, 1.0];
+
+/// The nodes of the first guess (degree 7: with degree 5, one target in 16 needs a third step on
+/// the benchmark motion, against one in 200).
+const GUESS_NODES: usize = 8;
+/// The Chebyshev–Lobatto nodes of degree 7 on `[0, 1]`: `(1 - cos(i pi / 7)) / 2`.
+const LOBATTO: [f64; GUESS_NODES] = [
+    0.0,
+    0.049_515_566_048_790_43,
+    0.188_255_099_070_633_2,
+    0.388_739_533_021_842_6,
+    0.611_260_466_978_157_4,
+    0.811_744_900_929_366_8,
+    0.950_484_433_951_209_6,
+    1.0,
+];
+
 impl Half {
-    /// A half from its exact centred coefficients (double-double), its range `y_max = P(1/2)` and
+    /// A half from its centred coefficients (rounded once from the exact ones), its range `y_max = P(1/2)` and
     /// the magnitude `mag` of the double-double work (for its error term).
-    fn new(exact: &[DoubleDouble; 8], y_max: f64, mag: f64) -> Self {
-        let c: [f64; 8] = exact.map(|x| x.hi + x.lo);
+    fn new(c: &[f64; 8], y_max: f64, mag: f64) -> Self {
+        let c = *c;
         let d: [f64; 8] = core::array::from_fn(|j| if j < 7 { (j + 1) as f64 * c[j + 1] } else { 0.0 });
-        let r = V_HI;
-        let pow = |j: usize| r.powi(j as i32);
+        let mut powers = [1.0; 8];
+        for j in 1..8 {
+            powers[j] = powers[j - 1] * V_HI;
+        }
+        // `V_HI^j` rounded up to cover its rounding (`j` products).
+        let pow = |j: usize| powers[j] * (1.0 + 8.0 * U);
         let terms: f64 = (1..8).map(|j| c[j].abs() * pow(j)).sum();
         let dterms: f64 = (0..7).map(|j| d[j].abs() * pow(j)).sum();
         let m2: f64 = (2..8).map(|j| (j * (j - 1)) as f64 * c[j].abs() * pow(j - 2)).sum::<f64>() * (1.0 + 4.0 * U);
@@ -278,83 +375,159 @@ impl Half {
         let ed = ((GAMMA_10 + 2.0 * U) * dterms + dd) * grow;
         // `ER >= 2 tau ED` makes `d >= 2 ED` follow from the certificate.
         let er = er.max(2.0 * INVERSE_BOUND * ed * grow);
-        let (g0, l0) = Self::guess(&c, [-CENTRE, 0.0], [0.0, c[0]]);
-        let (g1, l1) = Self::guess(&c, [0.0, CENTRE], [c[0], y_max]);
         let start = estrin7::<false>(&d, -CENTRE) - ed - m2 * (1.0 / 256.0) * grow;
         let v_lo = if start > 0.0 { V_LO } else { -CENTRE };
-        Half { c, d, guess: [g0, g1], local: [l0, l1], er, ed, m2: 4.0 * m2 * grow, v_lo }
+        // The guesses are filled in by `guesses`, four quarters at once.
+        Half { c, d, guess: [[0.0; 8]; 2], local: [[0.0; 2]; 2], er, ed, m2: 4.0 * m2 * grow, v_lo }
     }
 
-    /// The first guess of `v(y)` on the quarter `v` in `[vs[0], vs[1]]` (`y` from `ys[0]` to
-    /// `ys[1]`), in powers of the quarter's `w = (y - ys[0]) / (ys[1] - ys[0])`, with `w`'s
-    /// `(scale, offset)`: the polynomial of degree 7 through the points `(w(P(v_i)), v_i)` at the
-    /// Chebyshev–Lobatto nodes `v_i` of the quarter (no inversion needed). Where `P` is far from
-    /// linear on the quarter (its `w` at those nodes crowd at one end) that polynomial can swing far
-    /// outside the quarter between nodes; it is kept only when its Bernstein coefficients (which
-    /// bound it) stay within an eighth of the quarter's width of it. Otherwise the nodes are taken
-    /// at the Lobatto points in `w` instead, each `v_i` found by bisection on `P` (50 steps: rare,
-    /// and only a guess), and the same test applies; failing it again, the guess is linear.
-    fn guess(c: &[f64; 8], vs: [f64; 2], ys: [f64; 2]) -> ([f64; 8], [f64; 2]) {
-        let scale = 1.0 / (ys[1] - ys[0]);
-        let local = [scale, -ys[0] * scale];
+    /// The first guess of [`guesses`] where the interpolation at nodes in `v` swings out of the
+    /// quarter `v` in `[vs[0], vs[1]]` (`y` from `ys[0]` to `ys[1]`): the nodes at the Lobatto
+    /// points in `w` instead, each inner `v_i` found by bisection on `P` (32 steps, to `2^-34` of
+    /// the quarter: one quarter in 200 needs this, and it is only a guess), kept under the same
+    /// test; failing it again, the line.
+    #[cold]
+    fn guess_by_bisection(c: &[f64; 8], vs: [f64; 2], ys: [f64; 2]) -> [f64; 8] {
         let linear = [vs[0], vs[1] - vs[0], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let scale = 1.0 / (ys[1] - ys[0]);
         if !(scale > 0.0 && scale.is_finite()) {
-            return (linear, [0.0, 0.0]);
+            return linear;
         }
-        let lobatto =
-            |i: usize, a: f64, b: f64| 0.5 * (a + b) - 0.5 * (b - a) * (i as f64 * core::f64::consts::PI / 7.0).cos();
         let w_of = |v: f64| (estrin7::<false>(c, v) - ys[0]) * scale;
-        let sane = |g: &[f64; 8]| {
-            let margin = 0.125 * (vs[1] - vs[0]);
-            let b = to_bernstein(g);
-            b.iter().all(|x| *x >= vs[0] - margin && *x <= vs[1] + margin)
-        };
-        let v: [f64; 8] = core::array::from_fn(|i| lobatto(i, vs[0], vs[1]));
-        let mut w: [f64; 8] = v.map(w_of);
-        (w[0], w[7]) = (0.0, 1.0);
-        if let Some(g) = interpolate(&w, &v).filter(sane) {
-            return (g, local);
-        }
-        let w: [f64; 8] = core::array::from_fn(|i| lobatto(i, 0.0, 1.0));
         let v: [f64; 8] = core::array::from_fn(|i| {
             let (mut lo, mut hi) = (vs[0], vs[1]);
-            for _ in 0..50 {
+            if i == 0 || i == 7 {
+                return vs[i / 7];
+            }
+            for _ in 0..32 {
                 let mid = 0.5 * (lo + hi);
-                if w_of(mid) < w[i] { lo = mid } else { hi = mid }
+                if w_of(mid) < LOBATTO[i] { lo = mid } else { hi = mid }
             }
             0.5 * (lo + hi)
         });
-        match interpolate(&w, &v).filter(sane) {
-            Some(g) => (g, local),
-            None => (linear, local),
+        interpolate(&LOBATTO, &v).filter(|g| within(g, vs)).unwrap_or(linear)
+    }
+}
+
+/// Whether the guess `g` (powers of `w` on `[0, 1]`) stays within an eighth of the quarter's width
+/// of the quarter `[vs[0], vs[1]]`, as its Bernstein coefficients (which bound it) show.
+fn within(g: &[f64; 8], vs: [f64; 2]) -> bool {
+    let margin = 0.125 * (vs[1] - vs[0]);
+    to_bernstein(g).iter().all(|x| *x >= vs[0] - margin && *x <= vs[1] + margin)
+}
+
+/// The first guesses of the four quarters (half 0's `x < 1/4`, `x >= 1/4`, then half 1's), each
+/// `v(y)` in powers of the quarter's `w = (y - ys[0]) / (ys[1] - ys[0])` (`ys` = `[0, c_0]` or
+/// `[c_0, y_max]`, `c_0 = P(1/4)`): the polynomial of degree 7 through the points `(w(P(v_i)), v_i)`
+/// at the Chebyshev–Lobatto nodes `v_i` of the quarter (no inversion needed). Where `P` is far
+/// from linear on the quarter (its `w` at those nodes crowd at one end) that polynomial can swing
+/// far out of the quarter between the nodes: it is kept only when [`within`] it, otherwise
+/// [`Half::guess_by_bisection`] takes over. The four are computed side by side, each step a loop
+/// over the quarters (which the compiler turns into SIMD on any x86_64: SSE2 pairs).
+fn guesses(half: &mut [Half; 2], y_max: [f64; 2]) {
+    const Q: usize = 4;
+    let lanes = |f: &dyn Fn(usize) -> f64| -> [f64; Q] { core::array::from_fn(f) };
+    let h = |q: usize| q / 2;
+    let vs = [[-CENTRE, 0.0], [0.0, CENTRE], [-CENTRE, 0.0], [0.0, CENTRE]];
+    let ys0 = lanes(&|q| if q % 2 == 0 { 0.0 } else { half[h(q)].c[0] });
+    let ys1 = lanes(&|q| if q % 2 == 0 { half[h(q)].c[0] } else { y_max[h(q)] });
+    let scale = lanes(&|q| 1.0 / (ys1[q] - ys0[q]));
+    // Coefficients by lane: `c[j][q]` of the quarter's half.
+    let c: [[f64; Q]; 8] = core::array::from_fn(|j| lanes(&|q| half[h(q)].c[j]));
+    let v: [[f64; Q]; 8] = core::array::from_fn(|i| lanes(&|q| vs[q][0] + (vs[q][1] - vs[q][0]) * LOBATTO[i]));
+    let mut w = [[0.0; Q]; 8];
+    w[7] = [1.0; Q];
+    for i in 1..7 {
+        let x = v[i];
+        let mut x2 = [0.0; Q];
+        let mut x4 = [0.0; Q];
+        let mut p = [0.0; Q];
+        for q in 0..Q {
+            x2[q] = x[q] * x[q];
+            x4[q] = x2[q] * x2[q];
         }
+        for q in 0..Q {
+            let m = |a: f64, b: f64, c: f64| a * b + c;
+            let hi = m(m(m(c[7][q], x[q], c[6][q]), x2[q], m(c[5][q], x[q], c[4][q])), x4[q], 0.0);
+            let lo = m(m(c[3][q], x[q], c[2][q]), x2[q], m(c[1][q], x[q], c[0][q]));
+            p[q] = hi + lo;
+        }
+        for q in 0..Q {
+            w[i][q] = (p[q] - ys0[q]) * scale[q];
+        }
+    }
+    // Newton's divided differences of `v` over `w`, then the Newton form expanded, lane by lane.
+    let mut dd = v;
+    for j in 1..8 {
+        for i in (j..8).rev() {
+            for q in 0..Q {
+                dd[i][q] = (dd[i][q] - dd[i - 1][q]) / (w[i][q] - w[i - j][q]);
+            }
+        }
+    }
+    let mut g = [[0.0; Q]; 8];
+    g[0] = dd[7];
+    for k in (0..7).rev() {
+        for i in (1..8).rev() {
+            for q in 0..Q {
+                g[i][q] = g[i - 1][q] - w[k][q] * g[i][q];
+            }
+        }
+        for q in 0..Q {
+            g[0][q] = dd[k][q] - w[k][q] * g[0][q];
+        }
+    }
+    for q in 0..Q {
+        let gq: [f64; 8] = core::array::from_fn(|j| g[j][q]);
+        let increasing = (1..8).all(|i| w[i][q] > w[i - 1][q]);
+        let ok = scale[q] > 0.0 && scale[q].is_finite();
+        let hq = &mut half[h(q)];
+        hq.local[q % 2] = if ok { [scale[q], -ys0[q] * scale[q]] } else { [0.0, 0.0] };
+        hq.guess[q % 2] = if ok && increasing && gq.iter().all(|x| x.is_finite()) && within(&gq, vs[q]) {
+            gq
+        } else {
+            Half::guess_by_bisection(&hq.c, vs[q], [ys0[q], ys1[q]])
+        };
     }
 }
 
 /// The Bernstein coefficients (degree 7, on `[0, 1]`) of `sum a_k w^k`:
 /// `b_i = sum_{k <= i} C(i, k) / C(7, k) a_k`.
 fn to_bernstein(a: &[f64; 8]) -> [f64; 8] {
-    use crate::bezier::binomial;
-    core::array::from_fn(|i| (0..=i).map(|k| binomial(i, k) / binomial(7, k) * a[k]).sum())
+    // b_i from b_{i-1}: the ratios C(i, k) / C(7, k) by Pascal's rule on the scaled coefficients
+    // a_k / C(7, k) (de Casteljau's view: b_i = sum_k C(i, k) e_k with e_k = a_k / C(7, k)).
+    const INV: [f64; 8] = [1.0, 1.0 / 7.0, 1.0 / 21.0, 1.0 / 35.0, 1.0 / 35.0, 1.0 / 21.0, 1.0 / 7.0, 1.0];
+    let e: [f64; 8] = core::array::from_fn(|k| a[k] * INV[k]);
+    // Row i of Pascal's triangle applied to `e`, built incrementally.
+    let mut row = [0.0; 8];
+    core::array::from_fn(|i| {
+        // row_k <- row_k + row_{k-1} (C(i, k) = C(i-1, k) + C(i-1, k-1)), starting from C(0,0)=1.
+        for k in (1..=i).rev() {
+            row[k] += row[k - 1];
+        }
+        row[0] = 1.0;
+        (0..=i).map(|k| row[k] * e[k]).sum()
+    })
 }
 
-/// The power coefficients of the polynomial of degree 7 through `(w_i, v_i)` (Newton's divided
-/// differences, expanded), if the `w_i` increase and the result is finite.
-fn interpolate(w: &[f64; 8], v: &[f64; 8]) -> Option<[f64; 8]> {
+/// The power coefficients of the polynomial of degree `N - 1` through `(w_i, v_i)` (Newton's
+/// divided differences, expanded; zeros above degree `N - 1`), if the `w_i` increase and the result
+/// is finite.
+fn interpolate<const N: usize>(w: &[f64; N], v: &[f64; N]) -> Option<[f64; 8]> {
     if !w.windows(2).all(|p| p[1] > p[0]) {
         return None;
     }
     let mut dd = *v;
-    for j in 1..8 {
-        for i in (j..8).rev() {
+    for j in 1..N {
+        for i in (j..N).rev() {
             dd[i] = (dd[i] - dd[i - 1]) / (w[i] - w[i - j]);
         }
     }
     let mut g = [0.0; 8];
-    g[0] = dd[7];
-    for k in (0..7).rev() {
+    g[0] = dd[N - 1];
+    for k in (0..N - 1).rev() {
         // g <- g (w - w_k) + dd_k
-        for i in (1..8).rev() {
+        for i in (1..N).rev() {
             g[i] = g[i - 1] - w[k] * g[i];
         }
         g[0] = dd[k] - w[k] * g[0];
@@ -374,38 +547,39 @@ impl Inverse {
             let inv_len = if len > 0.0 && len.is_finite() { 1.0 / len } else { 0.0 };
             return Inverse { linear: true, inv_len, split: 0.5 * len, ..Default::default() };
         }
-        // Power coefficients of `sigma - s0` by forward differences (the first exact: TwoSum).
-        let mut diff = [DoubleDouble::ZERO; 8];
+        // Power coefficients of `sigma(x) - s0` (lane 0) and of `sigma(1 - x) - s1` (lane 1: the
+        // Bernstein coefficients reversed) at x = 0, by forward differences (the first exact:
+        // TwoSum): `a_j = C(7, j) Delta^j b_0`. Half 1 is `P_1 = -(sigma(1 - x) - s1)`.
+        let mut diff = [Pair::default(); 8];
         for i in 0..7 {
-            diff[i] = DoubleDouble::sum(b[i + 1], -b[i]);
+            diff[i] = Pair::diff([b[i + 1], b[6 - i]], [b[i], b[7 - i]]);
         }
-        let mut a = [DoubleDouble::ZERO; 8];
-        a[1] = diff[0].scale(7.0);
+        let mut a = [Pair::default(); 8];
+        a[1] = diff[0].times(7.0);
         for j in 2..8 {
             for i in 0..8 - j {
-                diff[i] = diff[i + 1] - diff[i];
+                diff[i] = diff[i + 1].add(diff[i].neg());
             }
-            a[j] = diff[0].scale(crate::bezier::binomial(7, j));
+            a[j] = diff[0].times(BINOMIAL_7[j]);
         }
-        let mag: f64 = a.iter().map(|x| x.hi.abs()).sum::<f64>() + len;
-        // Centred at t = 1/4 (half 0) and at t = 3/4 (half 1, mirrored).
-        let mut c0 = a;
-        shift(&mut c0, 0.25);
-        let mut c3 = c0;
-        shift(&mut c3, 0.5);
-        let full = DoubleDouble::sum(s1, -s0);
-        let mut c1 = [DoubleDouble::ZERO; 8];
-        c1[0] = full - c3[0];
-        for j in 1..8 {
-            c1[j] = if j % 2 == 1 { c3[j] } else { -c3[j] };
+        for x in &mut a {
+            (x.hi[1], x.lo[1]) = (-x.hi[1], -x.lo[1]);
         }
-        // y_max of half 0: P_0(1/2) = sum c0_j 4^-j.
-        let mut mid = c0[7];
+        let mag: f64 = a.iter().map(|x| x.hi[0].abs() + x.hi[1].abs()).sum::<f64>() + len;
+        // Centred at x = 1/4 (exact scalings).
+        shift(&mut a, 0.25);
+        let c0: [f64; 8] = a.map(|x| x.value(0));
+        let c1: [f64; 8] = a.map(|x| x.value(1));
+        // y_max of half 0: P_0(1/2) = sum c_j 4^-j; of half 1: s1 - s0 - that.
+        let mut mid = a[7];
         for j in (0..7).rev() {
-            mid = scale2(mid, 0.25) + c0[j];
+            mid = mid.scale2(0.25).add(a[j]);
         }
-        let (y0, y1) = (mid.to_f64(), (full - mid).to_f64());
-        Inverse { half: [Half::new(&c0, y0, mag), Half::new(&c1, y1, mag)], split: y0, linear: false, inv_len: 0.0 }
+        let full = Pair::diff([s1, s1], [s0, s0]);
+        let (y0, y1) = (mid.value(0), full.add(mid.neg()).value(0));
+        let mut half = [Half::new(&c0, y0, mag), Half::new(&c1, y1, mag)];
+        guesses(&mut half, [y0, y1]);
+        Inverse { half, split: y0, linear: false, inv_len: 0.0 }
     }
 }
 
@@ -577,11 +751,10 @@ impl TimeMap {
         let mut v = v0 - r / d;
         for step in 2..=FAST_STEPS {
             let (r, d) = residual::<FMA>(h, a0, v);
-            let q = r / d;
-            let next = v - q;
+            let next = v - r / d;
             // The certificate's argument needs `v` in the clamp range (not clamped on the way: a
             // clamp would lengthen every pose's chain of dependent operations).
-            if certify::<FMA>(h, q, d) && (h.v_lo..=V_HI).contains(&v) {
+            if certify::<FMA>(h, r, d) && (h.v_lo..=V_HI).contains(&v) {
                 return Inversion { side, x: next + CENTRE, steps: step, certified: true };
             }
             v = next;
@@ -602,7 +775,7 @@ impl TimeMap {
             let q = r / d;
             let newton = v - q;
             let inside = newton >= lo && newton <= hi;
-            if inside && certify::<FMA>(h, q, d) {
+            if inside && certify::<FMA>(h, r, d) {
                 return Inversion { side, x: newton + CENTRE, steps: step, certified: true };
             }
             if !(r.abs() > h.er) {
@@ -631,43 +804,88 @@ impl TimeMap {
     /// The CPU must support AVX2 and FMA ([`crate::pose_kernel::has_avx2_fma`]).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    #[inline]
     pub fn locate4_fma(&self, s: [f64; 4]) -> (u32, [f64; 4], u32) {
         use std::arch::x86_64::*;
-        let inv = &self.inverse;
         // SAFETY: `s` is four readable `f64`.
-        let sv = unsafe { _mm256_loadu_pd(s.as_ptr()) };
-        let y0 = _mm256_sub_pd(sv, _mm256_set1_pd(self.bezier[0]));
-        let upper = _mm256_cmp_pd::<_CMP_GE_OQ>(y0, _mm256_set1_pd(inv.split));
-        let y = _mm256_blendv_pd(y0, _mm256_sub_pd(_mm256_set1_pd(self.bezier[7]), sv), upper);
-        let sides = _mm256_movemask_pd(upper) as u32;
+        let (sides, x, certified) = lanes_avx2::locate4(self, unsafe { _mm256_loadu_pd(s.as_ptr()) });
         let mut out = [0.0; 4];
-        if inv.linear {
-            let x = _mm256_min_pd(_mm256_mul_pd(y, _mm256_set1_pd(inv.inv_len)), _mm256_set1_pd(X_MAX));
-            // SAFETY: `out` is four writable `f64`.
-            unsafe { _mm256_storeu_pd(out.as_mut_ptr(), x) };
-            return (sides, out, 0b1111);
-        }
-        let [h0, h1] = &inv.half;
-        let quarter = _mm256_blendv_pd(_mm256_set1_pd(h0.c[0]), _mm256_set1_pd(h1.c[0]), upper);
-        let second = _mm256_cmp_pd::<_CMP_GE_OQ>(y, quarter);
-        let quarters = _mm256_movemask_pd(second) as u32;
-        let (x, done) = match (sides, quarters) {
-            // Every lane in one half and one quarter (almost every group of times in order): the
-            // coefficients are broadcast from memory where they are used.
-            (0 | 0b1111, 0 | 0b1111) => {
-                let h = &inv.half[(sides & 1) as usize];
-                let q = (quarters & 1) as usize;
-                let k = [h.local[q][0], h.local[q][1], h.er, h.ed, h.m2, h.v_lo];
-                newton4(
-                    |j| _mm256_set1_pd(h.c[j]),
-                    |j| _mm256_set1_pd(h.d[j]),
-                    |j| _mm256_set1_pd(h.guess[q][j]),
-                    |j| _mm256_set1_pd(k[j]),
-                    y,
-                )
+        // SAFETY: `out` is four writable `f64`.
+        unsafe { _mm256_storeu_pd(out.as_mut_ptr(), x) };
+        (sides, out, certified)
+    }
+
+    /// [`TimeMap::locate4_fma`] compiled with AVX-512 (F and VL) as well: the same 256-bit
+    /// operations with AVX-512's 32 registers and embedded broadcasts, the same results bit for bit.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2, FMA, AVX-512F and AVX-512VL.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+    pub fn locate4_avx512(&self, s: [f64; 4]) -> (u32, [f64; 4], u32) {
+        use std::arch::x86_64::*;
+        // SAFETY: `s` is four readable `f64`.
+        let (sides, x, certified) = lanes_avx512::locate4(self, unsafe { _mm256_loadu_pd(s.as_ptr()) });
+        let mut out = [0.0; 4];
+        // SAFETY: `out` is four writable `f64`.
+        unsafe { _mm256_storeu_pd(out.as_mut_ptr(), x) };
+        (sides, out, certified)
+    }
+}
+
+/// The four-lane inversion ([`TimeMap::locate4_fma`]), one module per set of target features
+/// (the same source, compiled for AVX2 and FMA, and for AVX-512 as well).
+#[cfg(target_arch = "x86_64")]
+macro_rules! four_lanes {
+    ($module:ident, $features:literal) => {
+        #[doc = concat!("The four-lane inversion compiled for `", $features, "`.")]
+        pub(crate) mod $module {
+            use super::*;
+            use std::arch::x86_64::*;
+
+            /// [`TimeMap::locate4_fma`] on a register, `x` returned in one.
+            #[target_feature(enable = $features)]
+            #[inline]
+            pub(crate) fn locate4(map: &TimeMap, sv: __m256d) -> (u32, __m256d, u32) {
+                let inv = &map.inverse;
+                let y0 = _mm256_sub_pd(sv, _mm256_set1_pd(map.bezier[0]));
+                let upper = _mm256_cmp_pd::<_CMP_GE_OQ>(y0, _mm256_set1_pd(inv.split));
+                let y = _mm256_blendv_pd(y0, _mm256_sub_pd(_mm256_set1_pd(map.bezier[7]), sv), upper);
+                let sides = _mm256_movemask_pd(upper) as u32;
+                if inv.linear {
+                    let x = _mm256_min_pd(_mm256_mul_pd(y, _mm256_set1_pd(inv.inv_len)), _mm256_set1_pd(X_MAX));
+                    return (sides, x, 0b1111);
+                }
+                let [h0, h1] = &inv.half;
+                let quarter = _mm256_blendv_pd(_mm256_set1_pd(h0.c[0]), _mm256_set1_pd(h1.c[0]), upper);
+                let second = _mm256_cmp_pd::<_CMP_GE_OQ>(y, quarter);
+                let quarters = _mm256_movemask_pd(second) as u32;
+                let (x, done) = match (sides, quarters) {
+                    // Every lane in one half and one quarter (almost every group of times in order): the
+                    // coefficients are broadcast from memory where they are used.
+                    (0 | 0b1111, 0 | 0b1111) => {
+                        let h = &inv.half[(sides & 1) as usize];
+                        let q = (quarters & 1) as usize;
+                        let k = [h.local[q][0], h.local[q][1], h.er, h.ed, h.m2, h.v_lo];
+                        newton4(
+                            |j| _mm256_set1_pd(h.c[j]),
+                            |j| _mm256_set1_pd(h.d[j]),
+                            |j| _mm256_set1_pd(h.guess[q][j]),
+                            |j| _mm256_set1_pd(k[j]),
+                            y,
+                        )
+                    }
+                    // Lanes in different halves or quarters: out of line, so that the common case keeps
+                    // the registers.
+                    _ => mixed(h0, h1, upper, second, y),
+                };
+                (sides, _mm256_add_pd(x, _mm256_set1_pd(CENTRE)), _mm256_movemask_pd(done) as u32)
             }
-            _ => {
+
+            /// The lanes of [`locate4`] that straddle halves or quarters: each coefficient
+            /// blended from the halves' (`upper`) and quarters' (`second`).
+            #[target_feature(enable = $features)]
+            #[inline(never)]
+            fn mixed(h0: &Half, h1: &Half, upper: __m256d, second: __m256d, y: __m256d) -> (__m256d, __m256d) {
                 let pick = |a: f64, b: f64| _mm256_blendv_pd(_mm256_set1_pd(a), _mm256_set1_pd(b), upper);
                 let pick4 = |a: [f64; 4]| {
                     let q0 = _mm256_blendv_pd(_mm256_set1_pd(a[0]), _mm256_set1_pd(a[1]), second);
@@ -689,74 +907,92 @@ impl TimeMap {
                 ];
                 newton4(|j| c[j], |j| d[j], |j| g[j], |j| k[j], y)
             }
-        };
-        let x = _mm256_add_pd(x, _mm256_set1_pd(CENTRE));
-        // SAFETY: `out` is four writable `f64`.
-        unsafe { _mm256_storeu_pd(out.as_mut_ptr(), x) };
-        (sides, out, _mm256_movemask_pd(done) as u32)
-    }
+
+            /// The guess and the steps of [`TimeMap::locate4_fma`] on four lanes (those of
+            /// [`TimeMap::locate`], operation for operation), the coefficients of each lane's half given by
+            /// `c(j)` (`c_j`), `d(j)` (`d_j`), `g(j)` (the guess's) and `k(j)`
+            /// (`w`'s scale and offset, `ER`, `ED`, `4 M2`, `v_lo`): each lane's certified `v` (before adding `1/4`)
+            /// and the certified lanes.
+            #[target_feature(enable = $features)]
+            #[inline]
+            fn newton4(
+                c: impl Fn(usize) -> __m256d,
+                d: impl Fn(usize) -> __m256d,
+                g: impl Fn(usize) -> __m256d,
+                k: impl Fn(usize) -> __m256d,
+                y: __m256d,
+            ) -> (__m256d, __m256d) {
+                let fma = |a, b, c| _mm256_fmadd_pd(a, b, c);
+                let w = fma(y, k(0), k(1));
+                let w2 = _mm256_mul_pd(w, w);
+                let w4 = _mm256_mul_pd(w2, w2);
+                let v0 = fma(
+                    fma(fma(g(7), w, g(6)), w2, fma(g(5), w, g(4))),
+                    w4,
+                    fma(fma(g(3), w, g(2)), w2, fma(g(1), w, g(0))),
+                );
+                let a0 = _mm256_sub_pd(c(0), y);
+                // `(P(v) - y, P'(v))`.
+                let residual = |v: __m256d| {
+                    let v2 = _mm256_mul_pd(v, v);
+                    let v4 = _mm256_mul_pd(v2, v2);
+                    let r = fma(
+                        fma(fma(c(7), v, c(6)), v2, fma(c(5), v, c(4))),
+                        v4,
+                        fma(fma(c(3), v, c(2)), v2, fma(c(1), v, a0)),
+                    );
+                    let dr =
+                        fma(fma(d(6), v2, fma(d(5), v, d(4))), v4, fma(fma(d(3), v, d(2)), v2, fma(d(1), v, d(0))));
+                    (r, dr)
+                };
+                // The first step, not certified.
+                let v1 = {
+                    let (r, dr) = residual(v0);
+                    _mm256_sub_pd(v0, _mm256_div_pd(r, dr))
+                };
+                // A Newton step and its certificate, on `(v, x, done)`: a lane certified earlier keeps its
+                // result `x`.
+                let step = |(v, x, done): (__m256d, __m256d, __m256d)| {
+                    let (r, dr) = residual(v);
+                    let next = _mm256_sub_pd(v, _mm256_div_pd(r, dr));
+                    // The certificate, from `r` and `d` (no wait for the quotient).
+                    let abs = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX));
+                    let a = fma(
+                        _mm256_set1_pd(ETA_FACTOR),
+                        _mm256_and_pd(r, abs),
+                        _mm256_mul_pd(_mm256_set1_pd(ETA_TAU), dr),
+                    );
+                    let lhs = fma(fma(k(2), dr, _mm256_mul_pd(a, k(3))), dr, _mm256_mul_pd(_mm256_mul_pd(k(4), a), a));
+                    let rhs = _mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(CERT_RHS), dr), _mm256_mul_pd(dr, dr));
+                    let inside = _mm256_and_pd(
+                        _mm256_and_pd(
+                            _mm256_cmp_pd::<_CMP_GE_OQ>(v, k(5)),
+                            _mm256_cmp_pd::<_CMP_LE_OQ>(v, _mm256_set1_pd(V_HI)),
+                        ),
+                        _mm256_cmp_pd::<_CMP_GT_OQ>(dr, _mm256_setzero_pd()),
+                    );
+                    let ok = _mm256_and_pd(_mm256_cmp_pd::<_CMP_LE_OQ>(lhs, rhs), inside);
+                    (next, _mm256_blendv_pd(x, next, _mm256_andnot_pd(done, ok)), _mm256_or_pd(done, ok))
+                };
+                // The first Newton step without a branch (it certifies almost every lane), then more only if
+                // needed.
+                let mut state = step((v1, _mm256_setzero_pd(), _mm256_setzero_pd()));
+                for _ in 3..=FAST_STEPS {
+                    if _mm256_movemask_pd(state.2) == 0b1111 {
+                        break;
+                    }
+                    state = step(state);
+                }
+                (state.1, state.2)
+            }
+        }
+    };
 }
 
-/// The guess and the steps of [`TimeMap::locate4_fma`] on four lanes (those of
-/// [`TimeMap::locate`], operation for operation), the coefficients of each lane's half given by
-/// `c(j)` (`c_j`), `d(j)` (`d_j`), `g(j)` (the guess's) and `k(j)`
-/// (`w`'s scale and offset, `ER`, `ED`, `4 M2`, `v_lo`): each lane's certified `v` (before adding `1/4`)
-/// and the certified lanes.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-#[inline]
-fn newton4(
-    c: impl Fn(usize) -> std::arch::x86_64::__m256d,
-    d: impl Fn(usize) -> std::arch::x86_64::__m256d,
-    g: impl Fn(usize) -> std::arch::x86_64::__m256d,
-    k: impl Fn(usize) -> std::arch::x86_64::__m256d,
-    y: std::arch::x86_64::__m256d,
-) -> (std::arch::x86_64::__m256d, std::arch::x86_64::__m256d) {
-    use std::arch::x86_64::*;
-    let fma = |a, b, c| _mm256_fmadd_pd(a, b, c);
-    let w = fma(y, k(0), k(1));
-    let w2 = _mm256_mul_pd(w, w);
-    let w4 = _mm256_mul_pd(w2, w2);
-    let v0 = fma(fma(fma(g(7), w, g(6)), w2, fma(g(5), w, g(4))), w4, fma(fma(g(3), w, g(2)), w2, fma(g(1), w, g(0))));
-    let a0 = _mm256_sub_pd(c(0), y);
-    // `(P(v) - y, P'(v))`.
-    let residual = |v: __m256d| {
-        let v2 = _mm256_mul_pd(v, v);
-        let v4 = _mm256_mul_pd(v2, v2);
-        let r = fma(fma(fma(c(7), v, c(6)), v2, fma(c(5), v, c(4))), v4, fma(fma(c(3), v, c(2)), v2, fma(c(1), v, a0)));
-        let dr = fma(fma(d(6), v2, fma(d(5), v, d(4))), v4, fma(fma(d(3), v, d(2)), v2, fma(d(1), v, d(0))));
-        (r, dr)
-    };
-    // The first step, not certified.
-    let v1 = {
-        let (r, dr) = residual(v0);
-        _mm256_sub_pd(v0, _mm256_div_pd(r, dr))
-    };
-    // A Newton step and its certificate, on `(v, x, done)`: a lane certified earlier keeps its
-    // result `x`.
-    let step = |(v, x, done): (__m256d, __m256d, __m256d)| {
-        let (r, dr) = residual(v);
-        let q = _mm256_div_pd(r, dr);
-        let next = _mm256_sub_pd(v, q);
-        let abs = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX));
-        let eta = fma(_mm256_set1_pd(ETA_FACTOR), _mm256_and_pd(q, abs), _mm256_set1_pd(2.0 * INVERSE_BOUND));
-        let lhs = fma(_mm256_mul_pd(k(4), eta), eta, fma(eta, k(3), k(2)));
-        let inside =
-            _mm256_and_pd(_mm256_cmp_pd::<_CMP_GE_OQ>(v, k(5)), _mm256_cmp_pd::<_CMP_LE_OQ>(v, _mm256_set1_pd(V_HI)));
-        let ok = _mm256_and_pd(_mm256_cmp_pd::<_CMP_LE_OQ>(lhs, _mm256_mul_pd(_mm256_set1_pd(CERT_RHS), dr)), inside);
-        (next, _mm256_blendv_pd(x, next, _mm256_andnot_pd(done, ok)), _mm256_or_pd(done, ok))
-    };
-    // The first Newton step without a branch (it certifies almost every lane), then more only if
-    // needed.
-    let mut state = step((v1, _mm256_setzero_pd(), _mm256_setzero_pd()));
-    for _ in 3..=FAST_STEPS {
-        if _mm256_movemask_pd(state.2) == 0b1111 {
-            break;
-        }
-        state = step(state);
-    }
-    (state.1, state.2)
-}
+four_lanes!(lanes_avx2, "avx2,fma");
+#[cfg(target_arch = "x86_64")]
+four_lanes!(lanes_avx512, "avx2,fma,avx512f,avx512vl");
 
 #[cfg(test)]
 mod tests {

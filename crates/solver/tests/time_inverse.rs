@@ -171,13 +171,15 @@ fn certified_inversions_are_within_the_bound() {
     }
 }
 
-/// The four-lane path reproduces the scalar FMA path bit for bit on every lane it certifies.
+/// The four-lane path (its AVX2 build, and its AVX-512 build where the CPU has it) reproduces the
+/// scalar FMA path bit for bit on every lane it certifies.
 #[test]
 fn four_lanes_agree_with_the_scalar_path() {
     if !g3motion_solver::pose_kernel::has_avx2_fma() {
         eprintln!("no AVX2/FMA on this CPU: the four-lane path is not used here");
         return;
     }
+    let avx512 = std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl");
     let mut rng = Rng::new(7);
     let mut maps: Vec<TimeMap> = motions().iter().flat_map(|(_, m)| m.segments().iter().map(|s| s.time_map)).collect();
     maps.extend(random_maps(&mut rng, 200));
@@ -193,6 +195,11 @@ fn four_lanes_agree_with_the_scalar_path() {
             let g = [group[0], group[1], group[2], group[3]];
             // SAFETY: AVX2 and FMA checked above.
             let (sides, x, ok) = unsafe { tm.locate4_fma(g) };
+            // The AVX-512 build of the same lanes, where the CPU has it: identical results.
+            if avx512 {
+                // SAFETY: AVX-512F and AVX-512VL checked below.
+                assert_eq!(unsafe { tm.locate4_avx512(g) }, (sides, x, ok), "group {g:?}");
+            }
             for (k, s) in g.iter().enumerate() {
                 // SAFETY: as above.
                 let single = unsafe { tm.locate_fma(*s) };
