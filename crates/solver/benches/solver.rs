@@ -8,6 +8,7 @@ use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, 
 use g3motion_solver::examples::{curve38, smooth_motion_project};
 use g3motion_solver::prepare::Prepared;
 use g3motion_solver::spline::SphericalSpline;
+use g3motion_solver::timing::TimeMap;
 use g3motion_solver::{Keyframe, Motion, Pose, Project, SegmentData, solve_segment};
 use std::hint::black_box;
 
@@ -94,5 +95,61 @@ fn poses(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, one_segment, spline, poses);
+/// The benchmark motion of `docs/benchmarks.md` (10,000 keyframes, h = 0.5): with Algorithm 1
+/// data (the timed data) and from poses alone (the default pipeline).
+fn benchmark_motions() -> [(&'static str, Motion); 2] {
+    let p = smooth_motion_project(10_000, 0.5, 50.0);
+    let alone = Project {
+        keyframes: p.keyframes.iter().map(|k| Keyframe { time: k.time, ..Keyframe::pose(k.q, k.c) }).collect(),
+        ..Project::default()
+    };
+    [("algorithm1", Motion::new(&p).unwrap()), ("poses-alone", Motion::new(&alone).unwrap())]
+}
+
+/// 10^6 poses by spline parameter and by time, equally spaced, on the benchmark motion (the
+/// comparison of issue 14, item 4: by time within 1.5x of by parameter). Single thread.
+fn poses_by_time(c: &mut Criterion) {
+    let mut g = c.benchmark_group("pose-10000");
+    g.sample_size(30);
+    let n = 1_000_000;
+    let mut out = vec![Pose::default(); n];
+    g.throughput(Throughput::Elements(n as u64));
+    for (name, m) in benchmark_motions() {
+        let segments = m.segment_count() as f64;
+        let params: Vec<f64> = (0..n).map(|i| segments * i as f64 / n as f64).collect();
+        let (t0, t1) = m.time_range();
+        let times: Vec<f64> = (0..n).map(|i| t0 + (t1 - t0) * i as f64 / n as f64).collect();
+        g.bench_function(format!("{name}/by-param-1e6-sorted"), |b| b.iter(|| m.poses(black_box(&params), &mut out)));
+        g.bench_function(format!("{name}/by-time-1e6-sorted"), |b| {
+            b.iter(|| m.poses_at_times(black_box(&times), &mut out))
+        });
+    }
+    g.finish();
+}
+
+/// The cost of the time maps (with their inverses) against the whole solve, on the benchmark
+/// motion with Algorithm 1 data: every segment's `TimeMap::new` from its ends and `phi`, and
+/// `Motion::new` (run with `RAYON_NUM_THREADS=1` for the single-thread figure).
+fn time_map_build(c: &mut Criterion) {
+    let mut g = c.benchmark_group("time-maps-10000");
+    g.sample_size(20);
+    let p = smooth_motion_project(10_000, 0.5, 50.0);
+    let m = Motion::new(&p).unwrap();
+    let param = &m.data().param;
+    let inputs: Vec<(f64, f64, [[f64; 3]; 2])> = m
+        .spherical()
+        .segments
+        .iter()
+        .filter_map(|s| s.candidate().map(|c| (param[s.segment - 1], param[s.segment], c.phi)))
+        .collect();
+    g.throughput(Throughput::Elements(inputs.len() as u64));
+    g.bench_function("time-map-new", |b| {
+        b.iter(|| inputs.iter().map(|(s0, s1, phi)| TimeMap::new(*s0, *s1, phi)).collect::<Vec<_>>())
+    });
+    g.throughput(Throughput::Elements(m.segment_count() as u64));
+    g.bench_function("motion-new", |b| b.iter(|| Motion::new(black_box(&p)).unwrap()));
+    g.finish();
+}
+
+criterion_group!(benches, one_segment, spline, poses, poses_by_time, time_map_build);
 criterion_main!(benches);
