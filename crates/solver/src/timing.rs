@@ -320,6 +320,7 @@ impl Pair {
 }
 
 /// Taylor shift `p(v) -> p(v + h)` in place (Horner's scheme, `h` a power of two: exact scaling).
+#[inline(always)]
 fn shift(a: &mut [Pair; 8], h: f64) {
     for k in 0..7 {
         for i in (k..7).rev() {
@@ -349,6 +350,7 @@ const LOBATTO: [f64; GUESS_NODES] = [
 impl Half {
     /// A half from its centred coefficients (rounded once from the exact ones), its range `y_max = P(1/2)` and
     /// the magnitude `mag` of the double-double work (for its error term).
+    #[inline(always)]
     fn new(c: &[f64; 8], y_max: f64, mag: f64) -> Self {
         let c = *c;
         let d: [f64; 8] = core::array::from_fn(|j| if j < 7 { (j + 1) as f64 * c[j + 1] } else { 0.0 });
@@ -411,6 +413,7 @@ impl Half {
 
 /// Whether the guess `g` (powers of `w` on `[0, 1]`) stays within an eighth of the quarter's width
 /// of the quarter `[vs[0], vs[1]]`, as its Bernstein coefficients (which bound it) show.
+#[inline(always)]
 fn within(g: &[f64; 8], vs: [f64; 2]) -> bool {
     let margin = 0.125 * (vs[1] - vs[0]);
     to_bernstein(g).iter().all(|x| *x >= vs[0] - margin && *x <= vs[1] + margin)
@@ -424,6 +427,7 @@ fn within(g: &[f64; 8], vs: [f64; 2]) -> bool {
 /// far out of the quarter between the nodes: it is kept only when [`within`] it, otherwise
 /// [`Half::guess_by_bisection`] takes over. The four are computed side by side, each step a loop
 /// over the quarters (which the compiler turns into SIMD on any x86_64: SSE2 pairs).
+#[inline(always)]
 fn guesses(half: &mut [Half; 2], y_max: [f64; 2]) {
     const Q: usize = 4;
     let lanes = |f: &dyn Fn(usize) -> f64| -> [f64; Q] { core::array::from_fn(f) };
@@ -477,13 +481,23 @@ fn guesses(half: &mut [Half; 2], y_max: [f64; 2]) {
             g[0][q] = dd[k][q] - w[k][q] * g[0][q];
         }
     }
+    // Nodes spaced within a factor 4 of the Lobatto spacing (each gap at least a quarter of its
+    // Lobatto gap, hence none much wider either: they sum to 1 alike) interpolate tamely; only
+    // crowded nodes need the test of `within`.
+    let mut spaced = [true; Q];
+    for i in 0..7 {
+        for q in 0..Q {
+            spaced[q] &= (w[i + 1][q] - w[i][q]) * 4.0 >= LOBATTO[i + 1] - LOBATTO[i];
+        }
+    }
     for q in 0..Q {
         let gq: [f64; 8] = core::array::from_fn(|j| g[j][q]);
         let increasing = (1..8).all(|i| w[i][q] > w[i - 1][q]);
         let ok = scale[q] > 0.0 && scale[q].is_finite();
         let hq = &mut half[h(q)];
         hq.local[q % 2] = if ok { [scale[q], -ys0[q] * scale[q]] } else { [0.0, 0.0] };
-        hq.guess[q % 2] = if ok && increasing && gq.iter().all(|x| x.is_finite()) && within(&gq, vs[q]) {
+        let tame = spaced[q] || within(&gq, vs[q]);
+        hq.guess[q % 2] = if ok && increasing && gq.iter().all(|x| x.is_finite()) && tame {
             gq
         } else {
             Half::guess_by_bisection(&hq.c, vs[q], [ys0[q], ys1[q]])
@@ -493,6 +507,7 @@ fn guesses(half: &mut [Half; 2], y_max: [f64; 2]) {
 
 /// The Bernstein coefficients (degree 7, on `[0, 1]`) of `sum a_k w^k`:
 /// `b_i = sum_{k <= i} C(i, k) / C(7, k) a_k`.
+#[inline(always)]
 fn to_bernstein(a: &[f64; 8]) -> [f64; 8] {
     // b_i from b_{i-1}: the ratios C(i, k) / C(7, k) by Pascal's rule on the scaled coefficients
     // a_k / C(7, k) (de Casteljau's view: b_i = sum_k C(i, k) e_k with e_k = a_k / C(7, k)).
@@ -513,6 +528,7 @@ fn to_bernstein(a: &[f64; 8]) -> [f64; 8] {
 /// The power coefficients of the polynomial of degree `N - 1` through `(w_i, v_i)` (Newton's
 /// divided differences, expanded; zeros above degree `N - 1`), if the `w_i` increase and the result
 /// is finite.
+#[inline]
 fn interpolate<const N: usize>(w: &[f64; N], v: &[f64; N]) -> Option<[f64; 8]> {
     if !w.windows(2).all(|p| p[1] > p[0]) {
         return None;
@@ -536,7 +552,28 @@ fn interpolate<const N: usize>(w: &[f64; N], v: &[f64; N]) -> Option<[f64; 8]> {
 }
 
 impl Inverse {
+    /// The inversion data of the map with Bernstein coefficients `b`. On x86_64 CPUs with AVX2 the
+    /// same code runs compiled for AVX2 (three-operand instructions, four-wide lanes for the
+    /// quarters' guesses): the same operations, hence the same results bit for bit (no multiply-add
+    /// is fused in either build), in about half the time.
     fn new(b: &[f64; 8]) -> Self {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked on the line above).
+            return unsafe { Self::new_avx2(b) };
+        }
+        Self::build(b)
+    }
+
+    /// [`Inverse::new`] compiled for AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn new_avx2(b: &[f64; 8]) -> Self {
+        Self::build(b)
+    }
+
+    #[inline(always)]
+    fn build(b: &[f64; 8]) -> Self {
         let (s0, s1) = (b[0], b[7]);
         let len = s1 - s0;
         let tol = 64.0 * U * (s0.abs().max(s1.abs()) + len.abs());
