@@ -36,9 +36,10 @@
 //! - **A first guess per quarter** (`x` below or above 1/4, i.e. `y` below or above `P(1/4)`): the
 //!   polynomial of degree 7 in the quarter's normalised target `w` through the points
 //!   `(w(P(v_i)), v_i)` at the Chebyshev–Lobatto nodes `v_i` of the quarter — no inversion needed;
-//!   where it swings out of the quarter (its Bernstein coefficients more than an eighth of the
-//!   quarter's width outside it: `P` very far from linear there), the nodes are taken in `w`
-//!   instead and found by bisection; failing that too, a line. Only a starting point.
+//!   where the nodes' `w` crowd (a gap under a quarter of the Lobatto gap) and the polynomial swings
+//!   out of the quarter (its Bernstein coefficients more than an eighth of the quarter's width
+//!   outside it: `P` very far from linear there), the nodes are taken in `w` instead and found by
+//!   bisection; failing that too, a line. Only a starting point.
 //! - **Error constants per half**: `ER` bounds the error of a computed residual `P(v) - y`: the
 //!   target's subtraction `y = s - s0` or `s1 - s` (`u y`), `a0 = c_0 - y` (`u |a0|`), the
 //!   coefficients (`u` each) and Estrin's scheme, which rounds each term at most 10 times
@@ -230,7 +231,8 @@ fn residual<const FMA: bool>(h: &Half, a0: f64, v: f64) -> (f64, f64) {
     (r, dr)
 }
 
-/// The certificate of the step `q = r / d` (module documentation).
+/// The certificate of the Newton step from the computed residual `r` and derivative `d` (module
+/// documentation).
 #[inline(always)]
 fn certify<const FMA: bool>(h: &Half, r: f64, d: f64) -> bool {
     let m = mad::<FMA>;
@@ -348,8 +350,9 @@ const LOBATTO: [f64; GUESS_NODES] = [
 ];
 
 impl Half {
-    /// A half from its centred coefficients (rounded once from the exact ones), its range `y_max = P(1/2)` and
-    /// the magnitude `mag` of the double-double work (for its error term).
+    /// A half from its centred coefficients (rounded once from the exact ones), its range
+    /// `y_max = P(1/2)` and the magnitude `mag` of the conversion's work (for its error term); the
+    /// guesses are filled in by [`guesses`].
     #[inline(always)]
     fn new(c: &[f64; 8], y_max: f64, mag: f64) -> Self {
         let c = *c;
@@ -363,8 +366,9 @@ impl Half {
         let terms: f64 = (1..8).map(|j| c[j].abs() * pow(j)).sum();
         let dterms: f64 = (0..7).map(|j| d[j].abs() * pow(j)).sum();
         let m2: f64 = (2..8).map(|j| (j * (j - 1)) as f64 * c[j].abs() * pow(j - 2)).sum::<f64>() * (1.0 + 4.0 * U);
-        // The double-double work: about 120 operations of relative error 3u^2 on magnitudes up to
-        // `mag`, amplified at most 50 times by the remaining shifts: 1e-24 mag is far above it.
+        // The pairs' work: about 90 additions, each within 3u^2 of its operands' magnitude (at most
+        // about 50 mag after the shift), amplified at most 50 times by what follows: 1e-24 mag is
+        // far above it.
         let dd = 1e-24 * mag;
         // The targets of the half: up to `y_max` and the rounding of the side's choice.
         let y_hi = y_max + 8.0 * U * mag;
@@ -379,7 +383,6 @@ impl Half {
         let er = er.max(2.0 * INVERSE_BOUND * ed * grow);
         let start = estrin7::<false>(&d, -CENTRE) - ed - m2 * (1.0 / 256.0) * grow;
         let v_lo = if start > 0.0 { V_LO } else { -CENTRE };
-        // The guesses are filled in by `guesses`, four quarters at once.
         Half { c, d, guess: [[0.0; 8]; 2], local: [[0.0; 2]; 2], er, ed, m2: 4.0 * m2 * grow, v_lo }
     }
 
@@ -424,9 +427,10 @@ fn within(g: &[f64; 8], vs: [f64; 2]) -> bool {
 /// `[c_0, y_max]`, `c_0 = P(1/4)`): the polynomial of degree 7 through the points `(w(P(v_i)), v_i)`
 /// at the Chebyshev–Lobatto nodes `v_i` of the quarter (no inversion needed). Where `P` is far
 /// from linear on the quarter (its `w` at those nodes crowd at one end) that polynomial can swing
-/// far out of the quarter between the nodes: it is kept only when [`within`] it, otherwise
+/// far out of the quarter between the nodes: it is kept when the nodes' `w` keep every gap at least
+/// a quarter of the Lobatto gap, or else when [`within`] it; otherwise
 /// [`Half::guess_by_bisection`] takes over. The four are computed side by side, each step a loop
-/// over the quarters (which the compiler turns into SIMD on any x86_64: SSE2 pairs).
+/// over the quarters (which the compiler turns into SIMD: SSE2 pairs on the baseline x86_64).
 #[inline(always)]
 fn guesses(half: &mut [Half; 2], y_max: [f64; 2]) {
     const Q: usize = 4;
@@ -552,28 +556,8 @@ fn interpolate<const N: usize>(w: &[f64; N], v: &[f64; N]) -> Option<[f64; 8]> {
 }
 
 impl Inverse {
-    /// The inversion data of the map with Bernstein coefficients `b`. On x86_64 CPUs with AVX2 the
-    /// same code runs compiled for AVX2 (three-operand instructions, four-wide lanes for the
-    /// quarters' guesses): the same operations, hence the same results bit for bit (no multiply-add
-    /// is fused in either build), in about half the time.
+    /// The inversion data of the map with Bernstein coefficients `b` (module documentation).
     fn new(b: &[f64; 8]) -> Self {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked on the line above).
-            return unsafe { Self::new_avx2(b) };
-        }
-        Self::build(b)
-    }
-
-    /// [`Inverse::new`] compiled for AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn new_avx2(b: &[f64; 8]) -> Self {
-        Self::build(b)
-    }
-
-    #[inline(always)]
-    fn build(b: &[f64; 8]) -> Self {
         let (s0, s1) = (b[0], b[7]);
         let len = s1 - s0;
         let tol = 64.0 * U * (s0.abs().max(s1.abs()) + len.abs());
