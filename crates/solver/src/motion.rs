@@ -45,9 +45,13 @@ macro_rules! poses_at_times_body {
             for t4 in &mut groups {
                 // SAFETY: `t4` holds four readable `f64`.
                 let sv = _mm256_mul_pd(_mm256_sub_pd(unsafe { _mm256_loadu_pd(t4.as_ptr()) }, offset), scale);
-                let mut s = [0.0; 4];
-                // SAFETY: `s` is four writable `f64`.
-                unsafe { _mm256_storeu_pd(s.as_mut_ptr(), sv) };
+                // The four data parameters one by one, for the scalar paths (rare).
+                let lanes_of = |sv| {
+                    let mut s = [0.0; 4];
+                    // SAFETY: `s` is four writable `f64`.
+                    unsafe { _mm256_storeu_pd(s.as_mut_ptr(), sv) };
+                    s
+                };
                 let inside = _mm256_and_pd(
                     _mm256_cmp_pd::<_CMP_LE_OQ>(_mm256_set1_pd(p[l - 1]), sv),
                     _mm256_cmp_pd::<_CMP_LT_OQ>(sv, _mm256_set1_pd(p[l])),
@@ -66,16 +70,20 @@ macro_rules! poses_at_times_body {
                     // Rare (one lane in a few hundred): tested once per group, as a branch taken
                     // seldom is predicted well.
                     if certified != 0b1111 {
+                        let s = lanes_of(sv);
                         for j in (0..4).filter(|j| certified >> j & 1 == 0) {
                             let inv = map.locate_with::<true>(s[j]);
                             (side[k + j], xs[k + j]) = (inv.side, inv.x);
                         }
                     }
                 } else {
-                    for j in 0..4 {
-                        let (i, inv) = $this.locate_param::<true>(s[j], &mut l);
-                        (seg[k + j], side[k + j], xs[k + j]) = (i, inv.side, inv.x);
-                    }
+                    $this.locate_group_slowly(
+                        lanes_of(sv),
+                        &mut l,
+                        &mut seg[k..k + 4],
+                        &mut side[k..k + 4],
+                        &mut xs[k..k + 4],
+                    );
                 }
                 k += 4;
             }
@@ -551,6 +559,46 @@ impl Motion {
     #[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
     fn poses_at_times_avx512(&self, times: &[f64], out: &mut [Pose]) {
         poses_at_times_body!(self, times, out, crate::timing::lanes_avx512)
+    }
+
+    /// The batch path's group of four data parameters that are not all in segment `l`: when times
+    /// in order cross a knot (the first lanes in `l`, the others in `l + 1`), each segment's lanes
+    /// are located four at a time by its map (the lanes of the other discarded), and `l` moves on;
+    /// otherwise each lane takes the scalar path. The same results as the scalar path, bit for bit.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    #[inline(never)]
+    fn locate_group_slowly(&self, s: [f64; 4], l: &mut usize, seg: &mut [usize], side: &mut [usize], xs: &mut [f64]) {
+        use std::arch::x86_64::*;
+        let p = &self.data.param;
+        let n = self.segments.len();
+        let lanes_in = |l: usize| (0..4).fold(0u32, |m, j| m | u32::from(p[l - 1] <= s[j] && s[j] < p[l]) << j);
+        let here = lanes_in(*l);
+        if here != 0 && *l < n && here | lanes_in(*l + 1) == 0b1111 {
+            // SAFETY: `s` is four readable `f64`.
+            let sv = unsafe { _mm256_loadu_pd(s.as_ptr()) };
+            for (l, mask) in [(*l, here), (*l + 1, 0b1111 & !here)] {
+                let map = &self.segments[l - 1].time_map;
+                let (sides, xv, certified) = crate::timing::lanes_avx2::locate4(map, sv);
+                let mut x = [0.0; 4];
+                // SAFETY: `x` is four writable `f64`.
+                unsafe { _mm256_storeu_pd(x.as_mut_ptr(), xv) };
+                for j in (0..4).filter(|j| mask >> j & 1 == 1) {
+                    let inv = if certified >> j & 1 == 1 {
+                        Inversion { side: (sides >> j & 1) as usize, x: x[j], steps: 0, certified: true }
+                    } else {
+                        map.locate_with::<true>(s[j])
+                    };
+                    (seg[j], side[j], xs[j]) = (l - 1, inv.side, inv.x);
+                }
+            }
+            *l += 1;
+            return;
+        }
+        for j in 0..4 {
+            let (i, inv) = self.locate_param::<true>(s[j], l);
+            (seg[j], side[j], xs[j]) = (i, inv.side, inv.x);
+        }
     }
 
     /// The segment `l` with `p[l-1] <= s < p[l]` for a data parameter `s` strictly inside

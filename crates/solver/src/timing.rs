@@ -886,12 +886,20 @@ macro_rules! four_lanes {
                     (0 | 0b1111, 0 | 0b1111) => {
                         let h = &inv.half[(sides & 1) as usize];
                         let q = (quarters & 1) as usize;
-                        let k = [h.local[q][0], h.local[q][1], h.er, h.ed, h.m2, h.v_lo];
+                        // Each constant read where it is used (`j` is a constant at every use).
+                        let k = |j: usize| match j {
+                            0 => h.local[q][0],
+                            1 => h.local[q][1],
+                            2 => h.er,
+                            3 => h.ed,
+                            4 => h.m2,
+                            _ => h.v_lo,
+                        };
                         newton4(
                             |j| _mm256_set1_pd(h.c[j]),
                             |j| _mm256_set1_pd(h.d[j]),
                             |j| _mm256_set1_pd(h.guess[q][j]),
-                            |j| _mm256_set1_pd(k[j]),
+                            |j| _mm256_set1_pd(k(j)),
                             y,
                         )
                     }
