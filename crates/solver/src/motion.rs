@@ -108,7 +108,7 @@ fn has_avx512() -> bool {
 }
 
 /// Times per block of [`Motion::poses_at_times`] on AVX2/FMA CPUs (located first, then posed).
-const BLOCK: usize = 64;
+const BLOCK: usize = 32;
 
 /// A rigid pose: the unit rotation and the position of the body's origin.
 #[derive(Clone, Copy, Debug, PartialEq)]
