@@ -761,6 +761,10 @@ impl TimeMap {
         if inv.linear {
             return Inversion { side, x: (y * inv.inv_len).min(X_MAX), steps: 0, certified: true };
         }
+        if y == 0.0 {
+            // `s` is the end itself: `P(0) = 0` exactly, so `x = 0` is the root, exactly.
+            return Inversion { side, x: 0.0, steps: 0, certified: true };
+        }
         let h = &inv.half[side];
         let a0 = h.c[0] - y;
         let q = usize::from(y >= h.c[0]);
@@ -907,7 +911,10 @@ macro_rules! four_lanes {
                     // the registers.
                     _ => mixed(h0, h1, upper, second, y),
                 };
-                (sides, _mm256_add_pd(x, _mm256_set1_pd(CENTRE)), _mm256_movemask_pd(done) as u32)
+                // A target at the end itself is `x = 0` exactly (as in the scalar path).
+                let end = _mm256_cmp_pd::<_CMP_EQ_OQ>(y, _mm256_setzero_pd());
+                let x = _mm256_blendv_pd(_mm256_add_pd(x, _mm256_set1_pd(CENTRE)), _mm256_setzero_pd(), end);
+                (sides, x, _mm256_movemask_pd(_mm256_or_pd(done, end)) as u32)
             }
 
             /// The lanes of [`locate4`] that straddle halves or quarters: each coefficient
