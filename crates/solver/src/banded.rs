@@ -47,56 +47,35 @@ impl Banded {
         self.rows[k] += v;
     }
 
+    /// Where entry `(i, j)` is stored: `row_offset(i) + j` in [`Banded::values_mut`] (for a
+    /// caller that adds many entries of one row; the band is not checked).
+    pub(crate) fn row_offset(&self, i: usize) -> usize {
+        i * self.width() + self.kl - i
+    }
+
+    /// The storage of the entries (see [`Banded::row_offset`]).
+    pub(crate) fn values_mut(&mut self) -> &mut [f64] {
+        &mut self.rows
+    }
+
     /// Factors the matrix in place (`P A = L U`).
     ///
     /// # Errors
     /// [`Singular`] when a pivot is zero or not finite.
     pub fn factor(&mut self) -> Result<(), Singular> {
         let (n, kl, ku) = (self.n, self.kl, self.ku);
-        self.pivots = Vec::with_capacity(n);
+        let w = self.width();
+        let mut pivots = Vec::with_capacity(n);
+        let rows = &mut self.rows[..];
+        // The steps whose rows and columns all lie inside the matrix, at the bandwidths of the
+        // quartic spline's systems, with the loop bounds known to the compiler (the same
+        // operations as the general step).
+        let fixed = if (kl, ku) == (8, 8) { n.saturating_sub(kl + ku) } else { 0 };
         for k in 0..n {
-            let last_row = (k + kl).min(n - 1);
-            let last_col = (k + ku + kl).min(n - 1);
-            let mut p = k;
-            let mut best = self.rows[self.index(k, k)].abs();
-            for i in k + 1..=last_row {
-                let v = self.rows[self.index(i, k)].abs();
-                if v > best {
-                    best = v;
-                    p = i;
-                }
-            }
-            if best == 0.0 || !best.is_finite() {
-                return Err(Singular { row: k });
-            }
-            if p != k {
-                for j in k..=last_col {
-                    let (a, b) = (self.index(k, j), self.index(p, j));
-                    self.rows.swap(a, b);
-                }
-            }
-            self.pivots.push(p);
-            let pivot = self.rows[self.index(k, k)];
-            let w = self.width();
-            // Columns k + 1 ..= last_col are contiguous in every row's storage.
-            let len = last_col - k;
-            let start_k = self.index(k, k) + 1;
-            for i in k + 1..=last_row {
-                let ik = self.index(i, k);
-                let m = self.rows[ik] / pivot;
-                self.rows[ik] = m;
-                if m != 0.0 {
-                    let start_i = ik + 1;
-                    // Row k lies before row i in the storage.
-                    let (head, tail) = self.rows.split_at_mut(i * w);
-                    let src = &head[start_k..start_k + len];
-                    let dst = &mut tail[start_i - i * w..start_i - i * w + len];
-                    for (d, s) in dst.iter_mut().zip(src) {
-                        *d -= m * s;
-                    }
-                }
-            }
+            let p = if k < fixed { step_8_8(rows, k)? } else { step(rows, k, n, kl, ku, w)? };
+            pivots.push(p);
         }
+        self.pivots = pivots;
         Ok(())
     }
 
@@ -107,29 +86,168 @@ impl Banded {
     pub fn solve<const D: usize>(&self, b: &mut [[f64; D]]) {
         let (n, kl, ku) = (self.n, self.kl, self.ku);
         assert!(self.pivots.len() == n && b.len() == n, "solve needs a factored matrix and n rows");
+        let w = self.width();
+        let rows = &self.rows[..];
+        // As in `factor`: at kl = ku = 8, the steps away from the last rows with fixed bounds.
+        let fixed = (kl, ku) == (8, 8);
         for k in 0..n {
-            b.swap(k, self.pivots[k]);
-            let bk = b[k];
-            for i in k + 1..=(k + kl).min(n - 1) {
-                let m = self.rows[self.index(i, k)];
+            let p = self.pivots[k];
+            if p != k {
+                b.swap(k, p);
+            }
+            let last = (k + kl).min(n - 1);
+            let (head, tail) = b.split_at_mut(k + 1);
+            let bk = head[k];
+            // Column k of L: entry (i, k) at i (w - 1) + k + kl.
+            let column = |i: usize| rows[i * (w - 1) + k + kl];
+            if fixed && let Some(Ok(below)) = tail.get_mut(..8).map(<&mut [[f64; D]; 8]>::try_from) {
+                for (i, bi) in below.iter_mut().enumerate() {
+                    let m = column(k + 1 + i);
+                    for d in 0..D {
+                        bi[d] -= m * bk[d];
+                    }
+                }
+                continue;
+            }
+            for (i, bi) in (k + 1..=last).zip(tail.iter_mut()) {
+                let m = column(i);
                 for d in 0..D {
-                    b[i][d] -= m * bk[d];
+                    bi[d] -= m * bk[d];
                 }
             }
         }
         for k in (0..n).rev() {
-            let mut s = b[k];
             let last = (k + ku + kl).min(n - 1);
-            let start = self.index(k, k);
-            let row = &self.rows[start + 1..start + 1 + (last - k)];
-            for (a, bj) in row.iter().zip(&b[k + 1..=last]) {
-                for d in 0..D {
-                    s[d] -= a * bj[d];
+            let start = k * w + kl;
+            let row = &rows[start + 1..start + 1 + (last - k)];
+            let (head, tail) = b.split_at_mut(k + 1);
+            let mut s = head[k];
+            if fixed
+                && let (Ok(row), Some(Ok(after))) =
+                    (<&[f64; 16]>::try_from(row), tail.get(..16).map(<&[[f64; D]; 16]>::try_from))
+            {
+                for (a, bj) in row.iter().zip(after) {
+                    for d in 0..D {
+                        s[d] -= a * bj[d];
+                    }
+                }
+            } else {
+                for (a, bj) in row.iter().zip(tail.iter()) {
+                    for d in 0..D {
+                        s[d] -= a * bj[d];
+                    }
                 }
             }
-            let pivot = self.rows[start];
-            b[k] = s.map(|v| v / pivot);
+            let pivot = rows[start];
+            head[k] = s.map(|v| v / pivot);
         }
+    }
+}
+
+/// Step `k` of [`Banded::factor`] on the storage `rows` of a matrix of order `n` (width `w`):
+/// the pivot row chosen.
+fn step(rows: &mut [f64], k: usize, n: usize, kl: usize, ku: usize, w: usize) -> Result<usize, Singular> {
+    // Entry (i, j) is at i w + j + kl - i: column k of row i at i (w - 1) + k + kl.
+    let last_row = (k + kl).min(n - 1);
+    let last_col = (k + ku + kl).min(n - 1);
+    let mut p = k;
+    let mut best = rows[k * w + kl].abs();
+    for i in k + 1..=last_row {
+        let v = rows[i * (w - 1) + k + kl].abs();
+        if v > best {
+            best = v;
+            p = i;
+        }
+    }
+    if best == 0.0 || !best.is_finite() {
+        return Err(Singular { row: k });
+    }
+    if p != k {
+        // Columns k ..= last_col of rows k and p (p > k: row k lies before row p).
+        let len = last_col - k + 1;
+        let (head, tail) = rows.split_at_mut(p * w);
+        let a = k * w + kl;
+        let b = k + kl - p;
+        head[a..a + len].swap_with_slice(&mut tail[b..b + len]);
+    }
+    let pivot = rows[k * w + kl];
+    // Columns k + 1 ..= last_col are contiguous in every row's storage.
+    let len = last_col - k;
+    let (head, tail) = rows.split_at_mut((k + 1) * w);
+    let src = &head[k * w + kl + 1..k * w + kl + 1 + len];
+    for i in k + 1..=last_row {
+        // Column k of row i, relative to the start of row k + 1.
+        let ik = (i - k - 1) * w + k + kl - i;
+        let m = tail[ik] / pivot;
+        tail[ik] = m;
+        if m != 0.0 {
+            subtract_multiple(&mut tail[ik + 1..ik + 1 + len], src, m);
+        }
+    }
+    Ok(p)
+}
+
+/// [`step`] with `kl = ku = 8` where rows `k ..= k + 8` and columns `k ..= k + 16` lie inside
+/// the matrix.
+fn step_8_8(rows: &mut [f64], k: usize) -> Result<usize, Singular> {
+    const KL: usize = 8;
+    const KU: usize = 8;
+    const W: usize = 2 * KL + KU + 1;
+    const LEN: usize = KL + KU;
+    let mut p = k;
+    let mut best = rows[k * W + KL].abs();
+    for i in k + 1..=k + KL {
+        let v = rows[i * (W - 1) + k + KL].abs();
+        if v > best {
+            best = v;
+            p = i;
+        }
+    }
+    if best == 0.0 || !best.is_finite() {
+        return Err(Singular { row: k });
+    }
+    if p != k {
+        let (head, tail) = rows.split_at_mut(p * W);
+        let a = k * W + KL;
+        let b = k + KL - p;
+        head[a..a + LEN + 1].swap_with_slice(&mut tail[b..b + LEN + 1]);
+    }
+    let (head, tail) = rows.split_at_mut((k + 1) * W);
+    let pivot = head[k * W + KL];
+    let Ok(src) = <&[f64; LEN]>::try_from(&head[k * W + KL + 1..k * W + KL + 1 + LEN]) else {
+        return Err(Singular { row: k });
+    };
+    let Some(below) = tail.get_mut(..KL * W) else { return Err(Singular { row: k }) };
+    for i in 1..=KL {
+        // Column k of row k + i, relative to the start of row k + 1.
+        let ik = (i - 1) * W + KL - i;
+        let m = below[ik] / pivot;
+        below[ik] = m;
+        if m != 0.0 {
+            if let Ok(dst) = <&mut [f64; LEN]>::try_from(&mut below[ik + 1..ik + 1 + LEN]) {
+                for j in 0..LEN {
+                    dst[j] -= m * src[j];
+                }
+            }
+        }
+    }
+    Ok(p)
+}
+
+/// `dst -= m src` (equal lengths), unrolled at the width of the quartic spline's systems
+/// (`kl + ku = 16`: [`crate::quartic_spline`], [`crate::near_planar`]), where the row being
+/// eliminated stays in registers across the rows below it.
+#[inline(always)]
+fn subtract_multiple(dst: &mut [f64], src: &[f64], m: f64) {
+    const W: usize = 16;
+    if let (Ok(d), Ok(s)) = (<&mut [f64; W]>::try_from(&mut *dst), <&[f64; W]>::try_from(src)) {
+        for j in 0..W {
+            d[j] -= m * s[j];
+        }
+        return;
+    }
+    for (d, s) in dst.iter_mut().zip(src) {
+        *d -= m * s;
     }
 }
 

@@ -227,7 +227,7 @@ impl Motion {
             }
         };
         // Independent per segment: on all cores for long motions (see spline::PARALLEL_FROM).
-        let segments: Vec<MotionSegment> = if n >= crate::spline::PARALLEL_FROM {
+        let segments: Vec<MotionSegment> = if crate::spline::parallel(n) {
             use rayon::prelude::*;
             spherical.segments.par_iter().map(one).collect()
         } else {

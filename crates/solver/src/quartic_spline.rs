@@ -274,27 +274,38 @@ impl<const D: usize> QuarticSpline<D> {
         }
         let mut kkt = Banded::zeros(total, kl, ku);
         let mut rhs = vec![[0.0; D]; total];
-        // The reference at the Gauss points, on all cores for long runs (the costly part: a
-        // polynomial and an exponential per point).
-        let refs: Vec<[[f64; D]; 5]> = if n >= crate::spline::PARALLEL_FROM {
+        // The reference at the Gauss points (the costly part: a polynomial and an exponential
+        // per point): on all cores for long runs when there are several, otherwise read segment
+        // by segment as the system is assembled (no buffer of the whole run).
+        let refs: Vec<[[f64; D]; 5]> = if crate::spline::parallel(n) {
             use rayon::prelude::*;
             (1..=n).into_par_iter().map(&reference).collect()
         } else {
-            (1..=n).map(&reference).collect()
+            Vec::new()
         };
         for l in 1..=n {
             let s = l + P - 1;
             let h = breaks[l] - breaks[l - 1];
+            let r_l = if refs.is_empty() { reference(l) } else { refs[l - 1] };
+            // The span's five unknowns, their rows' offsets in the band storage.
+            let at: [usize; P + 1] = core::array::from_fn(|a| pos[s - P + a]);
+            let offsets = at.map(|r| kkt.row_offset(r));
+            let values = kkt.values_mut();
             for (k, &(g, w)) in GAUSS.iter().enumerate() {
                 let b = basis_values(&knots, s, breaks[l - 1] + h * g);
-                let r = refs[l - 1][k];
+                let r = r_l[k];
                 for a in 0..=P {
-                    let row = pos[s - P + a];
+                    // `w b_a b_c` and `w b_a r` as (w b_a) b_c, (w b_a) r, in the order of the
+                    // entries' sums over the nodes and segments.
+                    let wb = w * b[a];
+                    let row = &mut values[offsets[a]..];
                     for c in 0..=P {
-                        kkt.add(row, pos[s - P + c], w * b[a] * b[c]);
+                        debug_assert!(at[c] + kl >= at[a] && at[c] <= at[a] + ku);
+                        row[at[c]] += wb * b[c];
                     }
+                    let rr = &mut rhs[at[a]];
                     for d in 0..D {
-                        rhs[row][d] += w * b[a] * r[d];
+                        rr[d] += wb * r[d];
                     }
                 }
             }

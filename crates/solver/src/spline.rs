@@ -164,6 +164,13 @@ fn single(c: Candidate) -> SegmentAnalysis {
 /// more than it saves).
 pub const PARALLEL_FROM: usize = 256;
 
+/// Whether `n` independent items go to rayon's pool: [`PARALLEL_FROM`] or more, and more than one
+/// thread in the pool (with one, the pool only adds the hand-over to its worker; the results do
+/// not depend on it).
+pub fn parallel(n: usize) -> bool {
+    n >= PARALLEL_FROM && rayon::current_num_threads() > 1
+}
+
 /// All segments of the spherical part.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SphericalSpline {
@@ -182,7 +189,7 @@ impl SphericalSpline {
         let n = data.len() - 1;
         let one = |l: usize| SphericalSegment::solve(data, l, choice(l));
         let segments =
-            if n >= PARALLEL_FROM { (1..=n).into_par_iter().map(one).collect() } else { (1..=n).map(one).collect() };
+            if parallel(n) { (1..=n).into_par_iter().map(one).collect() } else { (1..=n).map(one).collect() };
         SphericalSpline { segments }
     }
 

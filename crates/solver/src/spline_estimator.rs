@@ -95,37 +95,69 @@ fn window_stopping(
 /// *Accuracy and Stability of Numerical Algorithms*, §5.4: as accurate as Neville's scheme, which
 /// would take a division per step and per point; the products from both sides avoid dividing by
 /// `at - t_j`).
-fn lagrange5<P: crate::bezier::Point>(
-    t: &[f64],
-    x: impl Fn(usize) -> P,
-    (lo, hi): (usize, usize),
-    at: [f64; 5],
-) -> [P; 5] {
-    let n = hi - lo + 1;
-    debug_assert!(n <= WINDOW);
-    let tj = |j: usize| t[lo + j];
-    let mut w = [0.0; WINDOW];
-    for (j, wj) in w.iter_mut().enumerate().take(n) {
+fn lagrange5<P: crate::bezier::Point>(t: &[f64], x: impl Fn(usize) -> P, win: (usize, usize), at: [f64; 5]) -> [P; 5] {
+    lagrange_apply(&lagrange_coefficients(t, win, at), win, x)
+}
+
+/// The coefficients of [`lagrange5`]: `coef[g][j] = w_j prod_{k != j} (at_g - t_k)` for the
+/// window's `j`-th keyframe (formed as there), shared by every quantity interpolated over the
+/// same window at the same points.
+fn lagrange_coefficients(t: &[f64], (lo, hi): (usize, usize), at: [f64; 5]) -> [[f64; WINDOW]; 5] {
+    // One instance per window length, so that every loop is unrolled (the same operations).
+    match hi - lo + 1 {
+        6 => coefficients_n::<6>(&t[lo..=hi], at),
+        5 => coefficients_n::<5>(&t[lo..=hi], at),
+        4 => coefficients_n::<4>(&t[lo..=hi], at),
+        3 => coefficients_n::<3>(&t[lo..=hi], at),
+        2 => coefficients_n::<2>(&t[lo..=hi], at),
+        _ => coefficients_n::<1>(&t[lo..=lo], at),
+    }
+}
+
+/// [`lagrange_coefficients`] for a window of `N` keyframes at the parameters `tj`.
+fn coefficients_n<const N: usize>(tj: &[f64], at: [f64; 5]) -> [[f64; WINDOW]; 5] {
+    const { assert!(N >= 1 && N <= WINDOW) };
+    let tj: [f64; N] = core::array::from_fn(|j| tj[j]);
+    let mut w = [0.0; N];
+    for (j, wj) in w.iter_mut().enumerate() {
         let mut d = 1.0;
-        for k in 0..n {
+        for k in 0..N {
             if k != j {
-                d *= tj(j) - tj(k);
+                d *= tj[j] - tj[k];
             }
         }
         *wj = 1.0 / d;
     }
-    let values: [P; WINDOW] = core::array::from_fn(|j| x(lo + j.min(n - 1)));
     at.map(|y| {
         // before[j] = prod_{k < j} (y - t_k), after[j] = prod_{k > j} (y - t_k).
-        let mut before = [1.0; WINDOW];
-        for j in 1..n {
-            before[j] = before[j - 1] * (y - tj(j - 1));
+        let mut before = [1.0; N];
+        for j in 1..N {
+            before[j] = before[j - 1] * (y - tj[j - 1]);
         }
+        let mut coef = [0.0; WINDOW];
+        coef[N - 1] = w[N - 1] * before[N - 1];
         let mut after = 1.0;
-        let mut sum = values[n - 1] * (w[n - 1] * before[n - 1]);
+        for j in (0..N - 1).rev() {
+            after *= y - tj[j + 1];
+            coef[j] = w[j] * before[j] * after;
+        }
+        coef
+    })
+}
+
+/// The values of [`lagrange5`] from its coefficients: `sum_j x(lo + j) coef[g][j]`, summed from
+/// the last keyframe of the window to the first.
+fn lagrange_apply<P: crate::bezier::Point>(
+    coef: &[[f64; WINDOW]; 5],
+    (lo, hi): (usize, usize),
+    x: impl Fn(usize) -> P,
+) -> [P; 5] {
+    let n = hi - lo + 1;
+    let values: [P; WINDOW] = core::array::from_fn(|j| x(lo + j.min(n - 1)));
+    coef.map(|c| {
+        let mut sum = values[n - 1] * c[n - 1];
         for j in (0..n - 1).rev() {
-            after *= y - tj(j + 1);
-            sum = sum + values[j] * (w[j] * before[j] * after);
+            sum = sum + values[j] * c[j];
         }
         sum
     })
@@ -161,28 +193,54 @@ fn to4(v: DVec4) -> [f64; 4] {
 fn rotation_reference<'a>(
     t: &'a [f64],
     q: &'a [DVec4],
-    (a, b): (usize, usize),
-) -> impl Fn(usize) -> [[f64; 4]; 5] + 'a {
-    let charts: Vec<DVec4> = (a + 1..=b).map(|l| (q[l - 1] + q[l]).normalize()).collect();
-    let one = |l: usize| {
-        let c = conj(charts[l - a - 1]);
-        let win = window(l, (a, b), |j| log(mul(c, q[j])).length() <= MAX_HALF_ANGLE);
+    run: (usize, usize),
+) -> impl Fn(usize) -> [[f64; 4]; 5] + Sync + 'a {
+    move |k| {
+        let r = RotationWindow::new(q, run, k);
+        r.at(&lagrange_coefficients(t, r.window, nodes_on(t, run.0 + k)))
+    }
+}
+
+/// Segment `k`'s window of the reference rotation: its chart `Q_c`, its keyframes and their
+/// logarithms `v_j = log(conj(Q_c) Q_j)`.
+struct RotationWindow {
+    chart: DVec4,
+    window: (usize, usize),
+    logs: [DVec3; WINDOW],
+}
+
+impl RotationWindow {
+    /// The window of the run's segment `k` (1-based). Each logarithm is computed once (the
+    /// window's growth tests a keyframe's again at every step it does not take it).
+    fn new(q: &[DVec4], (a, b): (usize, usize), k: usize) -> Self {
+        let l = a + k;
+        let chart = (q[l - 1] + q[l]).normalize();
+        let c = conj(chart);
+        // The window's growth reads keyframes l - WINDOW ..= l + WINDOW - 1 at most.
+        let cache: [core::cell::Cell<Option<DVec3>>; 2 * WINDOW] = Default::default();
+        let log_of = |j: usize| -> DVec3 {
+            let Some(slot) = (j + WINDOW).checked_sub(l).and_then(|i| cache.get(i)) else {
+                return log(mul(c, q[j]));
+            };
+            if let Some(v) = slot.get() {
+                return v;
+            }
+            let v = log(mul(c, q[j]));
+            slot.set(Some(v));
+            v
+        };
+        let win = window(l, (a, b), |j| log_of(j).length() <= MAX_HALF_ANGLE);
         let mut logs = [DVec3::ZERO; WINDOW];
         for j in win.0..=win.1 {
-            logs[j - win.0] = log(mul(c, q[j]));
+            logs[j - win.0] = log_of(j);
         }
-        (win, logs)
-    };
-    let references: Vec<((usize, usize), [DVec3; WINDOW])> = if b - a >= crate::spline::PARALLEL_FROM {
-        use rayon::prelude::*;
-        (a + 1..=b).into_par_iter().map(one).collect()
-    } else {
-        (a + 1..=b).map(one).collect()
-    };
-    move |k| {
-        let l = a + k;
-        let (win, logs) = &references[k - 1];
-        lagrange5(t, |j| logs[j - win.0], *win, nodes_on(t, l)).map(|v| to4(mul(charts[k - 1], exp(v))))
+        RotationWindow { chart, window: win, logs }
+    }
+
+    /// The reference at the five nodes, from the window's [`lagrange_coefficients`] there.
+    fn at(&self, coef: &[[f64; WINDOW]; 5]) -> [[f64; 4]; 5] {
+        let lo = self.window.0;
+        lagrange_apply(coef, self.window, |j| self.logs[j - lo]).map(|v| to4(mul(self.chart, exp(v))))
     }
 }
 
@@ -227,9 +285,14 @@ fn centre_reference<'a>(
 ) -> impl Fn(usize) -> [[f64; 3]; 5] + Sync + 'a {
     move |k| {
         let l = a + k;
-        let win = window_stopping(l, (a, b), |_| true, |j| corner[j]);
+        let win = centre_window(l, (a, b), corner);
         lagrange5(t, |j| c[j], win, nodes_on(t, l)).map(|v| v.to_array())
     }
+}
+
+/// The window of the reference centre on segment `l` of the run: ending at corners.
+fn centre_window(l: usize, run: (usize, usize), corner: &[bool]) -> (usize, usize) {
+    window_stopping(l, run, |_| true, |j| corner[j])
 }
 
 /// The first three derivatives at every keyframe of the run `a..=b` not at rest, into `out`;
@@ -237,6 +300,18 @@ fn centre_reference<'a>(
 /// zeros exact (the constant segment beyond tests them).
 fn store<const D: usize, V: Default>(
     spline: &QuarticSpline<D>,
+    run: (usize, usize),
+    rest: &[bool],
+    clamp: [usize; 2],
+    out: &mut [Option<[V; 3]>],
+    make: impl Fn(&[f64; D]) -> V,
+) {
+    store_with(|i| spline.jet_at_break(i), run, rest, clamp, out, make);
+}
+
+/// [`store`] with the jet at the run's breakpoint `i` from `jet`.
+fn store_with<const D: usize, V: Default>(
+    mut jet: impl FnMut(usize) -> [[f64; D]; 4],
     (a, b): (usize, usize),
     rest: &[bool],
     clamp: [usize; 2],
@@ -252,11 +327,11 @@ fn store<const D: usize, V: Default>(
             0
         };
         if vanishing > 0 {
-            let j = spline.jet_at_break(i - a);
+            let j = jet(i - a);
             let second = if vanishing >= 2 { V::default() } else { make(&j[2]) };
             out[i] = Some([V::default(), second, make(&j[3])]);
         } else if !rest[i] {
-            let j = spline.jet_at_break(i - a);
+            let j = jet(i - a);
             out[i] = Some([make(&j[1]), make(&j[2]), make(&j[3])]);
         }
     }
@@ -343,13 +418,21 @@ pub fn data(
                 [a[0], a[1], a[2], a[3], b[0], b[1], b[2]]
             })
             .collect();
-        let (rr, cr) = (rotation_reference(t, q, run), centre_reference(t, c, run, &corner));
         let clamp = clamps(run, q.len(), body_rest);
         let fit = QuarticSpline::fit_clamped(
             &t[run.0..=run.1],
             &pts,
             |k| {
-                let (a, b) = (rr(k), cr(k));
+                // rotation_reference and centre_reference, with one set of Lagrange
+                // coefficients where their windows agree (the usual case).
+                let l = run.0 + k;
+                let nodes = nodes_on(t, l);
+                let r = RotationWindow::new(q, run, k);
+                let coef_r = lagrange_coefficients(t, r.window, nodes);
+                let win_c = centre_window(l, run, &corner);
+                let coef_c = if win_c == r.window { coef_r } else { lagrange_coefficients(t, win_c, nodes) };
+                let a = r.at(&coef_r);
+                let b = lagrange_apply(&coef_c, win_c, |j| c[j]).map(|v| v.to_array());
                 core::array::from_fn(|g| {
                     let (a, b) = (a[g], b[g]);
                     [a[0], a[1], a[2], a[3], b[0], b[1], b[2]]
@@ -358,8 +441,39 @@ pub fn data(
             clamp,
         );
         if let Ok(spline) = fit {
-            store(&spline, run, &rest_q, clamp, &mut rot, |v| DVec4::new(v[0], v[1], v[2], v[3]));
-            store(&spline, run, &rest_c, clamp, &mut cen, |v| DVec3::new(v[4], v[5], v[6]));
+            // One jet per breakpoint for both parts: the second pass reads the first's.
+            let mut jets: Vec<(usize, [[f64; 7]; 4])> = Vec::with_capacity(run.1 - run.0 + 1);
+            let rotation = |v: &[f64; 7]| DVec4::new(v[0], v[1], v[2], v[3]);
+            store_with(
+                |i| {
+                    let j = spline.jet_at_break(i);
+                    jets.push((i, j));
+                    j
+                },
+                run,
+                &rest_q,
+                clamp,
+                &mut rot,
+                rotation,
+            );
+            let mut next = 0;
+            let centre = |v: &[f64; 7]| DVec3::new(v[4], v[5], v[6]);
+            store_with(
+                |i| {
+                    while next < jets.len() && jets[next].0 < i {
+                        next += 1;
+                    }
+                    match jets.get(next) {
+                        Some(&(k, j)) if k == i => j,
+                        _ => spline.jet_at_break(i),
+                    }
+                },
+                run,
+                &rest_c,
+                clamp,
+                &mut cen,
+                centre,
+            );
         }
     }
     (rot, cen)
