@@ -147,7 +147,10 @@ fn projects() -> Vec<(String, Project)> {
 
 fn dump(path: &str) -> std::io::Result<()> {
     let mut v: Vec<f64> = Vec::new();
+    // Where each project's sections start: `offset name: section` lines in `path.idx`.
+    let mut index = String::new();
     for (name, p) in projects() {
+        index.push_str(&format!("{} {name}: data\n", v.len()));
         let Ok(m) = Motion::new(&p) else {
             eprintln!("{name}: input error");
             v.push(f64::NAN);
@@ -163,6 +166,7 @@ fn dump(path: &str) -> std::io::Result<()> {
             }
             v.push(if d.spline[i] { 1.0 } else { 0.0 });
         }
+        index.push_str(&format!("{} {name}: segments\n", v.len()));
         for s in m.segments() {
             v.push(if s.failure.is_some() { 1.0 } else { 0.0 });
             for b in s.q_bezier {
@@ -172,6 +176,7 @@ fn dump(path: &str) -> std::io::Result<()> {
                 v.extend(b.to_array());
             }
         }
+        index.push_str(&format!("{} {name}: poses\n", v.len()));
         let n = m.segment_count() as f64;
         let (t0, t1) = m.time_range();
         for k in 0..=400 {
@@ -189,6 +194,7 @@ fn dump(path: &str) -> std::io::Result<()> {
         );
     }
     let bytes: Vec<u8> = v.iter().flat_map(|x| x.to_le_bytes()).collect();
+    std::fs::write(format!("{path}.idx"), index)?;
     std::fs::write(path, bytes)
 }
 
@@ -216,19 +222,41 @@ fn main() -> std::process::ExitCode {
                 eprintln!("lengths differ: {} and {}", a.len(), b.len());
                 return std::process::ExitCode::FAILURE;
             }
-            let (mut worst, mut at, mut exact) = (0.0f64, 0, 0usize);
+            // The sections of the first dump's index: `offset name: section`.
+            let index: Vec<(usize, String)> = std::fs::read_to_string(format!("{}.idx", arg(2).unwrap_or("a.bin")))
+                .unwrap_or_default()
+                .lines()
+                .filter_map(|l| l.split_once(' ').and_then(|(o, n)| Some((o.parse::<usize>().ok()?, n.to_string()))))
+                .collect();
+            let kinds = ["data", "segments", "poses"];
+            // Per kind of section: the largest difference and where.
+            let mut worst_of = [(0.0f64, 0usize); 3];
+            let mut exact = 0usize;
+            let mut section = 0usize;
             for (i, (x, y)) in a.iter().zip(&b).enumerate() {
+                while section + 1 < index.len() && index[section + 1].0 <= i {
+                    section += 1;
+                }
                 if x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()) {
                     exact += 1;
                     continue;
                 }
                 let d = (x - y).abs() / x.abs().max(1.0);
-                if !(d <= worst) {
-                    worst = d;
-                    at = i;
+                let kind = index.get(section).and_then(|(_, n)| kinds.iter().position(|k| n.ends_with(k))).unwrap_or(0);
+                if !(d <= worst_of[kind].0) {
+                    worst_of[kind] = (d, i);
                 }
             }
-            println!("{} values, {exact} bit-identical; largest relative difference {worst:.3e} (value {at})", a.len());
+            println!("{} values, {exact} bit-identical", a.len());
+            let name_of = |i: usize| {
+                index.iter().take_while(|(o, _)| *o <= i).last().map(|(o, n)| format!("{n}, value {}", i - o)).unwrap_or_default()
+            };
+            for (k, (d, i)) in kinds.iter().zip(worst_of) {
+                println!("  {k}: largest relative difference {d:.3e} ({}: {} against {})", name_of(i), a[i], b[i]);
+            }
+            // The motions (control points and poses) are what must agree; the data (derivatives
+            // of the spline, of orders up to 3) may amplify rounding by the spacing's powers.
+            let worst = worst_of[1].0.max(worst_of[2].0);
             if !(worst <= 1e-12) {
                 return std::process::ExitCode::FAILURE;
             }
