@@ -213,6 +213,18 @@ fn main() -> std::process::ExitCode {
                 return std::process::ExitCode::FAILURE;
             }
         }
+        Some("kinds") => {
+            // The segments of the projects whose name contains the argument.
+            let want = arg(2).unwrap_or("");
+            for (name, p) in projects().into_iter().filter(|(n, _)| n.contains(want)) {
+                let Ok(m) = Motion::new(&p) else { continue };
+                println!("{name}");
+                for s in &m.spherical().segments {
+                    let failure = m.segments()[s.segment - 1].failure.as_ref().map(|f| format!("{f:?}"));
+                    println!("  {}: {:?}, out of plane {:.3e}, linear {}, {failure:?}", s.segment, s.kind, s.out_of_plane, s.linear);
+                }
+            }
+        }
         Some("compare") => {
             let (Ok(a), Ok(b)) = (read(arg(2).unwrap_or("a.bin")), read(arg(3).unwrap_or("b.bin"))) else {
                 eprintln!("cannot read the dumps");

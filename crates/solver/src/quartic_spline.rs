@@ -363,6 +363,48 @@ impl<const D: usize> QuarticSpline<D> {
         self.jet_on(l, self.breaks[i])
     }
 
+    /// `[p', p'', p''']` at breakpoint `i`, as [`QuarticSpline::jet_at_break`] gives them (from
+    /// segment `i + 1`, the last breakpoint from segment `N`), by the derivatives' own B-spline
+    /// coefficients (de Boor; The NURBS Book, eq. (3.8)): on the knot vector `u`,
+    /// `c^(k)_j = (5 - k) (c^(k-1)_j - c^(k-1)_(j-1)) / (u_(j+5-k) - u_j)`, and at the left end
+    /// `u_s` of span `s` only `N_(s-d..s-1, d)` of degree `d` are non-zero:
+    /// `N_(s-1, 1) = 1`; `N_(s-2, 2) = (u_(s+1) - u_s) / (u_(s+1) - u_(s-1))`,
+    /// `N_(s-1, 2) = (u_s - u_(s-1)) / (u_(s+1) - u_(s-1))`; and degree 3 from these by the
+    /// Cox–de Boor recursion. A tenth of the cost of the general jet; the same polynomial, to
+    /// rounding (the test below: within `1e-12` relative of it).
+    pub fn derivatives_at_break(&self, i: usize) -> [[f64; D]; 3] {
+        let n = self.segments();
+        if i >= n {
+            let j = self.jet_at_break(i);
+            return [j[1], j[2], j[3]];
+        }
+        let u = &self.knots;
+        let s = i + P;
+        let c = |j: usize| self.coef[j];
+        // c^(1)_j for j = s-3 ..= s-1, c^(2)_j for j = s-2 ..= s-1, c^(3)_(s-1).
+        let diff = |a: [f64; D], b: [f64; D], f: f64| -> [f64; D] { core::array::from_fn(|d| (a[d] - b[d]) * f) };
+        let c1: [[f64; D]; 3] = core::array::from_fn(|k| {
+            let j = s - 3 + k;
+            diff(c(j), c(j - 1), 4.0 / (u[j + 4] - u[j]))
+        });
+        let c2: [[f64; D]; 2] = core::array::from_fn(|k| {
+            let j = s - 2 + k;
+            diff(c1[k + 1], c1[k], 3.0 / (u[j + 3] - u[j]))
+        });
+        let c3 = diff(c2[1], c2[0], 2.0 / (u[s + 1] - u[s - 1]));
+        let x = u[s];
+        let d2 = u[s + 1] - u[s - 1];
+        let n2 = [(u[s + 1] - x) / d2, (x - u[s - 1]) / d2];
+        let n3 = [
+            (u[s + 1] - x) / (u[s + 1] - u[s - 2]) * n2[0],
+            (x - u[s - 2]) / (u[s + 1] - u[s - 2]) * n2[0] + (u[s + 2] - x) / (u[s + 2] - u[s - 1]) * n2[1],
+            (x - u[s - 1]) / (u[s + 2] - u[s - 1]) * n2[1],
+        ];
+        let first = core::array::from_fn(|d| c1[0][d] * n3[0] + c1[1][d] * n3[1] + c1[2][d] * n3[2]);
+        let second = core::array::from_fn(|d| c2[0][d] * n2[0] + c2[1][d] * n2[1]);
+        [first, second, c3]
+    }
+
     /// `p(x)` for `x` in `[t_0, t_N]`.
     pub fn value(&self, x: f64) -> [f64; D] {
         let l = self.breaks.partition_point(|&b| b <= x).clamp(1, self.segments());
@@ -416,6 +458,28 @@ mod tests {
             for (k, v) in j.iter().enumerate() {
                 let want = poly(&c, x, k);
                 assert!((v[0] - want).abs() < 1e-10 * (1.0 + want.abs()), "break {i} order {k}: {} vs {want}", v[0]);
+            }
+        }
+    }
+
+    /// The derivatives at the breakpoints by the derivatives' coefficients are the general
+    /// jet's, on uneven and on clamped breakpoints.
+    #[test]
+    fn derivatives_at_breaks_are_the_jets() {
+        let breaks = [0.0, 0.3, 1.1, 1.4, 2.6, 3.0, 3.2, 3.25, 4.0];
+        let f = |x: f64| [x.sin() + 0.1 * x * x, (1.7 * x).cos(), x.exp() * 0.01];
+        let pts: Vec<[f64; 3]> = breaks.iter().map(|&x| f(x)).collect();
+        let on = |l: usize, g: f64| breaks[l - 1] + (breaks[l] - breaks[l - 1]) * g;
+        for clamp in [[0, 0], [2, 0], [1, 1], [0, 2]] {
+            let s = QuarticSpline::<3>::fit_clamped(&breaks, &pts, |l| GAUSS_NODES.map(|g| f(on(l, g))), clamp).unwrap();
+            for i in 0..breaks.len() {
+                let (fast, jet) = (s.derivatives_at_break(i), s.jet_at_break(i));
+                for k in 0..3 {
+                    for d in 0..3 {
+                        let (a, b) = (fast[k][d], jet[k + 1][d]);
+                        assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "{clamp:?} break {i} order {}: {a} vs {b}", k + 1);
+                    }
+                }
             }
         }
     }

@@ -306,12 +306,12 @@ fn store<const D: usize, V: Default>(
     out: &mut [Option<[V; 3]>],
     make: impl Fn(&[f64; D]) -> V,
 ) {
-    store_with(|i| spline.jet_at_break(i), run, rest, clamp, out, make);
+    store_with(|i| spline.derivatives_at_break(i), run, rest, clamp, out, make);
 }
 
-/// [`store`] with the jet at the run's breakpoint `i` from `jet`.
+/// [`store`] with the derivatives of orders 1 to 3 at the run's breakpoint `i` from `jet`.
 fn store_with<const D: usize, V: Default>(
-    mut jet: impl FnMut(usize) -> [[f64; D]; 4],
+    mut jet: impl FnMut(usize) -> [[f64; D]; 3],
     (a, b): (usize, usize),
     rest: &[bool],
     clamp: [usize; 2],
@@ -328,11 +328,11 @@ fn store_with<const D: usize, V: Default>(
         };
         if vanishing > 0 {
             let j = jet(i - a);
-            let second = if vanishing >= 2 { V::default() } else { make(&j[2]) };
-            out[i] = Some([V::default(), second, make(&j[3])]);
+            let second = if vanishing >= 2 { V::default() } else { make(&j[1]) };
+            out[i] = Some([V::default(), second, make(&j[2])]);
         } else if !rest[i] {
             let j = jet(i - a);
-            out[i] = Some([make(&j[1]), make(&j[2]), make(&j[3])]);
+            out[i] = Some([make(&j[0]), make(&j[1]), make(&j[2])]);
         }
     }
 }
@@ -442,11 +442,11 @@ pub fn data(
         );
         if let Ok(spline) = fit {
             // One jet per breakpoint for both parts: the second pass reads the first's.
-            let mut jets: Vec<(usize, [[f64; 7]; 4])> = Vec::with_capacity(run.1 - run.0 + 1);
+            let mut jets: Vec<(usize, [[f64; 7]; 3])> = Vec::with_capacity(run.1 - run.0 + 1);
             let rotation = |v: &[f64; 7]| DVec4::new(v[0], v[1], v[2], v[3]);
             store_with(
                 |i| {
-                    let j = spline.jet_at_break(i);
+                    let j = spline.derivatives_at_break(i);
                     jets.push((i, j));
                     j
                 },
@@ -465,7 +465,7 @@ pub fn data(
                     }
                     match jets.get(next) {
                         Some(&(k, j)) if k == i => j,
-                        _ => spline.jet_at_break(i),
+                        _ => spline.derivatives_at_break(i),
                     }
                 },
                 run,
