@@ -225,6 +225,67 @@ fn main() -> std::process::ExitCode {
                 }
             }
         }
+        Some("prepare") => {
+            // Prepared::new alone, `runs` times (for a profiler).
+            let n: usize = arg(2).and_then(|s| s.parse().ok()).unwrap_or(10_000);
+            let runs: usize = arg(3).and_then(|s| s.parse().ok()).unwrap_or(11);
+            let p = poses_alone(n, 0.5);
+            for _ in 0..runs {
+                std::hint::black_box(g3motion_solver::prepare::Prepared::new(&p).is_ok());
+            }
+        }
+        Some("phases") => {
+            // The parts of Motion::new from poses alone, each the fastest of `runs`.
+            use g3motion_solver::prepare::Prepared;
+            use g3motion_solver::quartic_spline::QuarticSpline;
+            use g3motion_solver::spline::SphericalSpline;
+            let n: usize = arg(2).and_then(|s| s.parse().ok()).unwrap_or(10_000);
+            let runs: usize = arg(3).and_then(|s| s.parse().ok()).unwrap_or(11);
+            let p = poses_alone(n, 0.5);
+            let Ok(prepared) = Prepared::new(&p) else { return std::process::ExitCode::FAILURE };
+            let (t, q, c) = (&prepared.param, &prepared.q, &prepared.c);
+            let rest = vec![false; q.len()];
+            let best = |f: &mut dyn FnMut()| {
+                (0..runs.max(1))
+                    .map(|_| {
+                        let t0 = Instant::now();
+                        f();
+                        t0.elapsed().as_secs_f64() * 1e3
+                    })
+                    .fold(f64::INFINITY, f64::min)
+            };
+            let pts: Vec<[f64; 7]> = q.iter().zip(c).map(|(a, b)| [a.x, a.y, a.z, a.w, b.x, b.y, b.z]).collect();
+            let fit = best(&mut || {
+                std::hint::black_box(QuarticSpline::fit_clamped(t, &pts, |_| [[0.0; 7]; 5], [0, 0]).is_ok());
+            });
+            let data = best(&mut || {
+                std::hint::black_box(g3motion_solver::spline_estimator::data(t, q, c, &rest));
+            });
+            let prep = best(&mut || {
+                std::hint::black_box(Prepared::new(&p).is_ok());
+            });
+            let choices: Vec<_> = (1..prepared.len()).map(|l| prepared.root_choice(l)).collect();
+            let solve = best(&mut || {
+                std::hint::black_box(SphericalSpline::solve(&prepared, |l| choices[l - 1]));
+            });
+            let spherical = SphericalSpline::solve(&prepared, |l| choices[l - 1]);
+            let mut parts = f64::INFINITY;
+            for _ in 0..runs.max(1) {
+                let (d, s) = (prepared.clone(), spherical.clone());
+                let t0 = Instant::now();
+                let m = Motion::from_parts(d, s);
+                parts = parts.min(t0.elapsed().as_secs_f64() * 1e3);
+                drop(m);
+            }
+            let whole = best(&mut || {
+                std::hint::black_box(Motion::new(&p).is_ok());
+            });
+            println!(
+                "{} keyframes (fastest of {runs}): fit alone {fit:.2} ms, spline_estimator::data {data:.2}, Prepared::new {prep:.2}, \
+                 SphericalSpline::solve {solve:.2}, Motion::from_parts {parts:.2}, Motion::new {whole:.2}",
+                n + 1
+            );
+        }
         Some("compare") => {
             let (Ok(a), Ok(b)) = (read(arg(2).unwrap_or("a.bin")), read(arg(3).unwrap_or("b.bin"))) else {
                 eprintln!("cannot read the dumps");

@@ -138,8 +138,8 @@ impl Banded {
                     }
                 }
             }
-            let pivot = rows[start];
-            head[k] = s.map(|v| v / pivot);
+            let inv = 1.0 / rows[start];
+            head[k] = s.map(|v| v * inv);
         }
     }
 }
@@ -170,7 +170,8 @@ fn step(rows: &mut [f64], k: usize, n: usize, kl: usize, ku: usize, w: usize) ->
         let b = k + kl - p;
         head[a..a + len].swap_with_slice(&mut tail[b..b + len]);
     }
-    let pivot = rows[k * w + kl];
+    // The multipliers as products with the pivot's reciprocal (one division per step).
+    let inv = 1.0 / rows[k * w + kl];
     // Columns k + 1 ..= last_col are contiguous in every row's storage.
     let len = last_col - k;
     let (head, tail) = rows.split_at_mut((k + 1) * w);
@@ -178,7 +179,7 @@ fn step(rows: &mut [f64], k: usize, n: usize, kl: usize, ku: usize, w: usize) ->
     for i in k + 1..=last_row {
         // Column k of row i, relative to the start of row k + 1.
         let ik = (i - k - 1) * w + k + kl - i;
-        let m = tail[ik] / pivot;
+        let m = tail[ik] * inv;
         tail[ik] = m;
         if m != 0.0 {
             subtract_multiple(&mut tail[ik + 1..ik + 1 + len], src, m);
@@ -213,7 +214,7 @@ fn step_8_8(rows: &mut [f64], k: usize) -> Result<usize, Singular> {
         head[a..a + LEN + 1].swap_with_slice(&mut tail[b..b + LEN + 1]);
     }
     let (head, tail) = rows.split_at_mut((k + 1) * W);
-    let pivot = head[k * W + KL];
+    let inv = 1.0 / head[k * W + KL];
     let Ok(src) = <&[f64; LEN]>::try_from(&head[k * W + KL + 1..k * W + KL + 1 + LEN]) else {
         return Err(Singular { row: k });
     };
@@ -221,7 +222,7 @@ fn step_8_8(rows: &mut [f64], k: usize) -> Result<usize, Singular> {
     for i in 1..=KL {
         // Column k of row k + i, relative to the start of row k + 1.
         let ik = (i - 1) * W + KL - i;
-        let m = below[ik] / pivot;
+        let m = below[ik] * inv;
         below[ik] = m;
         if m != 0.0 {
             if let Ok(dst) = <&mut [f64; LEN]>::try_from(&mut below[ik + 1..ik + 1 + LEN]) {

@@ -86,6 +86,41 @@ fn basis_values(knots: &[f64], s: usize, x: f64) -> [f64; P + 1] {
     n
 }
 
+/// The reciprocals that [`basis_values`] divides by on span `s`: `inv[j][r] = 1 / (u_(s+r+1) -
+/// u_(s+1-j+r))` for `j = 1..=4`, `r < j` (there the sum `right[r + 1] + left[j - r]`, the same
+/// knot difference for every `x`), so that the basis at the five Gauss nodes of a segment takes
+/// ten divisions instead of fifty (the values agree to rounding).
+fn span_reciprocals(knots: &[f64], s: usize) -> [[f64; P]; P + 1] {
+    let mut inv = [[0.0; P]; P + 1];
+    for j in 1..=P {
+        for r in 0..j {
+            inv[j][r] = 1.0 / (knots[s + r + 1] - knots[s + 1 - j + r]);
+        }
+    }
+    inv
+}
+
+/// [`basis_values`] with the divisions by the knot differences replaced by the products with
+/// their reciprocals `inv` ([`span_reciprocals`]).
+fn basis_values_on(knots: &[f64], s: usize, inv: &[[f64; P]; P + 1], x: f64) -> [f64; P + 1] {
+    let mut n = [0.0; P + 1];
+    let mut left = [0.0; P + 1];
+    let mut right = [0.0; P + 1];
+    n[0] = 1.0;
+    for j in 1..=P {
+        left[j] = x - knots[s + 1 - j];
+        right[j] = knots[s + j] - x;
+        let mut saved = 0.0;
+        for r in 0..j {
+            let temp = n[r] * inv[j][r];
+            n[r] = saved + right[r + 1] * temp;
+            saved = left[j - r] * temp;
+        }
+        n[j] = saved;
+    }
+    n
+}
+
 /// `[N_{s-4}, .., N_s]` and their first three derivatives at `x` in the span `s`
 /// (`knots[s] <= x <= knots[s + 1]`): `ders[k][j]` is the `k`-th derivative of `N_{s-4+j}`.
 fn basis(knots: &[f64], s: usize, x: f64) -> [[f64; P + 1]; 4] {
@@ -291,8 +326,9 @@ impl<const D: usize> QuarticSpline<D> {
             let at: [usize; P + 1] = core::array::from_fn(|a| pos[s - P + a]);
             let offsets = at.map(|r| kkt.row_offset(r));
             let values = kkt.values_mut();
+            let inv = span_reciprocals(&knots, s);
             for (k, &(g, w)) in GAUSS.iter().enumerate() {
-                let b = basis_values(&knots, s, breaks[l - 1] + h * g);
+                let b = basis_values_on(&knots, s, &inv, breaks[l - 1] + h * g);
                 let r = r_l[k];
                 for a in 0..=P {
                     // `w b_a b_c` and `w b_a r` as (w b_a) b_c, (w b_a) r, in the order of the
