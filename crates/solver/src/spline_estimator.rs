@@ -229,6 +229,13 @@ impl RotationWindow {
             slot.set(Some(v));
             v
         };
+        // The logarithms of the window that every keyframe within reach would give, first: they
+        // are independent of each other, while the window's growth asks for them one at a time
+        // (each test waiting for the last). The same values; others on demand.
+        let guess = window(l, (a, b), |_| true);
+        for j in guess.0..=guess.1 {
+            log_of(j);
+        }
         let win = window(l, (a, b), |j| log_of(j).length() <= MAX_HALF_ANGLE);
         let mut logs = [DVec3::ZERO; WINDOW];
         for j in win.0..=win.1 {
@@ -240,8 +247,61 @@ impl RotationWindow {
     /// The reference at the five nodes, from the window's [`lagrange_coefficients`] there.
     fn at(&self, coef: &[[f64; WINDOW]; 5]) -> [[f64; 4]; 5] {
         let lo = self.window.0;
-        lagrange_apply(coef, self.window, |j| self.logs[j - lo]).map(|v| to4(mul(self.chart, exp(v))))
+        lagrange_apply(coef, self.window, |j| self.logs[j - lo]).map(|v| to4(mul(self.chart, series_exp(v))))
     }
+}
+
+/// `1 / (2k)!` and `1 / (2k + 1)!`, `k = 0..=12`.
+const COS_SERIES: [f64; 13] = [
+    1.0,
+    1.0 / 2.0,
+    1.0 / 24.0,
+    1.0 / 720.0,
+    1.0 / 40_320.0,
+    1.0 / 3_628_800.0,
+    1.0 / 479_001_600.0,
+    1.0 / 87_178_291_200.0,
+    1.0 / 20_922_789_888_000.0,
+    1.0 / 6_402_373_705_728_000.0,
+    1.0 / 2_432_902_008_176_640_000.0,
+    1.0 / 1_124_000_727_777_607_680_000.0,
+    1.0 / 620_448_401_733_239_439_360_000.0,
+];
+const SIN_SERIES: [f64; 13] = [
+    1.0,
+    1.0 / 6.0,
+    1.0 / 120.0,
+    1.0 / 5_040.0,
+    1.0 / 362_880.0,
+    1.0 / 39_916_800.0,
+    1.0 / 6_227_020_800.0,
+    1.0 / 1_307_674_368_000.0,
+    1.0 / 355_687_428_096_000.0,
+    1.0 / 121_645_100_408_832_000.0,
+    1.0 / 51_090_942_171_709_440_000.0,
+    1.0 / 25_852_016_738_884_976_640_000.0,
+    1.0 / 15_511_210_043_330_985_984_000_000.0,
+];
+
+/// [`exp`] of the reference's logarithms, `(cos a, v sin(a) / a)` with `a = |v|`, by the Taylor
+/// series of `cos a` and `sin(a) / a` in `a^2` (Horner's rule, terms up to `a^24`) where
+/// `a^2 <= 2.25`: no square root, division or `sincos` (a third of the cost). The first term left
+/// out is below `1e-22` there, and the evaluation is within a few units of `2^-53` of the unit
+/// quaternion (the test below: `4e-16` of [`exp`] on `|v| <= 1.5`); beyond, [`exp`] itself. The
+/// reference's logarithms are those of rotations within [`MAX_HALF_ANGLE`] of the chart and
+/// their interpolant, far inside.
+fn series_exp(v: DVec3) -> DVec4 {
+    let a2 = v.length_squared();
+    if !(a2 <= 2.25) {
+        return exp(v);
+    }
+    // c_k - a^2 (c_(k+1) - a^2 (..)): the signs alternate, (-1)^k at a^2k.
+    let (mut c, mut s) = (COS_SERIES[12], SIN_SERIES[12]);
+    for k in (0..12).rev() {
+        c = COS_SERIES[k] - a2 * c;
+        s = SIN_SERIES[k] - a2 * s;
+    }
+    DVec4::new(c, v.x * s, v.y * s, v.z * s)
 }
 
 /// The reference rotation (module documentation) of the run `a..=b` of the keyframes `q` at
@@ -490,6 +550,67 @@ mod tests {
         assert_eq!(window(9, (0, 9), |_| true), (4, 9));
         assert_eq!(window(4, (2, 5), |_| true), (2, 5));
         assert_eq!(window(4, (0, 9), |j| j >= 3), (3, 8));
+    }
+
+    /// Timing of the reference's parts on the benchmark motion (run by hand:
+    /// `cargo test --release -p g3motion-solver --lib reference_parts -- --ignored --nocapture`).
+    #[test]
+    #[ignore]
+    fn reference_parts_timing() {
+        let p = crate::examples::smooth_motion_project(10_000, 0.5, 50.0);
+        let t: Vec<f64> = p.keyframes.iter().map(|k| k.time.unwrap()).collect();
+        let q: Vec<DVec4> = p.keyframes.iter().map(|k| DVec4::from_array(k.q)).collect();
+        let c: Vec<DVec3> = p.keyframes.iter().map(|k| DVec3::from_array(k.c)).collect();
+        let run = (0, q.len() - 1);
+        let n = run.1;
+        let best = |f: &mut dyn FnMut() -> f64| {
+            (0..21)
+                .map(|_| {
+                    let t0 = std::time::Instant::now();
+                    std::hint::black_box(f());
+                    t0.elapsed().as_secs_f64() * 1e3
+                })
+                .fold(f64::INFINITY, f64::min)
+        };
+        let windows = best(&mut || (1..=n).map(|k| RotationWindow::new(&q, run, k).logs[0].x).sum());
+        let rw: Vec<RotationWindow> = (1..=n).map(|k| RotationWindow::new(&q, run, k)).collect();
+        let coefs = best(&mut || (1..=n).map(|k| lagrange_coefficients(&t, rw[k - 1].window, nodes_on(&t, k))[0][0]).sum());
+        let co: Vec<_> = (1..=n).map(|k| lagrange_coefficients(&t, rw[k - 1].window, nodes_on(&t, k))).collect();
+        let at = best(&mut || (1..=n).map(|k| rw[k - 1].at(&co[k - 1])[0][0]).sum());
+        let (_, _, corner) = centre_structure(&c);
+        let centre =
+            best(&mut || (1..=n).map(|k| lagrange_apply(&co[k - 1], centre_window(k, run, &corner), |j| c[j])[0].x).sum());
+        let logs = best(&mut || (1..=n).map(|k| log(mul(conj(q[k]), q[k - 1])).x).sum());
+        let vs: Vec<DVec3> = (0..50_000).map(|i| DVec3::new(0.1, -0.05, 0.02) * (i as f64 * 1e-4).sin()).collect();
+        let e_series = best(&mut || vs.iter().map(|&v| series_exp(v).x).sum());
+        let e_libm = best(&mut || vs.iter().map(|&v| exp(v).x).sum());
+        let applies = best(&mut || (1..=n).map(|k| lagrange_apply(&co[k - 1], rw[k - 1].window, |j| rw[k - 1].logs[j - rw[k - 1].window.0])[0].x).sum());
+        let vs_at: Vec<[DVec3; 5]> = (1..=n).map(|k| lagrange_apply(&co[k - 1], rw[k - 1].window, |j| rw[k - 1].logs[j - rw[k - 1].window.0])).collect();
+        let e_at = best(&mut || vs_at.iter().map(|v| v.map(series_exp)[2].x).sum());
+        let e_at_libm = best(&mut || vs_at.iter().map(|v| v.map(exp)[2].x).sum());
+        let m_at = best(&mut || vs_at.iter().zip(&rw).map(|(v, r)| v.map(|v| to4(mul(r.chart, series_exp(v))))[2][0]).sum());
+        println!("50,000 exps: series {e_series:.2} ms, libm {e_libm:.2}; Lagrange apply (rotation) {applies:.2}; exps of the reference {e_at:.2} (libm {e_at_libm:.2}), with the chart {m_at:.2}");
+        println!("{:?}", &vs_at[5000]);
+        let rest = vec![false; q.len()];
+        let whole = best(&mut || data(&t, &q, &c, &rest).0.len() as f64);
+        println!(
+            "{n} segments: windows (logs) {windows:.2} ms, one log per segment {logs:.2}, Lagrange coefficients {coefs:.2}, \
+             reference at the nodes {at:.2}, centre {centre:.2}; data() {whole:.2}"
+        );
+    }
+
+    #[test]
+    fn series_exp_is_exp() {
+        let mut worst: f64 = 0.0;
+        for i in 0..20_000 {
+            let x = i as f64 * 0.618_033_988_749_895;
+            let dir = DVec3::new(x.sin(), (1.7 * x).cos(), (2.3 * x).sin() - 0.2).normalize();
+            let v = dir * (1.5 * ((x * 0.1).fract()));
+            worst = worst.max((series_exp(v) - exp(v)).abs().max_element());
+        }
+        assert!(worst <= 4e-16, "{worst:e}");
+        let far = DVec3::new(1.0, 1.2, 0.7);
+        assert_eq!(series_exp(far), exp(far));
     }
 
     #[test]
