@@ -221,7 +221,10 @@ fn main() -> std::process::ExitCode {
                 println!("{name}");
                 for s in &m.spherical().segments {
                     let failure = m.segments()[s.segment - 1].failure.as_ref().map(|f| format!("{f:?}"));
-                    println!("  {}: {:?}, out of plane {:.3e}, linear {}, {failure:?}", s.segment, s.kind, s.out_of_plane, s.linear);
+                    println!(
+                        "  {}: {:?}, out of plane {:.3e}, linear {}, {failure:?}",
+                        s.segment, s.kind, s.out_of_plane, s.linear
+                    );
                 }
             }
         }
@@ -261,9 +264,13 @@ fn main() -> std::process::ExitCode {
             let data = best(&mut || {
                 std::hint::black_box(g3motion_solver::spline_estimator::data(t, q, c, &rest));
             });
-            let prep = best(&mut || {
-                std::hint::black_box(Prepared::new(&p).is_ok());
-            });
+            let mut prep = f64::INFINITY;
+            for _ in 0..runs.max(1) {
+                let t0 = Instant::now();
+                let d = Prepared::new(&p);
+                prep = prep.min(t0.elapsed().as_secs_f64() * 1e3);
+                drop(d);
+            }
             let choices: Vec<_> = (1..prepared.len()).map(|l| prepared.root_choice(l)).collect();
             let solve = best(&mut || {
                 std::hint::black_box(SphericalSpline::solve(&prepared, |l| choices[l - 1]));
@@ -277,9 +284,14 @@ fn main() -> std::process::ExitCode {
                 parts = parts.min(t0.elapsed().as_secs_f64() * 1e3);
                 drop(m);
             }
-            let whole = best(&mut || {
-                std::hint::black_box(Motion::new(&p).is_ok());
-            });
+            // Freed after the clock stops, as in the harness.
+            let mut whole = f64::INFINITY;
+            for _ in 0..runs.max(1) {
+                let t0 = Instant::now();
+                let m = Motion::new(&p);
+                whole = whole.min(t0.elapsed().as_secs_f64() * 1e3);
+                drop(m);
+            }
             println!(
                 "{} keyframes (fastest of {runs}): fit alone {fit:.2} ms, spline_estimator::data {data:.2}, Prepared::new {prep:.2}, \
                  SphericalSpline::solve {solve:.2}, Motion::from_parts {parts:.2}, Motion::new {whole:.2}",
@@ -322,7 +334,12 @@ fn main() -> std::process::ExitCode {
             }
             println!("{} values, {exact} bit-identical", a.len());
             let name_of = |i: usize| {
-                index.iter().take_while(|(o, _)| *o <= i).last().map(|(o, n)| format!("{n}, value {}", i - o)).unwrap_or_default()
+                index
+                    .iter()
+                    .take_while(|(o, _)| *o <= i)
+                    .last()
+                    .map(|(o, n)| format!("{n}, value {}", i - o))
+                    .unwrap_or_default()
             };
             for (k, (d, i)) in kinds.iter().zip(worst_of) {
                 println!("  {k}: largest relative difference {d:.3e} ({}: {} against {})", name_of(i), a[i], b[i]);
@@ -342,14 +359,16 @@ fn main() -> std::process::ExitCode {
             let mut ok = true;
             for _ in 0..runs.max(1) {
                 let t = Instant::now();
-                match Motion::new(&p) {
+                let m = Motion::new(&p);
+                // Freed after the clock stops, as in the harness.
+                times.push(t.elapsed().as_secs_f64() * 1e3);
+                match m {
                     Ok(m) => ok &= m.all_admissible(),
                     Err(e) => {
                         eprintln!("{e}");
                         return std::process::ExitCode::FAILURE;
                     }
                 }
-                times.push(t.elapsed().as_secs_f64() * 1e3);
             }
             times.sort_by(f64::total_cmp);
             println!(

@@ -507,13 +507,18 @@ mod tests {
         let pts: Vec<[f64; 3]> = breaks.iter().map(|&x| f(x)).collect();
         let on = |l: usize, g: f64| breaks[l - 1] + (breaks[l] - breaks[l - 1]) * g;
         for clamp in [[0, 0], [2, 0], [1, 1], [0, 2]] {
-            let s = QuarticSpline::<3>::fit_clamped(&breaks, &pts, |l| GAUSS_NODES.map(|g| f(on(l, g))), clamp).unwrap();
+            let s =
+                QuarticSpline::<3>::fit_clamped(&breaks, &pts, |l| GAUSS_NODES.map(|g| f(on(l, g))), clamp).unwrap();
             for i in 0..breaks.len() {
                 let (fast, jet) = (s.derivatives_at_break(i), s.jet_at_break(i));
                 for k in 0..3 {
                     for d in 0..3 {
                         let (a, b) = (fast[k][d], jet[k + 1][d]);
-                        assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "{clamp:?} break {i} order {}: {a} vs {b}", k + 1);
+                        assert!(
+                            (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+                            "{clamp:?} break {i} order {}: {a} vs {b}",
+                            k + 1
+                        );
                     }
                 }
             }

@@ -210,14 +210,31 @@ struct RotationWindow {
 }
 
 impl RotationWindow {
-    /// The window of the run's segment `k` (1-based). Each logarithm is computed once (the
-    /// window's growth tests a keyframe's again at every step it does not take it).
+    /// The window of the run's segment `k` (1-based).
+    ///
+    /// First the window that every keyframe within reach would give (`guess`) and its
+    /// logarithms, independent of each other. When each keyframe the growth added to it passes
+    /// the test, the window is that one: the growth takes the same side at every step (a side it
+    /// takes passes; a side it does not take is decided by the balance and the other side alone).
+    /// Otherwise the growth is run with the test, each logarithm computed once.
     fn new(q: &[DVec4], (a, b): (usize, usize), k: usize) -> Self {
         let l = a + k;
         let chart = (q[l - 1] + q[l]).normalize();
         let c = conj(chart);
-        // The window's growth reads keyframes l - WINDOW ..= l + WINDOW - 1 at most.
+        let guess = window(l, (a, b), |_| true);
+        let mut logs = [DVec3::ZERO; WINDOW];
+        for j in guess.0..=guess.1 {
+            logs[j - guess.0] = log(mul(c, q[j]));
+        }
+        let passes = (guess.0..=guess.1).all(|j| j + 1 == l || j == l || logs[j - guess.0].length() <= MAX_HALF_ANGLE);
+        if passes {
+            return RotationWindow { chart, window: guess, logs };
+        }
+        // The growth reads keyframes l - WINDOW ..= l + WINDOW - 1 at most.
         let cache: [core::cell::Cell<Option<DVec3>>; 2 * WINDOW] = Default::default();
+        for j in guess.0..=guess.1 {
+            cache[j + WINDOW - l].set(Some(logs[j - guess.0]));
+        }
         let log_of = |j: usize| -> DVec3 {
             let Some(slot) = (j + WINDOW).checked_sub(l).and_then(|i| cache.get(i)) else {
                 return log(mul(c, q[j]));
@@ -229,15 +246,7 @@ impl RotationWindow {
             slot.set(Some(v));
             v
         };
-        // The logarithms of the window that every keyframe within reach would give, first: they
-        // are independent of each other, while the window's growth asks for them one at a time
-        // (each test waiting for the last). The same values; others on demand.
-        let guess = window(l, (a, b), |_| true);
-        for j in guess.0..=guess.1 {
-            log_of(j);
-        }
         let win = window(l, (a, b), |j| log_of(j).length() <= MAX_HALF_ANGLE);
-        let mut logs = [DVec3::ZERO; WINDOW];
         for j in win.0..=win.1 {
             logs[j - win.0] = log_of(j);
         }
@@ -574,22 +583,33 @@ mod tests {
         };
         let windows = best(&mut || (1..=n).map(|k| RotationWindow::new(&q, run, k).logs[0].x).sum());
         let rw: Vec<RotationWindow> = (1..=n).map(|k| RotationWindow::new(&q, run, k)).collect();
-        let coefs = best(&mut || (1..=n).map(|k| lagrange_coefficients(&t, rw[k - 1].window, nodes_on(&t, k))[0][0]).sum());
+        let coefs =
+            best(&mut || (1..=n).map(|k| lagrange_coefficients(&t, rw[k - 1].window, nodes_on(&t, k))[0][0]).sum());
         let co: Vec<_> = (1..=n).map(|k| lagrange_coefficients(&t, rw[k - 1].window, nodes_on(&t, k))).collect();
         let at = best(&mut || (1..=n).map(|k| rw[k - 1].at(&co[k - 1])[0][0]).sum());
         let (_, _, corner) = centre_structure(&c);
-        let centre =
-            best(&mut || (1..=n).map(|k| lagrange_apply(&co[k - 1], centre_window(k, run, &corner), |j| c[j])[0].x).sum());
+        let centre = best(&mut || {
+            (1..=n).map(|k| lagrange_apply(&co[k - 1], centre_window(k, run, &corner), |j| c[j])[0].x).sum()
+        });
         let logs = best(&mut || (1..=n).map(|k| log(mul(conj(q[k]), q[k - 1])).x).sum());
         let vs: Vec<DVec3> = (0..50_000).map(|i| DVec3::new(0.1, -0.05, 0.02) * (i as f64 * 1e-4).sin()).collect();
         let e_series = best(&mut || vs.iter().map(|&v| series_exp(v).x).sum());
         let e_libm = best(&mut || vs.iter().map(|&v| exp(v).x).sum());
-        let applies = best(&mut || (1..=n).map(|k| lagrange_apply(&co[k - 1], rw[k - 1].window, |j| rw[k - 1].logs[j - rw[k - 1].window.0])[0].x).sum());
-        let vs_at: Vec<[DVec3; 5]> = (1..=n).map(|k| lagrange_apply(&co[k - 1], rw[k - 1].window, |j| rw[k - 1].logs[j - rw[k - 1].window.0])).collect();
+        let applies = best(&mut || {
+            (1..=n)
+                .map(|k| lagrange_apply(&co[k - 1], rw[k - 1].window, |j| rw[k - 1].logs[j - rw[k - 1].window.0])[0].x)
+                .sum()
+        });
+        let vs_at: Vec<[DVec3; 5]> = (1..=n)
+            .map(|k| lagrange_apply(&co[k - 1], rw[k - 1].window, |j| rw[k - 1].logs[j - rw[k - 1].window.0]))
+            .collect();
         let e_at = best(&mut || vs_at.iter().map(|v| v.map(series_exp)[2].x).sum());
         let e_at_libm = best(&mut || vs_at.iter().map(|v| v.map(exp)[2].x).sum());
-        let m_at = best(&mut || vs_at.iter().zip(&rw).map(|(v, r)| v.map(|v| to4(mul(r.chart, series_exp(v))))[2][0]).sum());
-        println!("50,000 exps: series {e_series:.2} ms, libm {e_libm:.2}; Lagrange apply (rotation) {applies:.2}; exps of the reference {e_at:.2} (libm {e_at_libm:.2}), with the chart {m_at:.2}");
+        let m_at =
+            best(&mut || vs_at.iter().zip(&rw).map(|(v, r)| v.map(|v| to4(mul(r.chart, series_exp(v))))[2][0]).sum());
+        println!(
+            "50,000 exps: series {e_series:.2} ms, libm {e_libm:.2}; Lagrange apply (rotation) {applies:.2}; exps of the reference {e_at:.2} (libm {e_at_libm:.2}), with the chart {m_at:.2}"
+        );
         println!("{:?}", &vs_at[5000]);
         let rest = vec![false; q.len()];
         let whole = best(&mut || data(&t, &q, &c, &rest).0.len() as f64);
@@ -597,6 +617,44 @@ mod tests {
             "{n} segments: windows (logs) {windows:.2} ms, one log per segment {logs:.2}, Lagrange coefficients {coefs:.2}, \
              reference at the nodes {at:.2}, centre {centre:.2}; data() {whole:.2}"
         );
+    }
+
+    /// The window of the reference rotation is the one its growth gives with the angle test
+    /// (the guess taken when it passes, module-internal shortcut), on motions with large steps.
+    #[test]
+    fn rotation_windows_are_those_of_the_angle_test() {
+        let mut seed = 7u64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut tested = 0;
+        for _ in 0..600 {
+            let n = 3 + (rnd() * 20.0) as usize;
+            let step = 0.5 + 2.5 * rnd();
+            let mut q: Vec<DVec4> = Vec::with_capacity(n);
+            let mut v = DVec3::ZERO;
+            for _ in 0..n {
+                v += DVec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5) * step;
+                let e = exp(v * 0.5);
+                q.push(if q.last().is_some_and(|p: &DVec4| p.dot(e) < 0.0) { -e } else { e });
+            }
+            let run = (0, n - 1);
+            for k in 1..n {
+                let l = k;
+                let r = RotationWindow::new(&q, run, k);
+                let c = conj((q[l - 1] + q[l]).normalize());
+                let want = window(l, run, |j| log(mul(c, q[j])).length() <= MAX_HALF_ANGLE);
+                assert_eq!(r.window, want);
+                for j in want.0..=want.1 {
+                    assert_eq!(r.logs[j - want.0], log(mul(c, q[j])));
+                }
+                tested += usize::from(want != window(l, run, |_| true));
+            }
+        }
+        assert!(tested > 100, "{tested} windows cut by the angle test");
     }
 
     #[test]
