@@ -25,7 +25,12 @@ pub struct Singular {
 impl Banded {
     /// The zero matrix of order `n`.
     pub fn zeros(n: usize, kl: usize, ku: usize) -> Self {
-        Banded { n, kl, ku, rows: vec![0.0; n * (2 * kl + ku + 1)], pivots: Vec::new() }
+        // Zeros written rather than allocated zeroed: the entries are read before they are
+        // written (sums), and a zeroed allocation of fresh pages maps the shared zero page on the
+        // first read and faults again on the first write.
+        let mut rows = Vec::with_capacity(n * (2 * kl + ku + 1));
+        rows.resize(n * (2 * kl + ku + 1), 0.0);
+        Banded { n, kl, ku, rows, pivots: Vec::new() }
     }
 
     fn width(&self) -> usize {

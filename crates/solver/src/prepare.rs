@@ -331,7 +331,7 @@ fn spline_keyframes(q: &[DVec4], rot: &[[DVec4; 3]], fitted: &[bool], given: &[&
             continue;
         }
         let d = crate::segment::SegmentData::from_rotation_data([q[l - 1], q[l]], [rot[l - 1], rot[l]]);
-        if classify(&d).0 != SegmentKind::General {
+        if !crate::special::is_general(&d) {
             ok[l - 1] = false;
             ok[l] = false;
         }

@@ -308,7 +308,9 @@ impl<const D: usize> QuarticSpline<D> {
             }
         }
         let mut kkt = Banded::zeros(total, kl, ku);
-        let mut rhs = vec![[0.0; D]; total];
+        // Written before it is read (see `Banded::zeros`).
+        let mut rhs = Vec::with_capacity(total);
+        rhs.resize(total, [0.0; D]);
         // The reference at the Gauss points (the costly part: a polynomial and an exponential
         // per point): on all cores for long runs when there are several, otherwise read segment
         // by segment as the system is assembled (no buffer of the whole run).

@@ -127,6 +127,28 @@ pub fn out_of_plane(d: &SegmentData) -> f64 {
     worst
 }
 
+/// Whether [`classify`] makes the segment [`SegmentKind::General`], without the rest of
+/// [`out_of_plane`] once one datum is off the plane by more than [`PLANAR_TOLERANCE`] (the
+/// same quantities as there, so the same verdict): on general data the first velocity usually
+/// is, and one projection replaces six.
+pub fn is_general(d: &SegmentData) -> bool {
+    if equal_orientations(d.q[0], d.q[1]) {
+        return false;
+    }
+    let Some(basis) = plane_basis(d.q[0], d.q[1]) else { return true };
+    let w = d.u[0].length().max(d.u[1].length());
+    for (k, xs) in [(1, d.u), (2, d.u2), (3, d.u3)] {
+        let scale = w.powi(k);
+        for x in xs {
+            let off = (x - project(&basis, x)).length();
+            if off > 0.0 && off / (x.length() + scale) > PLANAR_TOLERANCE {
+                return true;
+            }
+        }
+    }
+    false
+}
+
 /// The kind of a segment's data and their [`out_of_plane`] measure (0 for a constant segment).
 pub fn classify(d: &SegmentData) -> (SegmentKind, f64) {
     if equal_orientations(d.q[0], d.q[1]) {

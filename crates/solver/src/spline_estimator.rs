@@ -256,8 +256,27 @@ impl RotationWindow {
     /// The reference at the five nodes, from the window's [`lagrange_coefficients`] there.
     fn at(&self, coef: &[[f64; WINDOW]; 5]) -> [[f64; 4]; 5] {
         let lo = self.window.0;
-        lagrange_apply(coef, self.window, |j| self.logs[j - lo]).map(|v| to4(mul(self.chart, series_exp(v))))
+        let v = lagrange_apply(coef, self.window, |j| self.logs[j - lo]);
+        series_exp5(v).map(|e| to4(mul(self.chart, e)))
     }
+}
+
+/// [`series_exp`] at the five nodes at once: the same operations node by node, the five
+/// Horner recurrences interleaved (they are independent, and each alone waits on its last
+/// step).
+fn series_exp5(v: [DVec3; 5]) -> [DVec4; 5] {
+    let a2 = v.map(|v| v.length_squared());
+    if !a2.iter().all(|&a| a <= 2.25) {
+        return v.map(series_exp);
+    }
+    let (mut c, mut s) = ([COS_SERIES[12]; 5], [SIN_SERIES[12]; 5]);
+    for k in (0..12).rev() {
+        for g in 0..5 {
+            c[g] = COS_SERIES[k] - a2[g] * c[g];
+            s[g] = SIN_SERIES[k] - a2[g] * s[g];
+        }
+    }
+    core::array::from_fn(|g| DVec4::new(c[g], v[g].x * s[g], v[g].y * s[g], v[g].z * s[g]))
 }
 
 /// `1 / (2k)!` and `1 / (2k + 1)!`, `k = 0..=12`.
@@ -669,6 +688,10 @@ mod tests {
         assert!(worst <= 4e-16, "{worst:e}");
         let far = DVec3::new(1.0, 1.2, 0.7);
         assert_eq!(series_exp(far), exp(far));
+        let five = [DVec3::new(0.1, -0.2, 0.3), DVec3::ZERO, DVec3::new(1.0, 0.5, -0.4), far * 0.5, DVec3::X * 1.49];
+        assert_eq!(series_exp5(five), five.map(series_exp));
+        let with_far = [five[0], five[1], far, five[3], five[4]];
+        assert_eq!(series_exp5(with_far), with_far.map(series_exp));
     }
 
     #[test]
