@@ -237,6 +237,18 @@ fn main() -> std::process::ExitCode {
                 std::hint::black_box(g3motion_solver::prepare::Prepared::new(&p).is_ok());
             }
         }
+        Some("fit") => {
+            // QuarticSpline::fit_clamped alone (zero reference), `runs` times (for a profiler).
+            let n: usize = arg(2).and_then(|s| s.parse().ok()).unwrap_or(10_000);
+            let runs: usize = arg(3).and_then(|s| s.parse().ok()).unwrap_or(11);
+            let t: Vec<f64> = (0..=n).map(|i| i as f64 * 0.5).collect();
+            let pts: Vec<[f64; 7]> = t.iter().map(|&s| [s.sin(), s.cos(), 0.0, 0.0, s, 0.0, 1.0]).collect();
+            for _ in 0..runs {
+                std::hint::black_box(
+                    g3motion_solver::quartic_spline::QuarticSpline::fit_clamped(&t, &pts, |_| [[0.0; 7]; 5], [0, 0]).is_ok(),
+                );
+            }
+        }
         Some("phases") => {
             // The parts of Motion::new from poses alone, each the fastest of `runs`.
             use g3motion_solver::prepare::Prepared;

@@ -329,33 +329,43 @@ impl<const D: usize> QuarticSpline<D> {
             let offsets = at.map(|r| kkt.row_offset(r));
             let values = kkt.values_mut();
             let inv = span_reciprocals(&knots, s);
-            for (k, &(g, w)) in GAUSS.iter().enumerate() {
-                let b = basis_values_on(&knots, s, &inv, breaks[l - 1] + h * g);
-                let r = r_l[k];
-                for a in 0..=P {
-                    // `w b_a b_c` and `w b_a r` as (w b_a) b_c, (w b_a) r, in the order of the
-                    // entries' sums over the nodes and segments.
-                    let wb = w * b[a];
-                    let row = &mut values[offsets[a]..];
-                    for c in 0..=P {
-                        debug_assert!(at[c] + kl >= at[a] && at[c] <= at[a] + ku);
-                        row[at[c]] += wb * b[c];
+            // The basis at the five nodes, and `w b_a` (products below as (w b_a) b_c, (w b_a) r).
+            let b: [[f64; P + 1]; 5] = GAUSS.map(|(g, _)| basis_values_on(&knots, s, &inv, breaks[l - 1] + h * g));
+            let wb: [[f64; P + 1]; 5] = core::array::from_fn(|k| b[k].map(|v| GAUSS[k].1 * v));
+            // Each entry's sum over the nodes, in their order, in a register (the entries are
+            // distinct: a sum through memory would wait on its own stores).
+            for a in 0..=P {
+                let row = offsets[a];
+                for c in 0..=P {
+                    debug_assert!(at[c] + kl >= at[a] && at[c] <= at[a] + ku);
+                    let mut e = values[row + at[c]];
+                    for k in 0..5 {
+                        e += wb[k][a] * b[k][c];
                     }
-                    let rr = &mut rhs[at[a]];
-                    for d in 0..D {
-                        rr[d] += wb * r[d];
+                    values[row + at[c]] = e;
+                }
+                let mut rr = rhs[at[a]];
+                for d in 0..D {
+                    for k in 0..5 {
+                        rr[d] += wb[k][a] * r_l[k][d];
                     }
                 }
+                rhs[at[a]] = rr;
             }
         }
         for (i, (first, b)) in knot_basis.iter().enumerate() {
+            let y = pos[m + i];
             for (a, &v) in b.iter().enumerate() {
                 if v != 0.0 {
-                    kkt.add(pos[m + i], pos[first + a], v);
-                    kkt.add(pos[first + a], pos[m + i], v);
+                    let c = pos[first + a];
+                    debug_assert!(c + kl >= y && c <= y + ku && y + kl >= c && y <= c + ku);
+                    let (ry, rc) = (kkt.row_offset(y), kkt.row_offset(c));
+                    let values = kkt.values_mut();
+                    values[ry + c] += v;
+                    values[rc + y] += v;
                 }
             }
-            rhs[pos[m + i]] = points[i];
+            rhs[y] = points[i];
         }
         for (k, &j) in clamps.iter().enumerate() {
             let row = pos[m + n1 + k];
