@@ -245,7 +245,8 @@ fn main() -> std::process::ExitCode {
             let pts: Vec<[f64; 7]> = t.iter().map(|&s| [s.sin(), s.cos(), 0.0, 0.0, s, 0.0, 1.0]).collect();
             for _ in 0..runs {
                 std::hint::black_box(
-                    g3motion_solver::quartic_spline::QuarticSpline::fit_clamped(&t, &pts, |_| [[0.0; 7]; 5], [0, 0]).is_ok(),
+                    g3motion_solver::quartic_spline::QuarticSpline::fit_clamped(&t, &pts, |_| [[0.0; 7]; 5], [0, 0])
+                        .is_ok(),
                 );
             }
         }

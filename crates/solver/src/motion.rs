@@ -226,20 +226,30 @@ impl Motion {
                 None => fallback(&data, l, seg.status().err()),
             }
         };
-        // Independent per segment: on all cores for long motions (see spline::PARALLEL_FROM).
-        let segments: Vec<MotionSegment> = if crate::spline::parallel(n) {
-            use rayon::prelude::*;
-            spherical.segments.par_iter().map(one).collect()
-        } else {
-            spherical.segments.iter().map(one).collect()
-        };
-        let kernels = segments
-            .iter()
-            .map(|s| match &s.curve {
+        // The SIMD layout of a segment's curves, made with the segment (not in a second pass
+        // over them all, which would read them back from memory).
+        let with_kernel = |seg: &crate::spline::SphericalSegment| -> (MotionSegment, Option<PoseKernel>) {
+            let m = one(seg);
+            let k = match &m.curve {
                 SegmentCurve::Exact { q, w } => Some(PoseKernel::new(q, w)),
                 SegmentCurve::Fallback { .. } => None,
-            })
-            .collect();
+            };
+            (m, k)
+        };
+        // Independent per segment: on all cores for long motions (see spline::PARALLEL_FROM).
+        let (segments, kernels): (Vec<MotionSegment>, Vec<Option<PoseKernel>>) = if crate::spline::parallel(n) {
+            use rayon::prelude::*;
+            spherical.segments.par_iter().map(with_kernel).unzip()
+        } else {
+            let mut segments = Vec::with_capacity(n);
+            let mut kernels = Vec::with_capacity(n);
+            for seg in &spherical.segments {
+                let (m, k) = with_kernel(seg);
+                segments.push(m);
+                kernels.push(k);
+            }
+            (segments, kernels)
+        };
         Motion { data, spherical, segments, time_scale, time_offset, kernels }
     }
 
