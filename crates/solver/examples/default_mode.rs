@@ -8,6 +8,9 @@
 //!   pauses and single-axis turns, the benchmark's other variants) as raw little-endian `f64`.
 //! - `default_mode compare A B`: the largest difference of two dumps, relative to
 //!   `max(1, |a|)`; exit status 1 above `1e-12`.
+// `!(x <= y)` is deliberate, as in the library: true for NaN, so a NaN difference counts.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use g3motion_solver::examples::{TorqueFreeBody, smooth_motion_project, smooth_motion_raw};
 use g3motion_solver::prepare::U3Mode;
 use g3motion_solver::{Keyframe, Motion, Project};

@@ -229,11 +229,11 @@ fn step_8_8(rows: &mut [f64], k: usize) -> Result<usize, Singular> {
         let ik = (i - 1) * W + KL - i;
         let m = below[ik] * inv;
         below[ik] = m;
-        if m != 0.0 {
-            if let Ok(dst) = <&mut [f64; LEN]>::try_from(&mut below[ik + 1..ik + 1 + LEN]) {
-                for j in 0..LEN {
-                    dst[j] -= m * src[j];
-                }
+        if m != 0.0
+            && let Ok(dst) = <&mut [f64; LEN]>::try_from(&mut below[ik + 1..ik + 1 + LEN])
+        {
+            for j in 0..LEN {
+                dst[j] -= m * src[j];
             }
         }
     }
