@@ -13,7 +13,7 @@ pub trait Point: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<f64, Outpu
 impl<T: Copy + Add<Output = T> + Sub<Output = T> + Mul<f64, Output = T>> Point for T {}
 
 /// Pascal's triangle up to degree 10 (the degrees used here: 4, 7, 8, 9).
-const PASCAL: [[f64; 11]; 11] = {
+pub(crate) const PASCAL: [[f64; 11]; 11] = {
     let mut t = [[0.0; 11]; 11];
     let mut n = 0;
     while n < 11 {

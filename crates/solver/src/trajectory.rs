@@ -26,10 +26,33 @@ pub struct RationalBezier8 {
 /// point trajectory, and by the convex hull property their minimum bounds `r` from below on
 /// `[0, 1]`.
 pub fn norm_squared_bernstein(b: &[DVec4; 5]) -> [f64; 9] {
+    // C(4,i) C(4,j) / C(8,i+j), formed as the sum below used to form it at run time.
+    const COEF: [[f64; 5]; 5] = {
+        let p = crate::bezier::PASCAL;
+        let mut c = [[0.0; 5]; 5];
+        let mut i = 0;
+        while i < 5 {
+            let mut j = 0;
+            while j < 5 {
+                c[i][j] = p[4][i] * p[4][j] / p[8][i + j];
+                j += 1;
+            }
+            i += 1;
+        }
+        c
+    };
+    // <B_i, B_j> once per pair (the products commute, so either order gives the same value).
+    let mut dot = [[0.0; 5]; 5];
+    for i in 0..5 {
+        for j in i..5 {
+            dot[i][j] = b[i].dot(b[j]);
+            dot[j][i] = dot[i][j];
+        }
+    }
     let mut r = [0.0; 9];
     for i in 0..5 {
         for j in 0..5 {
-            r[i + j] += binomial(4, i) * binomial(4, j) / binomial(8, i + j) * b[i].dot(b[j]);
+            r[i + j] += COEF[i][j] * dot[i][j];
         }
     }
     r
