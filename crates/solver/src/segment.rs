@@ -484,12 +484,8 @@ pub(crate) fn conditions_residual<T: Real>(
             ],
         ];
         for k in 0..3 {
-            // A term with a zero coefficient and a finite datum adds exact zeros to both sums
-            // (the linear construction's candidates have most): left out, the same sums.
-            let live = |(c, v): &&(f64, DVec4)| !(*c == 0.0 && v.is_finite());
-            let rhs = terms[k].iter().filter(live).fold(DVec4::ZERO, |acc, (c, v)| acc + *v * *c);
-            let size: f64 =
-                terms[k].iter().filter(live).map(|(c, v)| (*v * *c).length()).sum::<f64>() + ends[j][k + 1].length();
+            let rhs = terms[k].iter().fold(DVec4::ZERO, |acc, (c, v)| acc + *v * *c);
+            let size: f64 = terms[k].iter().map(|(c, v)| (*v * *c).length()).sum::<f64>() + ends[j][k + 1].length();
             let r = ((ends[j][k + 1] - rhs).length() - noise[j][k]).max(0.0);
             worst = worst.max(r / size.max(f64::MIN_POSITIVE));
         }
@@ -506,10 +502,9 @@ fn derivative_noise(b: &[DVec4; 5]) -> [[f64; 3]; 2] {
     let f = [4.0, 12.0, 24.0];
     let binom = [[1.0, 1.0, 0.0, 0.0], [1.0, 2.0, 1.0, 0.0], [1.0, 3.0, 3.0, 1.0]];
     let mut out = [[0.0; 3]; 2];
-    let norm = b.map(|v| v.length());
     for k in 0..3 {
-        let left: f64 = (0..=k + 1).map(|i| binom[k][i] * norm[i]).sum();
-        let right: f64 = (0..=k + 1).map(|i| binom[k][i] * norm[4 - i]).sum();
+        let left: f64 = (0..=k + 1).map(|i| binom[k][i] * b[i].length()).sum();
+        let right: f64 = (0..=k + 1).map(|i| binom[k][i] * b[4 - i].length()).sum();
         out[0][k] = f[k] * left * 8.0 * u;
         out[1][k] = f[k] * right * 8.0 * u;
     }
