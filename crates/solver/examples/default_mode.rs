@@ -370,7 +370,12 @@ fn main() -> std::process::ExitCode {
         _ => {
             let n: usize = arg(2).and_then(|s| s.parse().ok()).unwrap_or(10_000);
             let runs: usize = arg(3).and_then(|s| s.parse().ok()).unwrap_or(11);
-            let p = poses_alone(n, 0.5);
+            // `PAPER=1`: the benchmark's timed data instead (Algorithm 1's U^[3], paper mode).
+            let p = if std::env::var_os("PAPER").is_some() {
+                smooth_motion_project(n, 0.5, 50.0)
+            } else {
+                poses_alone(n, 0.5)
+            };
             let mut times = Vec::with_capacity(runs);
             let mut ok = true;
             for _ in 0..runs.max(1) {

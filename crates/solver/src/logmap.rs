@@ -177,28 +177,57 @@ fn jet_compose(g: [f64; 4], s: Jet) -> Jet {
 /// the last terms are below `1e-24` and the largest about 3, so the sums are accurate to a few
 /// units of `1e-16`; the series need no special case at `s = 0`.
 fn cos_sinc_sqrt(s: f64, sine: bool) -> [f64; 4] {
-    // The series' coefficients c_k = (-1)^k / (2k + sine)!, then each derivative by Horner's
-    // rule: f^(m)(s) = sum_{k >= m} c_k k (k - 1) .. (k - m + 1) s^(k - m).
-    const TERMS: usize = 30;
-    let mut c = [0.0; TERMS];
-    let mut fact = 1.0;
-    let first = if sine { 1.0 } else { 0.0 };
-    for (k, ck) in c.iter_mut().enumerate() {
-        if k > 0 {
-            let a = (2 * k) as f64 + first;
-            fact *= (a - 1.0) * a;
-        }
-        *ck = if k % 2 == 0 { 1.0 } else { -1.0 } / fact;
-    }
+    let table = if sine { &SINC_SQRT_SERIES } else { &COS_SQRT_SERIES };
     core::array::from_fn(|m| {
         let mut acc = 0.0;
-        for k in (m..TERMS).rev() {
-            let falling: f64 = (0..m).map(|r| (k - r) as f64).product();
-            acc = acc * s + c[k] * falling;
+        for k in (m..SERIES_TERMS).rev() {
+            acc = acc * s + table[m][k];
         }
         acc
     })
 }
+
+/// The number of terms of the series of [`cos_sinc_sqrt`].
+const SERIES_TERMS: usize = 30;
+
+/// The coefficients of [`cos_sinc_sqrt`]'s Horner sums, formed at compile time as they were
+/// formed at every call before (the same floating-point operations, so the same values): the
+/// series' `c_k = (-1)^k / (2k + sine)!`, and for the derivative of order `m` the products
+/// `c_k k (k - 1) .. (k - m + 1)` (`f^(m)(s) = sum_{k >= m} c_k k (k - 1) .. (k - m + 1)
+/// s^(k - m)`).
+const fn series_table(sine: bool) -> [[f64; SERIES_TERMS]; 4] {
+    let mut c = [0.0; SERIES_TERMS];
+    let mut fact = 1.0;
+    let first = if sine { 1.0 } else { 0.0 };
+    let mut k = 0;
+    while k < SERIES_TERMS {
+        if k > 0 {
+            let a = (2 * k) as f64 + first;
+            fact *= (a - 1.0) * a;
+        }
+        c[k] = (if k % 2 == 0 { 1.0 } else { -1.0 }) / fact;
+        k += 1;
+    }
+    let mut out = [[0.0; SERIES_TERMS]; 4];
+    let mut m = 0;
+    while m < 4 {
+        let mut k = m;
+        while k < SERIES_TERMS {
+            let mut falling = 1.0;
+            let mut r = 0;
+            while r < m {
+                falling *= (k - r) as f64;
+                r += 1;
+            }
+            out[m][k] = c[k] * falling;
+            k += 1;
+        }
+        m += 1;
+    }
+    out
+}
+const COS_SQRT_SERIES: [[f64; SERIES_TERMS]; 4] = series_table(false);
+const SINC_SQRT_SERIES: [[f64; SERIES_TERMS]; 4] = series_table(true);
 
 /// The Taylor coefficients of `exp(v(t))` (a unit quaternion) from those of the pure quaternion
 /// `v` (as 3-vectors): `exp(v) = (cos |v|, sin |v| / |v| v)`.
