@@ -86,6 +86,41 @@ fn basis_values(knots: &[f64], s: usize, x: f64) -> [f64; P + 1] {
     n
 }
 
+/// The reciprocals that [`basis_values`] divides by on span `s`: `inv[j][r] = 1 / (u_(s+r+1) -
+/// u_(s+1-j+r))` for `j = 1..=4`, `r < j` (there the sum `right[r + 1] + left[j - r]`, the same
+/// knot difference for every `x`), so that the basis at the five Gauss nodes of a segment takes
+/// ten divisions instead of fifty (the values agree to rounding).
+fn span_reciprocals(knots: &[f64], s: usize) -> [[f64; P]; P + 1] {
+    let mut inv = [[0.0; P]; P + 1];
+    for j in 1..=P {
+        for r in 0..j {
+            inv[j][r] = 1.0 / (knots[s + r + 1] - knots[s + 1 - j + r]);
+        }
+    }
+    inv
+}
+
+/// [`basis_values`] with the divisions by the knot differences replaced by the products with
+/// their reciprocals `inv` ([`span_reciprocals`]).
+fn basis_values_on(knots: &[f64], s: usize, inv: &[[f64; P]; P + 1], x: f64) -> [f64; P + 1] {
+    let mut n = [0.0; P + 1];
+    let mut left = [0.0; P + 1];
+    let mut right = [0.0; P + 1];
+    n[0] = 1.0;
+    for j in 1..=P {
+        left[j] = x - knots[s + 1 - j];
+        right[j] = knots[s + j] - x;
+        let mut saved = 0.0;
+        for r in 0..j {
+            let temp = n[r] * inv[j][r];
+            n[r] = saved + right[r + 1] * temp;
+            saved = left[j - r] * temp;
+        }
+        n[j] = saved;
+    }
+    n
+}
+
 /// `[N_{s-4}, .., N_s]` and their first three derivatives at `x` in the span `s`
 /// (`knots[s] <= x <= knots[s + 1]`): `ders[k][j]` is the `k`-th derivative of `N_{s-4+j}`.
 fn basis(knots: &[f64], s: usize, x: f64) -> [[f64; P + 1]; 4] {
@@ -273,40 +308,64 @@ impl<const D: usize> QuarticSpline<D> {
             }
         }
         let mut kkt = Banded::zeros(total, kl, ku);
-        let mut rhs = vec![[0.0; D]; total];
-        // The reference at the Gauss points, on all cores for long runs (the costly part: a
-        // polynomial and an exponential per point).
-        let refs: Vec<[[f64; D]; 5]> = if n >= crate::spline::PARALLEL_FROM {
+        // Written before it is read (see `Banded::zeros`).
+        let mut rhs = Vec::with_capacity(total);
+        rhs.resize(total, [0.0; D]);
+        // The reference at the Gauss points (the costly part: a polynomial and an exponential
+        // per point): on all cores for long runs when there are several, otherwise read segment
+        // by segment as the system is assembled (no buffer of the whole run).
+        let refs: Vec<[[f64; D]; 5]> = if crate::spline::parallel(n) {
             use rayon::prelude::*;
             (1..=n).into_par_iter().map(&reference).collect()
         } else {
-            (1..=n).map(&reference).collect()
+            Vec::new()
         };
         for l in 1..=n {
             let s = l + P - 1;
             let h = breaks[l] - breaks[l - 1];
-            for (k, &(g, w)) in GAUSS.iter().enumerate() {
-                let b = basis_values(&knots, s, breaks[l - 1] + h * g);
-                let r = refs[l - 1][k];
-                for a in 0..=P {
-                    let row = pos[s - P + a];
-                    for c in 0..=P {
-                        kkt.add(row, pos[s - P + c], w * b[a] * b[c]);
+            let r_l = if refs.is_empty() { reference(l) } else { refs[l - 1] };
+            // The span's five unknowns, their rows' offsets in the band storage.
+            let at: [usize; P + 1] = core::array::from_fn(|a| pos[s - P + a]);
+            let offsets = at.map(|r| kkt.row_offset(r));
+            let values = kkt.values_mut();
+            let inv = span_reciprocals(&knots, s);
+            // The basis at the five nodes, and `w b_a` (products below as (w b_a) b_c, (w b_a) r).
+            let b: [[f64; P + 1]; 5] = GAUSS.map(|(g, _)| basis_values_on(&knots, s, &inv, breaks[l - 1] + h * g));
+            let wb: [[f64; P + 1]; 5] = core::array::from_fn(|k| b[k].map(|v| GAUSS[k].1 * v));
+            // Each entry's sum over the nodes, in their order, in a register (the entries are
+            // distinct: a sum through memory would wait on its own stores).
+            for a in 0..=P {
+                let row = offsets[a];
+                for c in 0..=P {
+                    debug_assert!(at[c] + kl >= at[a] && at[c] <= at[a] + ku);
+                    let mut e = values[row + at[c]];
+                    for k in 0..5 {
+                        e += wb[k][a] * b[k][c];
                     }
-                    for d in 0..D {
-                        rhs[row][d] += w * b[a] * r[d];
+                    values[row + at[c]] = e;
+                }
+                let mut rr = rhs[at[a]];
+                for d in 0..D {
+                    for k in 0..5 {
+                        rr[d] += wb[k][a] * r_l[k][d];
                     }
                 }
+                rhs[at[a]] = rr;
             }
         }
         for (i, (first, b)) in knot_basis.iter().enumerate() {
+            let y = pos[m + i];
             for (a, &v) in b.iter().enumerate() {
                 if v != 0.0 {
-                    kkt.add(pos[m + i], pos[first + a], v);
-                    kkt.add(pos[first + a], pos[m + i], v);
+                    let c = pos[first + a];
+                    debug_assert!(c + kl >= y && c <= y + ku && y + kl >= c && y <= c + ku);
+                    let (ry, rc) = (kkt.row_offset(y), kkt.row_offset(c));
+                    let values = kkt.values_mut();
+                    values[ry + c] += v;
+                    values[rc + y] += v;
                 }
             }
-            rhs[pos[m + i]] = points[i];
+            rhs[y] = points[i];
         }
         for (k, &j) in clamps.iter().enumerate() {
             let row = pos[m + n1 + k];
@@ -350,6 +409,48 @@ impl<const D: usize> QuarticSpline<D> {
     pub fn jet_at_break(&self, i: usize) -> [[f64; D]; 4] {
         let l = (i + 1).min(self.segments());
         self.jet_on(l, self.breaks[i])
+    }
+
+    /// `[p', p'', p''']` at breakpoint `i`, as [`QuarticSpline::jet_at_break`] gives them (from
+    /// segment `i + 1`, the last breakpoint from segment `N`), by the derivatives' own B-spline
+    /// coefficients (de Boor; The NURBS Book, eq. (3.8)): on the knot vector `u`,
+    /// `c^(k)_j = (5 - k) (c^(k-1)_j - c^(k-1)_(j-1)) / (u_(j+5-k) - u_j)`, and at the left end
+    /// `u_s` of span `s` only `N_(s-d..s-1, d)` of degree `d` are non-zero:
+    /// `N_(s-1, 1) = 1`; `N_(s-2, 2) = (u_(s+1) - u_s) / (u_(s+1) - u_(s-1))`,
+    /// `N_(s-1, 2) = (u_s - u_(s-1)) / (u_(s+1) - u_(s-1))`; and degree 3 from these by the
+    /// Cox–de Boor recursion. A tenth of the cost of the general jet; the same polynomial, to
+    /// rounding (the test below: within `1e-12` relative of it).
+    pub fn derivatives_at_break(&self, i: usize) -> [[f64; D]; 3] {
+        let n = self.segments();
+        if i >= n {
+            let j = self.jet_at_break(i);
+            return [j[1], j[2], j[3]];
+        }
+        let u = &self.knots;
+        let s = i + P;
+        let c = |j: usize| self.coef[j];
+        // c^(1)_j for j = s-3 ..= s-1, c^(2)_j for j = s-2 ..= s-1, c^(3)_(s-1).
+        let diff = |a: [f64; D], b: [f64; D], f: f64| -> [f64; D] { core::array::from_fn(|d| (a[d] - b[d]) * f) };
+        let c1: [[f64; D]; 3] = core::array::from_fn(|k| {
+            let j = s - 3 + k;
+            diff(c(j), c(j - 1), 4.0 / (u[j + 4] - u[j]))
+        });
+        let c2: [[f64; D]; 2] = core::array::from_fn(|k| {
+            let j = s - 2 + k;
+            diff(c1[k + 1], c1[k], 3.0 / (u[j + 3] - u[j]))
+        });
+        let c3 = diff(c2[1], c2[0], 2.0 / (u[s + 1] - u[s - 1]));
+        let x = u[s];
+        let d2 = u[s + 1] - u[s - 1];
+        let n2 = [(u[s + 1] - x) / d2, (x - u[s - 1]) / d2];
+        let n3 = [
+            (u[s + 1] - x) / (u[s + 1] - u[s - 2]) * n2[0],
+            (x - u[s - 2]) / (u[s + 1] - u[s - 2]) * n2[0] + (u[s + 2] - x) / (u[s + 2] - u[s - 1]) * n2[1],
+            (x - u[s - 1]) / (u[s + 2] - u[s - 1]) * n2[1],
+        ];
+        let first = core::array::from_fn(|d| c1[0][d] * n3[0] + c1[1][d] * n3[1] + c1[2][d] * n3[2]);
+        let second = core::array::from_fn(|d| c2[0][d] * n2[0] + c2[1][d] * n2[1]);
+        [first, second, c3]
     }
 
     /// `p(x)` for `x` in `[t_0, t_N]`.
@@ -405,6 +506,33 @@ mod tests {
             for (k, v) in j.iter().enumerate() {
                 let want = poly(&c, x, k);
                 assert!((v[0] - want).abs() < 1e-10 * (1.0 + want.abs()), "break {i} order {k}: {} vs {want}", v[0]);
+            }
+        }
+    }
+
+    /// The derivatives at the breakpoints by the derivatives' coefficients are the general
+    /// jet's, on uneven and on clamped breakpoints.
+    #[test]
+    fn derivatives_at_breaks_are_the_jets() {
+        let breaks = [0.0, 0.3, 1.1, 1.4, 2.6, 3.0, 3.2, 3.25, 4.0];
+        let f = |x: f64| [x.sin() + 0.1 * x * x, (1.7 * x).cos(), x.exp() * 0.01];
+        let pts: Vec<[f64; 3]> = breaks.iter().map(|&x| f(x)).collect();
+        let on = |l: usize, g: f64| breaks[l - 1] + (breaks[l] - breaks[l - 1]) * g;
+        for clamp in [[0, 0], [2, 0], [1, 1], [0, 2]] {
+            let s =
+                QuarticSpline::<3>::fit_clamped(&breaks, &pts, |l| GAUSS_NODES.map(|g| f(on(l, g))), clamp).unwrap();
+            for i in 0..breaks.len() {
+                let (fast, jet) = (s.derivatives_at_break(i), s.jet_at_break(i));
+                for k in 0..3 {
+                    for d in 0..3 {
+                        let (a, b) = (fast[k][d], jet[k + 1][d]);
+                        assert!(
+                            (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+                            "{clamp:?} break {i} order {}: {a} vs {b}",
+                            k + 1
+                        );
+                    }
+                }
             }
         }
     }

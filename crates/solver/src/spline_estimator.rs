@@ -95,37 +95,69 @@ fn window_stopping(
 /// *Accuracy and Stability of Numerical Algorithms*, §5.4: as accurate as Neville's scheme, which
 /// would take a division per step and per point; the products from both sides avoid dividing by
 /// `at - t_j`).
-fn lagrange5<P: crate::bezier::Point>(
-    t: &[f64],
-    x: impl Fn(usize) -> P,
-    (lo, hi): (usize, usize),
-    at: [f64; 5],
-) -> [P; 5] {
-    let n = hi - lo + 1;
-    debug_assert!(n <= WINDOW);
-    let tj = |j: usize| t[lo + j];
-    let mut w = [0.0; WINDOW];
-    for (j, wj) in w.iter_mut().enumerate().take(n) {
+fn lagrange5<P: crate::bezier::Point>(t: &[f64], x: impl Fn(usize) -> P, win: (usize, usize), at: [f64; 5]) -> [P; 5] {
+    lagrange_apply(&lagrange_coefficients(t, win, at), win, x)
+}
+
+/// The coefficients of [`lagrange5`]: `coef[g][j] = w_j prod_{k != j} (at_g - t_k)` for the
+/// window's `j`-th keyframe (formed as there), shared by every quantity interpolated over the
+/// same window at the same points.
+fn lagrange_coefficients(t: &[f64], (lo, hi): (usize, usize), at: [f64; 5]) -> [[f64; WINDOW]; 5] {
+    // One instance per window length, so that every loop is unrolled (the same operations).
+    match hi - lo + 1 {
+        6 => coefficients_n::<6>(&t[lo..=hi], at),
+        5 => coefficients_n::<5>(&t[lo..=hi], at),
+        4 => coefficients_n::<4>(&t[lo..=hi], at),
+        3 => coefficients_n::<3>(&t[lo..=hi], at),
+        2 => coefficients_n::<2>(&t[lo..=hi], at),
+        _ => coefficients_n::<1>(&t[lo..=lo], at),
+    }
+}
+
+/// [`lagrange_coefficients`] for a window of `N` keyframes at the parameters `tj`.
+fn coefficients_n<const N: usize>(tj: &[f64], at: [f64; 5]) -> [[f64; WINDOW]; 5] {
+    const { assert!(N >= 1 && N <= WINDOW) };
+    let tj: [f64; N] = core::array::from_fn(|j| tj[j]);
+    let mut w = [0.0; N];
+    for (j, wj) in w.iter_mut().enumerate() {
         let mut d = 1.0;
-        for k in 0..n {
+        for k in 0..N {
             if k != j {
-                d *= tj(j) - tj(k);
+                d *= tj[j] - tj[k];
             }
         }
         *wj = 1.0 / d;
     }
-    let values: [P; WINDOW] = core::array::from_fn(|j| x(lo + j.min(n - 1)));
     at.map(|y| {
         // before[j] = prod_{k < j} (y - t_k), after[j] = prod_{k > j} (y - t_k).
-        let mut before = [1.0; WINDOW];
-        for j in 1..n {
-            before[j] = before[j - 1] * (y - tj(j - 1));
+        let mut before = [1.0; N];
+        for j in 1..N {
+            before[j] = before[j - 1] * (y - tj[j - 1]);
         }
+        let mut coef = [0.0; WINDOW];
+        coef[N - 1] = w[N - 1] * before[N - 1];
         let mut after = 1.0;
-        let mut sum = values[n - 1] * (w[n - 1] * before[n - 1]);
+        for j in (0..N - 1).rev() {
+            after *= y - tj[j + 1];
+            coef[j] = w[j] * before[j] * after;
+        }
+        coef
+    })
+}
+
+/// The values of [`lagrange5`] from its coefficients: `sum_j x(lo + j) coef[g][j]`, summed from
+/// the last keyframe of the window to the first.
+fn lagrange_apply<P: crate::bezier::Point>(
+    coef: &[[f64; WINDOW]; 5],
+    (lo, hi): (usize, usize),
+    x: impl Fn(usize) -> P,
+) -> [P; 5] {
+    let n = hi - lo + 1;
+    let values: [P; WINDOW] = core::array::from_fn(|j| x(lo + j.min(n - 1)));
+    coef.map(|c| {
+        let mut sum = values[n - 1] * c[n - 1];
         for j in (0..n - 1).rev() {
-            after *= y - tj(j + 1);
-            sum = sum + values[j] * (w[j] * before[j] * after);
+            sum = sum + values[j] * c[j];
         }
         sum
     })
@@ -161,29 +193,143 @@ fn to4(v: DVec4) -> [f64; 4] {
 fn rotation_reference<'a>(
     t: &'a [f64],
     q: &'a [DVec4],
-    (a, b): (usize, usize),
-) -> impl Fn(usize) -> [[f64; 4]; 5] + 'a {
-    let charts: Vec<DVec4> = (a + 1..=b).map(|l| (q[l - 1] + q[l]).normalize()).collect();
-    let one = |l: usize| {
-        let c = conj(charts[l - a - 1]);
-        let win = window(l, (a, b), |j| log(mul(c, q[j])).length() <= MAX_HALF_ANGLE);
-        let mut logs = [DVec3::ZERO; WINDOW];
-        for j in win.0..=win.1 {
-            logs[j - win.0] = log(mul(c, q[j]));
-        }
-        (win, logs)
-    };
-    let references: Vec<((usize, usize), [DVec3; WINDOW])> = if b - a >= crate::spline::PARALLEL_FROM {
-        use rayon::prelude::*;
-        (a + 1..=b).into_par_iter().map(one).collect()
-    } else {
-        (a + 1..=b).map(one).collect()
-    };
+    run: (usize, usize),
+) -> impl Fn(usize) -> [[f64; 4]; 5] + Sync + 'a {
     move |k| {
-        let l = a + k;
-        let (win, logs) = &references[k - 1];
-        lagrange5(t, |j| logs[j - win.0], *win, nodes_on(t, l)).map(|v| to4(mul(charts[k - 1], exp(v))))
+        let r = RotationWindow::new(q, run, k);
+        r.at(&lagrange_coefficients(t, r.window, nodes_on(t, run.0 + k)))
     }
+}
+
+/// Segment `k`'s window of the reference rotation: its chart `Q_c`, its keyframes and their
+/// logarithms `v_j = log(conj(Q_c) Q_j)`.
+struct RotationWindow {
+    chart: DVec4,
+    window: (usize, usize),
+    logs: [DVec3; WINDOW],
+}
+
+impl RotationWindow {
+    /// The window of the run's segment `k` (1-based).
+    ///
+    /// First the window that every keyframe within reach would give (`guess`) and its
+    /// logarithms, independent of each other. When each keyframe the growth added to it passes
+    /// the test, the window is that one: the growth takes the same side at every step (a side it
+    /// takes passes; a side it does not take is decided by the balance and the other side alone).
+    /// Otherwise the growth is run with the test, each logarithm computed once.
+    fn new(q: &[DVec4], (a, b): (usize, usize), k: usize) -> Self {
+        let l = a + k;
+        let chart = (q[l - 1] + q[l]).normalize();
+        let c = conj(chart);
+        let guess = window(l, (a, b), |_| true);
+        let mut logs = [DVec3::ZERO; WINDOW];
+        for j in guess.0..=guess.1 {
+            logs[j - guess.0] = log(mul(c, q[j]));
+        }
+        let passes = (guess.0..=guess.1).all(|j| j + 1 == l || j == l || logs[j - guess.0].length() <= MAX_HALF_ANGLE);
+        if passes {
+            return RotationWindow { chart, window: guess, logs };
+        }
+        // The growth reads keyframes l - WINDOW ..= l + WINDOW - 1 at most.
+        let cache: [core::cell::Cell<Option<DVec3>>; 2 * WINDOW] = Default::default();
+        for j in guess.0..=guess.1 {
+            cache[j + WINDOW - l].set(Some(logs[j - guess.0]));
+        }
+        let log_of = |j: usize| -> DVec3 {
+            let Some(slot) = (j + WINDOW).checked_sub(l).and_then(|i| cache.get(i)) else {
+                return log(mul(c, q[j]));
+            };
+            if let Some(v) = slot.get() {
+                return v;
+            }
+            let v = log(mul(c, q[j]));
+            slot.set(Some(v));
+            v
+        };
+        let win = window(l, (a, b), |j| log_of(j).length() <= MAX_HALF_ANGLE);
+        for j in win.0..=win.1 {
+            logs[j - win.0] = log_of(j);
+        }
+        RotationWindow { chart, window: win, logs }
+    }
+
+    /// The reference at the five nodes, from the window's [`lagrange_coefficients`] there.
+    fn at(&self, coef: &[[f64; WINDOW]; 5]) -> [[f64; 4]; 5] {
+        let lo = self.window.0;
+        let v = lagrange_apply(coef, self.window, |j| self.logs[j - lo]);
+        series_exp5(v).map(|e| to4(mul(self.chart, e)))
+    }
+}
+
+/// [`series_exp`] at the five nodes at once: the same operations node by node, the five
+/// Horner recurrences interleaved (they are independent, and each alone waits on its last
+/// step).
+fn series_exp5(v: [DVec3; 5]) -> [DVec4; 5] {
+    let a2 = v.map(|v| v.length_squared());
+    if !a2.iter().all(|&a| a <= 2.25) {
+        return v.map(series_exp);
+    }
+    let (mut c, mut s) = ([COS_SERIES[12]; 5], [SIN_SERIES[12]; 5]);
+    for k in (0..12).rev() {
+        for g in 0..5 {
+            c[g] = COS_SERIES[k] - a2[g] * c[g];
+            s[g] = SIN_SERIES[k] - a2[g] * s[g];
+        }
+    }
+    core::array::from_fn(|g| DVec4::new(c[g], v[g].x * s[g], v[g].y * s[g], v[g].z * s[g]))
+}
+
+/// `1 / (2k)!` and `1 / (2k + 1)!`, `k = 0..=12`.
+const COS_SERIES: [f64; 13] = [
+    1.0,
+    1.0 / 2.0,
+    1.0 / 24.0,
+    1.0 / 720.0,
+    1.0 / 40_320.0,
+    1.0 / 3_628_800.0,
+    1.0 / 479_001_600.0,
+    1.0 / 87_178_291_200.0,
+    1.0 / 20_922_789_888_000.0,
+    1.0 / 6_402_373_705_728_000.0,
+    1.0 / 2_432_902_008_176_640_000.0,
+    1.0 / 1_124_000_727_777_607_680_000.0,
+    1.0 / 620_448_401_733_239_439_360_000.0,
+];
+const SIN_SERIES: [f64; 13] = [
+    1.0,
+    1.0 / 6.0,
+    1.0 / 120.0,
+    1.0 / 5_040.0,
+    1.0 / 362_880.0,
+    1.0 / 39_916_800.0,
+    1.0 / 6_227_020_800.0,
+    1.0 / 1_307_674_368_000.0,
+    1.0 / 355_687_428_096_000.0,
+    1.0 / 121_645_100_408_832_000.0,
+    1.0 / 51_090_942_171_709_440_000.0,
+    1.0 / 25_852_016_738_884_976_640_000.0,
+    1.0 / 15_511_210_043_330_985_984_000_000.0,
+];
+
+/// [`exp`] of the reference's logarithms, `(cos a, v sin(a) / a)` with `a = |v|`, by the Taylor
+/// series of `cos a` and `sin(a) / a` in `a^2` (Horner's rule, terms up to `a^24`) where
+/// `a^2 <= 2.25`: no square root, division or `sincos` (a third of the cost). The first term left
+/// out is below `1e-22` there, and the evaluation is within a few units of `2^-53` of the unit
+/// quaternion (the test below: `4e-16` of [`exp`] on `|v| <= 1.5`); beyond, [`exp`] itself. The
+/// reference's logarithms are those of rotations within [`MAX_HALF_ANGLE`] of the chart and
+/// their interpolant, far inside.
+fn series_exp(v: DVec3) -> DVec4 {
+    let a2 = v.length_squared();
+    if !(a2 <= 2.25) {
+        return exp(v);
+    }
+    // c_k - a^2 (c_(k+1) - a^2 (..)): the signs alternate, (-1)^k at a^2k.
+    let (mut c, mut s) = (COS_SERIES[12], SIN_SERIES[12]);
+    for k in (0..12).rev() {
+        c = COS_SERIES[k] - a2 * c;
+        s = SIN_SERIES[k] - a2 * s;
+    }
+    DVec4::new(c, v.x * s, v.y * s, v.z * s)
 }
 
 /// The reference rotation (module documentation) of the run `a..=b` of the keyframes `q` at
@@ -227,9 +373,14 @@ fn centre_reference<'a>(
 ) -> impl Fn(usize) -> [[f64; 3]; 5] + Sync + 'a {
     move |k| {
         let l = a + k;
-        let win = window_stopping(l, (a, b), |_| true, |j| corner[j]);
+        let win = centre_window(l, (a, b), corner);
         lagrange5(t, |j| c[j], win, nodes_on(t, l)).map(|v| v.to_array())
     }
+}
+
+/// The window of the reference centre on segment `l` of the run: ending at corners.
+fn centre_window(l: usize, run: (usize, usize), corner: &[bool]) -> (usize, usize) {
+    window_stopping(l, run, |_| true, |j| corner[j])
 }
 
 /// The first three derivatives at every keyframe of the run `a..=b` not at rest, into `out`;
@@ -237,6 +388,18 @@ fn centre_reference<'a>(
 /// zeros exact (the constant segment beyond tests them).
 fn store<const D: usize, V: Default>(
     spline: &QuarticSpline<D>,
+    run: (usize, usize),
+    rest: &[bool],
+    clamp: [usize; 2],
+    out: &mut [Option<[V; 3]>],
+    make: impl Fn(&[f64; D]) -> V,
+) {
+    store_with(|i| spline.derivatives_at_break(i), run, rest, clamp, out, make);
+}
+
+/// [`store`] with the derivatives of orders 1 to 3 at the run's breakpoint `i` from `jet`.
+fn store_with<const D: usize, V: Default>(
+    mut jet: impl FnMut(usize) -> [[f64; D]; 3],
     (a, b): (usize, usize),
     rest: &[bool],
     clamp: [usize; 2],
@@ -252,12 +415,12 @@ fn store<const D: usize, V: Default>(
             0
         };
         if vanishing > 0 {
-            let j = spline.jet_at_break(i - a);
-            let second = if vanishing >= 2 { V::default() } else { make(&j[2]) };
-            out[i] = Some([V::default(), second, make(&j[3])]);
+            let j = jet(i - a);
+            let second = if vanishing >= 2 { V::default() } else { make(&j[1]) };
+            out[i] = Some([V::default(), second, make(&j[2])]);
         } else if !rest[i] {
-            let j = spline.jet_at_break(i - a);
-            out[i] = Some([make(&j[1]), make(&j[2]), make(&j[3])]);
+            let j = jet(i - a);
+            out[i] = Some([make(&j[0]), make(&j[1]), make(&j[2])]);
         }
     }
 }
@@ -343,13 +506,21 @@ pub fn data(
                 [a[0], a[1], a[2], a[3], b[0], b[1], b[2]]
             })
             .collect();
-        let (rr, cr) = (rotation_reference(t, q, run), centre_reference(t, c, run, &corner));
         let clamp = clamps(run, q.len(), body_rest);
         let fit = QuarticSpline::fit_clamped(
             &t[run.0..=run.1],
             &pts,
             |k| {
-                let (a, b) = (rr(k), cr(k));
+                // rotation_reference and centre_reference, with one set of Lagrange
+                // coefficients where their windows agree (the usual case).
+                let l = run.0 + k;
+                let nodes = nodes_on(t, l);
+                let r = RotationWindow::new(q, run, k);
+                let coef_r = lagrange_coefficients(t, r.window, nodes);
+                let win_c = centre_window(l, run, &corner);
+                let coef_c = if win_c == r.window { coef_r } else { lagrange_coefficients(t, win_c, nodes) };
+                let a = r.at(&coef_r);
+                let b = lagrange_apply(&coef_c, win_c, |j| c[j]).map(|v| v.to_array());
                 core::array::from_fn(|g| {
                     let (a, b) = (a[g], b[g]);
                     [a[0], a[1], a[2], a[3], b[0], b[1], b[2]]
@@ -358,8 +529,39 @@ pub fn data(
             clamp,
         );
         if let Ok(spline) = fit {
-            store(&spline, run, &rest_q, clamp, &mut rot, |v| DVec4::new(v[0], v[1], v[2], v[3]));
-            store(&spline, run, &rest_c, clamp, &mut cen, |v| DVec3::new(v[4], v[5], v[6]));
+            // One jet per breakpoint for both parts: the second pass reads the first's.
+            let mut jets: Vec<(usize, [[f64; 7]; 3])> = Vec::with_capacity(run.1 - run.0 + 1);
+            let rotation = |v: &[f64; 7]| DVec4::new(v[0], v[1], v[2], v[3]);
+            store_with(
+                |i| {
+                    let j = spline.derivatives_at_break(i);
+                    jets.push((i, j));
+                    j
+                },
+                run,
+                &rest_q,
+                clamp,
+                &mut rot,
+                rotation,
+            );
+            let mut next = 0;
+            let centre = |v: &[f64; 7]| DVec3::new(v[4], v[5], v[6]);
+            store_with(
+                |i| {
+                    while next < jets.len() && jets[next].0 < i {
+                        next += 1;
+                    }
+                    match jets.get(next) {
+                        Some(&(k, j)) if k == i => j,
+                        _ => spline.derivatives_at_break(i),
+                    }
+                },
+                run,
+                &rest_c,
+                clamp,
+                &mut cen,
+                centre,
+            );
         }
     }
     (rot, cen)
@@ -376,6 +578,120 @@ mod tests {
         assert_eq!(window(9, (0, 9), |_| true), (4, 9));
         assert_eq!(window(4, (2, 5), |_| true), (2, 5));
         assert_eq!(window(4, (0, 9), |j| j >= 3), (3, 8));
+    }
+
+    /// Timing of the reference's parts on the benchmark motion (run by hand:
+    /// `cargo test --release -p g3motion-solver --lib reference_parts -- --ignored --nocapture`).
+    #[test]
+    #[ignore]
+    fn reference_parts_timing() {
+        let p = crate::examples::smooth_motion_project(10_000, 0.5, 50.0);
+        let t: Vec<f64> = p.keyframes.iter().map(|k| k.time.unwrap()).collect();
+        let q: Vec<DVec4> = p.keyframes.iter().map(|k| DVec4::from_array(k.q)).collect();
+        let c: Vec<DVec3> = p.keyframes.iter().map(|k| DVec3::from_array(k.c)).collect();
+        let run = (0, q.len() - 1);
+        let n = run.1;
+        let best = |f: &mut dyn FnMut() -> f64| {
+            (0..21)
+                .map(|_| {
+                    let t0 = std::time::Instant::now();
+                    std::hint::black_box(f());
+                    t0.elapsed().as_secs_f64() * 1e3
+                })
+                .fold(f64::INFINITY, f64::min)
+        };
+        let windows = best(&mut || (1..=n).map(|k| RotationWindow::new(&q, run, k).logs[0].x).sum());
+        let rw: Vec<RotationWindow> = (1..=n).map(|k| RotationWindow::new(&q, run, k)).collect();
+        let coefs =
+            best(&mut || (1..=n).map(|k| lagrange_coefficients(&t, rw[k - 1].window, nodes_on(&t, k))[0][0]).sum());
+        let co: Vec<_> = (1..=n).map(|k| lagrange_coefficients(&t, rw[k - 1].window, nodes_on(&t, k))).collect();
+        let at = best(&mut || (1..=n).map(|k| rw[k - 1].at(&co[k - 1])[0][0]).sum());
+        let (_, _, corner) = centre_structure(&c);
+        let centre = best(&mut || {
+            (1..=n).map(|k| lagrange_apply(&co[k - 1], centre_window(k, run, &corner), |j| c[j])[0].x).sum()
+        });
+        let logs = best(&mut || (1..=n).map(|k| log(mul(conj(q[k]), q[k - 1])).x).sum());
+        let vs: Vec<DVec3> = (0..50_000).map(|i| DVec3::new(0.1, -0.05, 0.02) * (i as f64 * 1e-4).sin()).collect();
+        let e_series = best(&mut || vs.iter().map(|&v| series_exp(v).x).sum());
+        let e_libm = best(&mut || vs.iter().map(|&v| exp(v).x).sum());
+        let applies = best(&mut || {
+            (1..=n)
+                .map(|k| lagrange_apply(&co[k - 1], rw[k - 1].window, |j| rw[k - 1].logs[j - rw[k - 1].window.0])[0].x)
+                .sum()
+        });
+        let vs_at: Vec<[DVec3; 5]> = (1..=n)
+            .map(|k| lagrange_apply(&co[k - 1], rw[k - 1].window, |j| rw[k - 1].logs[j - rw[k - 1].window.0]))
+            .collect();
+        let e_at = best(&mut || vs_at.iter().map(|v| v.map(series_exp)[2].x).sum());
+        let e_at_libm = best(&mut || vs_at.iter().map(|v| v.map(exp)[2].x).sum());
+        let m_at =
+            best(&mut || vs_at.iter().zip(&rw).map(|(v, r)| v.map(|v| to4(mul(r.chart, series_exp(v))))[2][0]).sum());
+        println!(
+            "50,000 exps: series {e_series:.2} ms, libm {e_libm:.2}; Lagrange apply (rotation) {applies:.2}; exps of the reference {e_at:.2} (libm {e_at_libm:.2}), with the chart {m_at:.2}"
+        );
+        println!("{:?}", &vs_at[5000]);
+        let rest = vec![false; q.len()];
+        let whole = best(&mut || data(&t, &q, &c, &rest).0.len() as f64);
+        println!(
+            "{n} segments: windows (logs) {windows:.2} ms, one log per segment {logs:.2}, Lagrange coefficients {coefs:.2}, \
+             reference at the nodes {at:.2}, centre {centre:.2}; data() {whole:.2}"
+        );
+    }
+
+    /// The window of the reference rotation is the one its growth gives with the angle test
+    /// (the guess taken when it passes, module-internal shortcut), on motions with large steps.
+    #[test]
+    fn rotation_windows_are_those_of_the_angle_test() {
+        let mut seed = 7u64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut tested = 0;
+        for _ in 0..600 {
+            let n = 3 + (rnd() * 20.0) as usize;
+            let step = 0.5 + 2.5 * rnd();
+            let mut q: Vec<DVec4> = Vec::with_capacity(n);
+            let mut v = DVec3::ZERO;
+            for _ in 0..n {
+                v += DVec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5) * step;
+                let e = exp(v * 0.5);
+                q.push(if q.last().is_some_and(|p: &DVec4| p.dot(e) < 0.0) { -e } else { e });
+            }
+            let run = (0, n - 1);
+            for k in 1..n {
+                let l = k;
+                let r = RotationWindow::new(&q, run, k);
+                let c = conj((q[l - 1] + q[l]).normalize());
+                let want = window(l, run, |j| log(mul(c, q[j])).length() <= MAX_HALF_ANGLE);
+                assert_eq!(r.window, want);
+                for j in want.0..=want.1 {
+                    assert_eq!(r.logs[j - want.0], log(mul(c, q[j])));
+                }
+                tested += usize::from(want != window(l, run, |_| true));
+            }
+        }
+        assert!(tested > 100, "{tested} windows cut by the angle test");
+    }
+
+    #[test]
+    fn series_exp_is_exp() {
+        let mut worst: f64 = 0.0;
+        for i in 0..20_000 {
+            let x = i as f64 * 0.618_033_988_749_895;
+            let dir = DVec3::new(x.sin(), (1.7 * x).cos(), (2.3 * x).sin() - 0.2).normalize();
+            let v = dir * (1.5 * ((x * 0.1).fract()));
+            worst = worst.max((series_exp(v) - exp(v)).abs().max_element());
+        }
+        assert!(worst <= 4e-16, "{worst:e}");
+        let far = DVec3::new(1.0, 1.2, 0.7);
+        assert_eq!(series_exp(far), exp(far));
+        let five = [DVec3::new(0.1, -0.2, 0.3), DVec3::ZERO, DVec3::new(1.0, 0.5, -0.4), far * 0.5, DVec3::X * 1.49];
+        assert_eq!(series_exp5(five), five.map(series_exp));
+        let with_far = [five[0], five[1], far, five[3], five[4]];
+        assert_eq!(series_exp5(with_far), with_far.map(series_exp));
     }
 
     #[test]
