@@ -580,64 +580,6 @@ mod tests {
         assert_eq!(window(4, (0, 9), |j| j >= 3), (3, 8));
     }
 
-    /// Timing of the reference's parts on the benchmark motion (run by hand:
-    /// `cargo test --release -p g3motion-solver --lib reference_parts -- --ignored --nocapture`).
-    #[test]
-    #[ignore]
-    fn reference_parts_timing() {
-        let p = crate::examples::smooth_motion_project(10_000, 0.5, 50.0);
-        let t: Vec<f64> = p.keyframes.iter().map(|k| k.time.unwrap()).collect();
-        let q: Vec<DVec4> = p.keyframes.iter().map(|k| DVec4::from_array(k.q)).collect();
-        let c: Vec<DVec3> = p.keyframes.iter().map(|k| DVec3::from_array(k.c)).collect();
-        let run = (0, q.len() - 1);
-        let n = run.1;
-        let best = |f: &mut dyn FnMut() -> f64| {
-            (0..21)
-                .map(|_| {
-                    let t0 = std::time::Instant::now();
-                    std::hint::black_box(f());
-                    t0.elapsed().as_secs_f64() * 1e3
-                })
-                .fold(f64::INFINITY, f64::min)
-        };
-        let windows = best(&mut || (1..=n).map(|k| RotationWindow::new(&q, run, k).logs[0].x).sum());
-        let rw: Vec<RotationWindow> = (1..=n).map(|k| RotationWindow::new(&q, run, k)).collect();
-        let coefs =
-            best(&mut || (1..=n).map(|k| lagrange_coefficients(&t, rw[k - 1].window, nodes_on(&t, k))[0][0]).sum());
-        let co: Vec<_> = (1..=n).map(|k| lagrange_coefficients(&t, rw[k - 1].window, nodes_on(&t, k))).collect();
-        let at = best(&mut || (1..=n).map(|k| rw[k - 1].at(&co[k - 1])[0][0]).sum());
-        let (_, _, corner) = centre_structure(&c);
-        let centre = best(&mut || {
-            (1..=n).map(|k| lagrange_apply(&co[k - 1], centre_window(k, run, &corner), |j| c[j])[0].x).sum()
-        });
-        let logs = best(&mut || (1..=n).map(|k| log(mul(conj(q[k]), q[k - 1])).x).sum());
-        let vs: Vec<DVec3> = (0..50_000).map(|i| DVec3::new(0.1, -0.05, 0.02) * (i as f64 * 1e-4).sin()).collect();
-        let e_series = best(&mut || vs.iter().map(|&v| series_exp(v).x).sum());
-        let e_libm = best(&mut || vs.iter().map(|&v| exp(v).x).sum());
-        let applies = best(&mut || {
-            (1..=n)
-                .map(|k| lagrange_apply(&co[k - 1], rw[k - 1].window, |j| rw[k - 1].logs[j - rw[k - 1].window.0])[0].x)
-                .sum()
-        });
-        let vs_at: Vec<[DVec3; 5]> = (1..=n)
-            .map(|k| lagrange_apply(&co[k - 1], rw[k - 1].window, |j| rw[k - 1].logs[j - rw[k - 1].window.0]))
-            .collect();
-        let e_at = best(&mut || vs_at.iter().map(|v| v.map(series_exp)[2].x).sum());
-        let e_at_libm = best(&mut || vs_at.iter().map(|v| v.map(exp)[2].x).sum());
-        let m_at =
-            best(&mut || vs_at.iter().zip(&rw).map(|(v, r)| v.map(|v| to4(mul(r.chart, series_exp(v))))[2][0]).sum());
-        println!(
-            "50,000 exps: series {e_series:.2} ms, libm {e_libm:.2}; Lagrange apply (rotation) {applies:.2}; exps of the reference {e_at:.2} (libm {e_at_libm:.2}), with the chart {m_at:.2}"
-        );
-        println!("{:?}", &vs_at[5000]);
-        let rest = vec![false; q.len()];
-        let whole = best(&mut || data(&t, &q, &c, &rest).0.len() as f64);
-        println!(
-            "{n} segments: windows (logs) {windows:.2} ms, one log per segment {logs:.2}, Lagrange coefficients {coefs:.2}, \
-             reference at the nodes {at:.2}, centre {centre:.2}; data() {whole:.2}"
-        );
-    }
-
     /// The window of the reference rotation is the one its growth gives with the angle test
     /// (the guess taken when it passes, module-internal shortcut), on motions with large steps.
     #[test]
