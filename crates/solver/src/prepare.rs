@@ -211,9 +211,18 @@ fn project_next_to_rests(
 /// and equal centres (to `1e-12` of the largest coordinate) there.
 fn body_rests(q: &[DVec4], c: &[DVec3]) -> Vec<bool> {
     let n1 = q.len();
+    let rests = resting_segments(q, c);
+    (0..n1).map(|i| rests[i] || (i + 1 < n1 && rests[i + 1])).collect()
+}
+
+/// For each `j`, whether the whole body rests on the segment between keyframes `j - 1` and `j`
+/// (`false` at `j = 0`): equal orientations, and centres equal to `1e-12` of the largest
+/// coordinate.
+fn resting_segments(q: &[DVec4], c: &[DVec3]) -> Vec<bool> {
     let scale = c.iter().fold(0.0f64, |m, p| m.max(p.abs().max_element())).max(1.0);
-    let rests = |j: usize| equal_orientations(q[j - 1], q[j]) && (c[j] - c[j - 1]).abs().max_element() <= 1e-12 * scale;
-    (0..n1).map(|i| (i > 0 && rests(i)) || (i + 1 < n1 && rests(i + 1))).collect()
+    (0..q.len())
+        .map(|j| j > 0 && equal_orientations(q[j - 1], q[j]) && (c[j] - c[j - 1]).abs().max_element() <= 1e-12 * scale)
+        .collect()
 }
 
 /// Where the whole body rests at keyframe `R` and turns on the segment `R–K` with data off the
@@ -276,15 +285,13 @@ fn solve_jerks(
 /// a moving centre needs `phi_{j,1} > 0` for (4).
 fn start_from_rest_with_jerk(t: &[f64], q: &[DVec4], c: &[DVec3], u3: &mut [DVec4], pinned: &[[bool; 3]]) {
     let n1 = q.len();
-    let scale = c.iter().fold(0.0f64, |m, p| m.max(p.abs().max_element())).max(1.0);
-    let body_rests =
-        |j: usize| equal_orientations(q[j - 1], q[j]) && (c[j] - c[j - 1]).abs().max_element() <= 1e-12 * scale;
+    let body_rests = resting_segments(q, c);
     for i in 0..n1 {
         if pinned[i][2] {
             continue;
         }
-        let left_rest = i > 0 && body_rests(i);
-        let right_rest = i + 1 < n1 && body_rests(i + 1);
+        let left_rest = body_rests[i];
+        let right_rest = i + 1 < n1 && body_rests[i + 1];
         let left_turn = i > 0 && !equal_orientations(q[i - 1], q[i]);
         let right_turn = i + 1 < n1 && !equal_orientations(q[i], q[i + 1]);
         let (other, sign) = match (left_rest, right_rest, left_turn, right_turn) {

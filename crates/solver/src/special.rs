@@ -249,11 +249,6 @@ fn stretched(d: &SegmentData, h: f64, basis: &[DVec4], ends: &[usize]) -> Result
         }
         solve_linear_in(d, basis, phi)
     };
-    let low = |c: &Candidate| -> f64 {
-        (0..=32)
-            .map(|i| crate::bezier::eval(&c.control_points, i as f64 / 32.0).length_squared())
-            .fold(f64::INFINITY, f64::min)
-    };
     let linear = solve([1.0, 1.0]);
     if ends.is_empty() || linear.as_ref().is_ok_and(|c| low(c) >= REST_NORM) {
         return linear;
@@ -279,6 +274,15 @@ fn stretched(d: &SegmentData, h: f64, basis: &[DVec4], ends: &[usize]) -> Result
     }
     best.map(|(_, c)| c)
         .ok_or_else(|| linear.err().unwrap_or(SegmentFailure::Unreliable { u: h * h, residual: f64::INFINITY }))
+}
+
+/// The smallest `|q|^2` of a candidate on 33 equally spaced points: the measure by which the
+/// planar construction ([`REST_NORM`]) and the subspace solve ([`crate::subspace`]) choose their
+/// reparameterisation.
+pub(crate) fn low(c: &Candidate) -> f64 {
+    (0..=32)
+        .map(|i| crate::bezier::eval(&c.control_points, i as f64 / 32.0).length_squared())
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// The smallest `|q|^2` that the planar construction keeps by stretching `phi` (`stretched`),

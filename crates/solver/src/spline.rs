@@ -69,8 +69,11 @@ impl SphericalSegment {
             // Into or out of a rest of the whole body: the spline's own segment there, or one
             // solved with the jerk free in [`crate::prepare`].
             kind = SegmentKind::RestEnd;
-        } else if kind == SegmentKind::General && chosen.is_err() && crate::subspace::basis_of(&d).is_some() {
-            match solve_special(&d, SegmentKind::Subspace, h) {
+        } else if kind == SegmentKind::General
+            && chosen.is_err()
+            && let Some(basis) = crate::subspace::basis_of(&d)
+        {
+            match crate::subspace::solve_subspace(&d, h, &basis) {
                 Ok(c) => (kind, analysis, chosen) = (SegmentKind::Subspace, Ok(single(c)), Ok(0)),
                 Err(_) => chosen = Err(SegmentFailure::NoSubspaceSolution { limit: crate::subspace::STRETCH_LIMIT }),
             }

@@ -43,7 +43,7 @@
 //!   40 iterations; the final check above decides.
 
 use crate::segment::{Candidate, SegmentData, SegmentFailure};
-use crate::special::{REST_NORM, finish_linear, linear_data, solve_dense};
+use crate::special::{REST_NORM, finish_linear, linear_data, low, solve_dense};
 use glam::DVec4;
 
 /// Data whose part off a 3-space is at most this, relative, span that 3-space.
@@ -145,11 +145,6 @@ fn solve_in(
         mismatch(&linear_data(&data, basis), phi, lam, basis)
     };
     let size = d.q[0].length().max(d.q[1].length());
-    let low = |c: &Candidate| -> f64 {
-        (0..=32)
-            .map(|i| crate::bezier::eval(&c.control_points, i as f64 / 32.0).length_squared())
-            .fold(f64::INFINITY, f64::min)
-    };
     let finish = |y: [f64; UNKNOWNS]| -> Option<(Candidate, SegmentData)> {
         let (mut data, mut phi, lam) = unscale(&y);
         for j in 0..2 {
@@ -187,7 +182,7 @@ fn solve_in(
         y[0] = 4f64.powf(f64::from(k[0]) / 12.0);
         y[3] = 4f64.powf(f64::from(k[1]) / 12.0);
         y[12..15].copy_from_slice(&jerk0);
-        let Some(y) = gauss_newton(&residual, y, 1e-15 * size) else { continue };
+        let Some(y) = gauss_newton(&residual, y, size) else { continue };
         let Some(c) = finish(y) else { continue };
         let m = low(&c.0);
         if m >= REST_NORM {
@@ -218,12 +213,16 @@ fn mismatch(data: &[[[f64; 4]; 4]; 2], phi: [[f64; 3]; 2], lam: [f64; 6], basis:
 /// Gauss–Newton with minimum-norm steps for the underdetermined `r(y) = 0` (9 equations, 12 or
 /// 15 unknowns: unknowns `r` does not depend on have zero columns and do not move), Jacobian by central differences (`r` is a polynomial of degree 4: the step `1e-6`
 /// leaves an error of about `1e-12` in `J`, which only slows the last iteration). Each step is
-/// halved until `|r|` decreases. `None` when it stalls above `tol` or leaves the finite numbers.
+/// halved until `|r|` decreases. `size` is the size of the control points: the iteration stops
+/// below `1e-15 size`; where it stalls (no step decreases `|r|`, or 40 iterations) it returns
+/// the point if `|r| <= 1e-9 size`, and the check of (3) on the candidate decides. `None` when
+/// it stalls above that or leaves the finite numbers.
 fn gauss_newton(
     r: &impl Fn(&[f64; UNKNOWNS]) -> [f64; 9],
     mut y: [f64; UNKNOWNS],
-    tol: f64,
+    size: f64,
 ) -> Option<[f64; UNKNOWNS]> {
+    let (tol, stalled) = (1e-15 * size, 1e-9 * size);
     let norm = |v: &[f64; 9]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
     let mut ry = r(&y);
     for _ in 0..40 {
@@ -270,11 +269,11 @@ fn gauss_newton(
             t *= 0.5;
             if t < 1e-6 {
                 // Stalled at rounding level (or not): the check of (3) decides.
-                return (n0 <= 1e-9 * tol / 1e-15).then_some(y);
+                return (n0 <= stalled).then_some(y);
             }
         }
     }
-    (norm(&ry) <= 1e-9 * tol / 1e-15).then_some(y)
+    (norm(&ry) <= stalled).then_some(y)
 }
 
 #[cfg(test)]
