@@ -68,6 +68,14 @@ pub enum FitError {
 
 /// `[N_{s-4}, .., N_s]` at `x` in the span `s` (values only: The NURBS Book, A2.2).
 fn basis_values(knots: &[f64], s: usize, x: f64) -> [f64; P + 1] {
+    basis_by(knots, s, x, |n, _, _, d| n / d)
+}
+
+/// The triangle of The NURBS Book's A2.2, with `temp(N_r, j, r, d)` for its `N_r / d` (`d` the
+/// knot difference `right[r + 1] + left[j - r]`): one loop for [`basis_values`] and
+/// [`basis_values_on`], which divide differently.
+#[inline(always)]
+fn basis_by(knots: &[f64], s: usize, x: f64, temp: impl Fn(f64, usize, usize, f64) -> f64) -> [f64; P + 1] {
     let mut n = [0.0; P + 1];
     let mut left = [0.0; P + 1];
     let mut right = [0.0; P + 1];
@@ -77,9 +85,9 @@ fn basis_values(knots: &[f64], s: usize, x: f64) -> [f64; P + 1] {
         right[j] = knots[s + j] - x;
         let mut saved = 0.0;
         for r in 0..j {
-            let temp = n[r] / (right[r + 1] + left[j - r]);
-            n[r] = saved + right[r + 1] * temp;
-            saved = left[j - r] * temp;
+            let t = temp(n[r], j, r, right[r + 1] + left[j - r]);
+            n[r] = saved + right[r + 1] * t;
+            saved = left[j - r] * t;
         }
         n[j] = saved;
     }
@@ -103,22 +111,7 @@ fn span_reciprocals(knots: &[f64], s: usize) -> [[f64; P]; P + 1] {
 /// [`basis_values`] with the divisions by the knot differences replaced by the products with
 /// their reciprocals `inv` ([`span_reciprocals`]).
 fn basis_values_on(knots: &[f64], s: usize, inv: &[[f64; P]; P + 1], x: f64) -> [f64; P + 1] {
-    let mut n = [0.0; P + 1];
-    let mut left = [0.0; P + 1];
-    let mut right = [0.0; P + 1];
-    n[0] = 1.0;
-    for j in 1..=P {
-        left[j] = x - knots[s + 1 - j];
-        right[j] = knots[s + j] - x;
-        let mut saved = 0.0;
-        for r in 0..j {
-            let temp = n[r] * inv[j][r];
-            n[r] = saved + right[r + 1] * temp;
-            saved = left[j - r] * temp;
-        }
-        n[j] = saved;
-    }
-    n
+    basis_by(knots, s, x, |n, j, r, _| n * inv[j][r])
 }
 
 /// `[N_{s-4}, .., N_s]` and their first three derivatives at `x` in the span `s`
