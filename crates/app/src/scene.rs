@@ -121,8 +121,8 @@ impl StaticScene {
                 .collect();
             scene.polylines.push(Polyline::new(pts, REFERENCE, 1.0));
         }
-        for i in 0..motion.data().len() {
-            let pose = motion.pose(i as f64);
+        for i in 0..motion.data().keyframe_count() {
+            let pose = motion.keyframe_pose(i);
             scene.markers.push(Marker {
                 position: cuboid_pose(&pose, offset).translation,
                 color: palette::MARKER,

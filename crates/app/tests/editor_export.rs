@@ -89,12 +89,13 @@ fn file_export_shows_the_near_pole_warnings_of_example_4() {
         assert!(summary.contains("samples"), "{summary}");
         let warnings = h.state_mut().export_panel().warnings.clone();
         // Two near-pole spans for Blender, and the re-import check, which the near poles
-        // keep out of the tolerance (the file keeps the sampler's samples).
+        // keep out of the tolerance (where the fps hint's spacing keeps samples apart).
         assert_eq!(warnings.len(), 3, "{warnings:?}");
         let needle = format!("Blender's timeline at {fps} fps");
         assert!(warnings[..2].iter().all(|w| w.contains(&needle) && w.contains("m off there")), "{warnings:?}");
         assert!(
-            warnings[2].contains("g3motion import of the file") && warnings[2].contains("keeps the sampler's samples")
+            warnings[2].contains("g3motion import of the file") && warnings[2].contains("out of the tolerance"),
+            "{warnings:?}"
         );
         // Shown in the window, each one.
         assert_eq!(h.query_all_by_label_contains(&needle).count(), 2);
@@ -104,8 +105,8 @@ fn file_export_shows_the_near_pole_warnings_of_example_4() {
     h.state_mut().export_panel().fps_hint = 0.0;
     h.run_steps(2);
     export_and_wait(&mut h);
-    // No Blender warning; the re-import check's stays (the near poles are the motion's).
+    // No Blender warning, and none of the re-import check: without the spacing, samples come
+    // close enough at the near poles for the G^3 re-import too.
     let warnings = h.state_mut().export_panel().warnings.clone();
-    assert!(warnings.iter().all(|w| !w.contains("Blender's timeline")), "{warnings:?}");
-    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(warnings.is_empty(), "{warnings:?}");
 }

@@ -133,12 +133,14 @@ fn example3_round_trip_meets_the_tolerances_at_the_samples() {
 /// Example 3 between the samples: the bar, 1e-3 rad and 1e-3 of the scene (module
 /// documentation). The export's re-import check converged, with every interval within the
 /// tolerance: the file's samples carry the motion for the G^3 re-import, not only for slerp.
+/// (Before the spline estimator's inner knots, the re-import needed 730 samples more than the
+/// sampler's 461; now the sampler's own are enough, and the file holds exactly those.)
 #[test]
 fn example3_round_trip_within_1e3_between_the_samples() {
     let rt = example3();
     let reimport = rt.exported.reimport.as_ref().unwrap();
     assert!(reimport.converged && reimport.within_tolerance(), "{reimport:?}");
-    assert!(rt.imported.samples > reimport.sampler_samples, "{reimport:?}");
+    assert!(rt.imported.samples >= reimport.sampler_samples, "{reimport:?}");
     assert!(rt.between.0 <= 1e-3, "rotation {:.2e} rad at t = {} s", rt.between.0, rt.between.2);
     assert!(rt.between.1 <= 1e-3, "position {:.2e} of the scene", rt.between.1);
 }

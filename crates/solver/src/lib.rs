@@ -40,6 +40,7 @@ pub mod ddouble;
 pub mod estimate;
 pub mod examples;
 pub mod frame;
+pub mod inner_knots;
 pub mod json;
 pub mod logmap;
 pub mod motion;

@@ -275,8 +275,13 @@ impl Motion {
     /// reported per segment (`MotionSegment::failure`) and shown with a fallback.
     pub fn new(project: &Project) -> Result<Self, InputError> {
         let mut data = Prepared::new(project)?;
-        let choices: Vec<_> =
-            (1..data.len()).map(|l| project.explicit_root_choice(l).unwrap_or_else(|| data.root_choice(l))).collect();
+        // The project names root choices by keyframe interval; an interval with an inner knot
+        // has two segments, each the spline's own ([`crate::inner_knots`]).
+        let explicit = |l: usize| {
+            let iv = data.interval_of(l);
+            (data.segments_of(iv).count() == 1).then(|| project.explicit_root_choice(iv)).flatten()
+        };
+        let choices: Vec<_> = (1..data.len()).map(|l| explicit(l).unwrap_or_else(|| data.root_choice(l))).collect();
         let choice = |l: usize| choices[l - 1];
         let mut spherical = SphericalSpline::solve(&data, choice);
         if project.algorithm1 && project.u3_rule == U3Mode::Repair {
@@ -375,6 +380,14 @@ impl Motion {
     /// Whether every segment has an admissible G^3 solution.
     pub fn all_admissible(&self) -> bool {
         self.segments.iter().all(|s| s.failure.is_none())
+    }
+
+    /// The pose at the project's keyframe `i` (at its knot, [`Prepared::keyframe_knot`]).
+    ///
+    /// # Panics
+    /// If `i` is not a keyframe of the project.
+    pub fn keyframe_pose(&self, i: usize) -> Pose {
+        self.pose(self.data.keyframe_knot[i] as f64)
     }
 
     /// The pose at spline parameter `s` in `[0, N]` (clamped).

@@ -364,12 +364,13 @@ fn choose_planar_runs(
     t: &[f64],
     q: &[DVec4],
     given: &[&[Option<DVec4>]; 3],
-    spline_rot: &[Option<[DVec4; 3]>],
+    fit: &SplineFit,
     rot: &mut [[DVec4; 3]],
     spline: &mut [bool],
     phi: &mut [Option<[[f64; 3]; 2]>],
 ) {
     let n1 = q.len();
+    let spline_rot = fit.data;
     let rest = logmap::rests(n1, |j| equal_orientations(q[j - 1], q[j]));
     // A rest the spline came to rest at belongs to the run beside it: the run takes the
     // spline's data there too, or the planar construction's (zero, with the jerk rule after).
@@ -386,9 +387,27 @@ fn choose_planar_runs(
             b += 1;
         }
         if b > a {
-            choose_run(t, q, (a, b), spline_rot, rot, spline, phi);
+            choose_run(t, q, (a, b), fit, rot, spline, phi);
         }
         a = b + 1;
+    }
+}
+
+/// The spline estimator's rotation fit as [`choose_planar_runs`] weighs it: its data at the
+/// keyframes (`None` where not fitted) and the inner knot of each keyframe interval `l` (at
+/// `inner[l]`, by its second keyframe), if any.
+struct SplineFit<'a> {
+    data: &'a [Option<[DVec4; 3]>],
+    inner: Vec<Option<&'a spline_estimator::InnerKnot>>,
+}
+
+impl<'a> SplineFit<'a> {
+    fn new(data: &'a [Option<[DVec4; 3]>], inner: &'a [spline_estimator::InnerKnot]) -> Self {
+        let mut by_interval = vec![None; data.len()];
+        for k in inner {
+            by_interval[k.interval] = Some(k);
+        }
+        SplineFit { data, inner: by_interval }
     }
 }
 
@@ -397,11 +416,12 @@ fn choose_run(
     t: &[f64],
     q: &[DVec4],
     (a, b): (usize, usize),
-    spline_rot: &[Option<[DVec4; 3]>],
+    fit: &SplineFit,
     rot: &mut [[DVec4; 3]],
     spline: &mut [bool],
     phi: &mut [Option<[[f64; 3]; 2]>],
 ) {
+    let (spline_rot, inner) = (fit.data, &fit.inner);
     let (tr, qr) = (&t[a..=b], &q[a..=b]);
     let Some((_, _, distance)) = crate::near_planar::plane_of(qr) else { return };
 
@@ -431,27 +451,45 @@ fn choose_run(
         let mut worst: f64 = 0.0;
         for k in 1..=b - a {
             let l = a + k;
-            let d = crate::segment::SegmentData::from_rotation_data([q[l - 1], q[l]], [data[k - 1], data[k]]);
-            let h = t[l] - t[l - 1];
-            let (kind, _) = classify(&d);
-            let c = match (kind, fixed) {
-                (SegmentKind::General, Some(f)) => crate::special::solve_linear_with(&d, f[k - 1]).ok()?,
-                (SegmentKind::General, None) => crate::special::solve_linear(&d, h).ok()?,
-                _ => crate::special::solve_special(&d, kind, h).ok()?,
+            // The segment's pieces `(t_0, t_1, Q and data at both ends)`: two where the
+            // spline's fit has an inner knot that the motion keeps (the spline's data, general:
+            // `Prepared::insert_inner_knots`).
+            let ends = [(t[l - 1], q[l - 1], data[k - 1]), (t[l], q[l], data[k])];
+            let whole = crate::segment::SegmentData::from_rotation_data([q[l - 1], q[l]], [data[k - 1], data[k]]);
+            let split = inner[l].filter(|_| fixed.is_none() && crate::special::is_general(&whole));
+            let pieces: arrayvec::ArrayVec<_, 2> = match split {
+                Some(m) => {
+                    let mid = (m.param, m.q[0], [m.q[1], m.q[2], m.q[3]]);
+                    [[ends[0], mid], [mid, ends[1]]].into_iter().collect()
+                }
+                None => core::iter::once(ends).collect(),
             };
-            // A near pole disqualifies (the planar construction can dip where the estimated
-            // speeds disagree with the spacing).
-            let low = crate::motion::smallest_norm_squared(&c.control_points);
-            if !(low >= crate::motion::NORM_CAUTION) {
-                return None;
-            }
-            let map = crate::timing::TimeMap::new(t[l - 1], t[l], &c.phi);
-            for (g, s) in crate::quartic_spline::GAUSS_NODES.iter().enumerate() {
-                let x = t[l - 1] + h * s;
-                let p = crate::bezier::eval(&c.control_points, map.invert(x)).normalize();
-                let r = reference[k - 1][g];
-                let cos = p.dot(r).abs().min(1.0);
-                worst = worst.max(2.0 * cos.acos());
+            for [(t0, q0, d0), (t1, q1, d1)] in pieces {
+                let d = crate::segment::SegmentData::from_rotation_data([q0, q1], [d0, d1]);
+                let h = t1 - t0;
+                let (kind, _) = classify(&d);
+                let c = match (kind, fixed) {
+                    (SegmentKind::General, Some(f)) => crate::special::solve_linear_with(&d, f[k - 1]).ok()?,
+                    (SegmentKind::General, None) => crate::special::solve_linear(&d, h).ok()?,
+                    _ => crate::special::solve_special(&d, kind, h).ok()?,
+                };
+                // A near pole disqualifies (the planar construction can dip where the estimated
+                // speeds disagree with the spacing).
+                let low = crate::motion::smallest_norm_squared(&c.control_points);
+                if !(low >= crate::motion::NORM_CAUTION) {
+                    return None;
+                }
+                let map = crate::timing::TimeMap::new(t0, t1, &c.phi);
+                for (g, s) in crate::quartic_spline::GAUSS_NODES.iter().enumerate() {
+                    let x = t[l - 1] + (t[l] - t[l - 1]) * s;
+                    if x < t0 || x > t1 {
+                        continue;
+                    }
+                    let p = crate::bezier::eval(&c.control_points, map.invert(x)).normalize();
+                    let r = reference[k - 1][g];
+                    let cos = p.dot(r).abs().min(1.0);
+                    worst = worst.max(2.0 * cos.acos());
+                }
             }
             if worst > bound {
                 return None;
@@ -538,6 +576,12 @@ pub struct Prepared {
     pub phi: Vec<Option<[[f64; 3]; 2]>>,
     /// Algorithm 1's options, `None` when it is off.
     pub options: Option<Algorithm1Options>,
+    /// The knot of each of the project's keyframes: `i` itself unless inner knots come before
+    /// it ([`crate::inner_knots`]).
+    pub keyframe_knot: Vec<usize>,
+    /// Whether knot `i` is an inner knot ([`crate::inner_knots`]), not one of the project's
+    /// keyframes.
+    pub inner: Vec<bool>,
 }
 
 /// How `U^[3]` is chosen when Algorithm 1 is on.
@@ -622,6 +666,7 @@ impl Prepared {
         // Step 4: velocities, then curvature data.
         let mut spline = vec![false; n1];
         let mut fixed_phi = vec![None; n1 - 1];
+        let mut inner_knots = Vec::new();
         let (mut u, mut u2, mut u3, f, f2, f3) = match project.estimator {
             Estimator::LogMap | Estimator::Spline => {
                 let (rot, cen) = if project.estimator == Estimator::Spline {
@@ -633,7 +678,11 @@ impl Prepared {
                         (0..n1).any(|i| given_f[i].is_none() || given_f2[i].is_none() || given_f3[i].is_none());
                     let body = body_rests(&q, &c);
                     let (fitted, fitted_c) = match (need_q, need_c) {
-                        (true, true) => spline_estimator::data(&param, &q, &c, &body),
+                        (true, true) => {
+                            let (r, c, inner) = spline_estimator::data_with_inner_knots(&param, &q, &c, &body, true);
+                            inner_knots = inner;
+                            (r, c)
+                        }
                         (true, false) => (spline_estimator::rotation_data(&param, &q, &body), vec![None; n1]),
                         (false, true) => (vec![None; n1], spline_estimator::centre_data(&param, &c, &body)),
                         (false, false) => (vec![None; n1], vec![None; n1]),
@@ -653,7 +702,7 @@ impl Prepared {
                         &param,
                         &q,
                         &[&given_u, &given_u2, &given_u3],
-                        &fitted,
+                        &SplineFit::new(&fitted, &inner_knots),
                         &mut rot,
                         &mut spline,
                         &mut fixed_phi,
@@ -774,7 +823,10 @@ impl Prepared {
                 },
                 margin: project.margin,
             }),
+            keyframe_knot: (0..n1).collect(),
+            inner: vec![false; n1],
         };
+        prepared.insert_inner_knots(&inner_knots);
         // Step 5 (for the repair mode, [`crate::motion::Motion::new`] calls it per round).
         if project.algorithm1 && project.u3_rule != U3Mode::Repair {
             prepared.apply_algorithm1(None);

@@ -223,10 +223,34 @@ impl<const D: usize> QuarticSpline<D> {
         reference: impl Fn(usize) -> [[f64; D]; 5] + Sync,
         clamp: [usize; 2],
     ) -> Result<Self, FitError> {
-        let n1 = breaks.len();
-        if n1 < 2 || points.len() != n1 || clamp[0] > 2 || clamp[1] > 2 || clamp[0] + clamp[1] > 3 {
+        if points.len() != breaks.len() {
             return Err(FitError::TooFew);
         }
+        Self::fit_through(breaks, |i| Some(points[i]), reference, clamp)
+    }
+
+    /// [`QuarticSpline::fit_clamped`] through a point at some of the breakpoints only:
+    /// `point(i)` is `Some` where `p(t_i)` is given, `None` where the breakpoint is a knot and
+    /// nothing more (its value left to the reference). The first and last breakpoints must have
+    /// a point.
+    ///
+    /// # Errors
+    /// As [`QuarticSpline::fit_clamped`]; [`FitError::TooFew`] also when an end has no point.
+    pub fn fit_through(
+        breaks: &[f64],
+        point: impl Fn(usize) -> Option<[f64; D]>,
+        reference: impl Fn(usize) -> [[f64; D]; 5] + Sync,
+        clamp: [usize; 2],
+    ) -> Result<Self, FitError> {
+        let n1 = breaks.len();
+        if n1 < 2 || clamp[0] > 2 || clamp[1] > 2 || clamp[0] + clamp[1] > 3 {
+            return Err(FitError::TooFew);
+        }
+        let given: Vec<(usize, [f64; D])> = (0..n1).filter_map(|i| point(i).map(|p| (i, p))).collect();
+        if given.first().map(|g| g.0) != Some(0) || given.last().map(|g| g.0) != Some(n1 - 1) {
+            return Err(FitError::TooFew);
+        }
+        let n_given = given.len();
         for i in 1..n1 {
             if !(breaks[i] > breaks[i - 1]) || !breaks[i].is_finite() {
                 return Err(FitError::NotIncreasing(i));
@@ -246,7 +270,7 @@ impl<const D: usize> QuarticSpline<D> {
             let s = if i < n { i + P } else { n + P - 1 };
             (s - P, basis_values(&knots, s, breaks[i]))
         };
-        for i in 0..n1 {
+        for (k, &(i, _)) in given.iter().enumerate() {
             let (first, _) = touch(i);
             keys.push((
                 first as f64
@@ -257,16 +281,16 @@ impl<const D: usize> QuarticSpline<D> {
                     } else {
                         1.5
                     },
-                m + i,
+                m + k,
             ));
         }
         // The clamps: rows `c_{j+1} - c_j = 0` for j = 0 (, 1) at the start and m - 2 (, m - 3)
         // at the end.
         let clamps: Vec<usize> = (0..clamp[0]).chain((0..clamp[1]).map(|k| m - 2 - k)).collect();
         for (k, &j) in clamps.iter().enumerate() {
-            keys.push((j as f64 + 0.6, m + n1 + k));
+            keys.push((j as f64 + 0.6, m + n_given + k));
         }
-        let total = m + n1 + clamps.len();
+        let total = m + n_given + clamps.len();
         keys.sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut pos = vec![0usize; total];
         for (p, &(_, v)) in keys.iter().enumerate() {
@@ -285,7 +309,7 @@ impl<const D: usize> QuarticSpline<D> {
                 }
             }
         }
-        let knot_basis: Vec<(usize, [f64; P + 1])> = (0..n1).map(touch).collect();
+        let knot_basis: Vec<(usize, [f64; P + 1])> = given.iter().map(|&(i, _)| touch(i)).collect();
         for (i, (first, b)) in knot_basis.iter().enumerate() {
             for (a, &v) in b.iter().enumerate() {
                 if v != 0.0 {
@@ -296,8 +320,8 @@ impl<const D: usize> QuarticSpline<D> {
         }
         for (k, &j) in clamps.iter().enumerate() {
             for c in [j, j + 1] {
-                widen(pos[m + n1 + k], pos[c]);
-                widen(pos[c], pos[m + n1 + k]);
+                widen(pos[m + n_given + k], pos[c]);
+                widen(pos[c], pos[m + n_given + k]);
             }
         }
         let mut kkt = Banded::zeros(total, kl, ku);
@@ -358,10 +382,10 @@ impl<const D: usize> QuarticSpline<D> {
                     values[rc + y] += v;
                 }
             }
-            rhs[y] = points[i];
+            rhs[y] = given[i].1;
         }
         for (k, &j) in clamps.iter().enumerate() {
-            let row = pos[m + n1 + k];
+            let row = pos[m + n_given + k];
             for (c, v) in [(j, -1.0), (j + 1, 1.0)] {
                 kkt.add(row, pos[c], v);
                 kkt.add(pos[c], row, v);
@@ -376,6 +400,11 @@ impl<const D: usize> QuarticSpline<D> {
         kkt.solve(&mut x);
         let coef = (0..m).map(|j| x[pos[j]]).collect();
         Ok(QuarticSpline { breaks: breaks.to_vec(), knots, coef })
+    }
+
+    /// `(t_{l-1}, t_l)`: segment `l`'s breakpoints (1-based).
+    pub fn segment_span(&self, l: usize) -> (f64, f64) {
+        (self.breaks[l - 1], self.breaks[l])
     }
 
     /// The number of segments `N`.
@@ -597,6 +626,56 @@ mod tests {
         for clamp in [[2, 2], [3, 0]] {
             assert_eq!(QuarticSpline::<2>::fit_clamped(&breaks, &pts, r, clamp), Err(FitError::TooFew), "{clamp:?}");
         }
+    }
+
+    /// Through points at some breakpoints only (knots at the others): a quartic as the points
+    /// and the reference is reproduced; the given points are interpolated and the fit is C^3 at
+    /// every breakpoint, the free ones included; an end without a point is refused.
+    #[test]
+    fn fits_through_some_breakpoints_only() {
+        let c = [0.3, -1.0, 0.5, 2.0, -0.7];
+        let breaks = [0.0, 0.15, 0.3, 0.7, 1.1, 1.4, 2.0, 2.6, 3.0];
+        let given = |i: usize| [0, 2, 3, 4, 6, 8].contains(&i);
+        let on = |l: usize, g: f64| breaks[l - 1] + (breaks[l] - breaks[l - 1]) * g;
+        let s = QuarticSpline::<1>::fit_through(
+            &breaks,
+            |i| given(i).then(|| [poly(&c, breaks[i], 0)]),
+            |l| GAUSS_NODES.map(|g| [poly(&c, on(l, g), 0)]),
+            [0, 0],
+        )
+        .unwrap();
+        for (i, &x) in breaks.iter().enumerate() {
+            for (k, v) in s.jet_at_break(i).iter().enumerate() {
+                let want = poly(&c, x, k);
+                assert!((v[0] - want).abs() < 1e-10 * (1.0 + want.abs()), "break {i} order {k}: {} vs {want}", v[0]);
+            }
+        }
+        // Points that no quartic takes, a reference that is not a spline: interpolated where
+        // given, C^3 everywhere.
+        let f = |x: f64| (3.0 * x).sin() + 0.3 * x;
+        let pts: Vec<f64> =
+            breaks.iter().map(|&x| f(x) + if (x * 10.0) as i32 % 2 == 0 { 1e-2 } else { -1e-2 }).collect();
+        let s = QuarticSpline::<1>::fit_through(
+            &breaks,
+            |i| given(i).then(|| [pts[i]]),
+            |l| GAUSS_NODES.map(|g| [f(on(l, g))]),
+            [0, 0],
+        )
+        .unwrap();
+        for (i, &x) in breaks.iter().enumerate() {
+            if given(i) {
+                assert!((s.value(x)[0] - pts[i]).abs() < 1e-13, "break {i}");
+            }
+            if i > 0 && i + 1 < breaks.len() {
+                let (a, b) = (s.jet_on(i, x), s.jet_on(i + 1, x));
+                for k in 0..4 {
+                    assert!((a[k][0] - b[k][0]).abs() < 1e-8 * (1.0 + a[k][0].abs()), "C^3 at {i}, order {k}");
+                }
+            }
+        }
+        let r = |l: usize| GAUSS_NODES.map(|g| [f(on(l, g))]);
+        let no_end = QuarticSpline::<1>::fit_through(&breaks, |i| (i > 0).then_some([0.0]), r, [0, 0]);
+        assert_eq!(no_end, Err(FitError::TooFew));
     }
 
     #[test]

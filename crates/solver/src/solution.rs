@@ -14,9 +14,13 @@ use crate::special::SegmentKind;
 use crate::timing::TimeMapKind;
 use serde::Serialize;
 
-/// One keyframe's interpolated data.
+/// One knot's interpolated data: a keyframe's, or an inner knot's ([`crate::inner_knots`]).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct KeyframeOut {
+    /// The project's keyframe at this knot (0-based), `None` for an inner knot, which the
+    /// spline estimator put at the middle of a keyframe interval (its `q` is then the spline's
+    /// value, not a unit quaternion).
+    pub keyframe: Option<usize>,
     /// Playback time in seconds.
     pub time: f64,
     /// The data parameter.
@@ -58,8 +62,11 @@ pub enum Status {
 /// One segment.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SegmentOut {
-    /// `l`, 1-based.
+    /// `l`, 1-based: the segment joins knots `l - 1` and `l` of `keyframes`.
     pub segment: usize,
+    /// The keyframe interval it lies in, 1-based (between the project's keyframes
+    /// `interval - 1` and `interval`): `segment` itself unless inner knots come before it.
+    pub interval: usize,
     /// Which construction solved it: `"general"` (Section 4), `"planar"` (a turn about one axis)
     /// or `"constant"` (no rotation), see [`crate::special`].
     pub kind: SegmentKind,
@@ -184,8 +191,13 @@ impl Solution {
         let modified: Vec<bool> = (0..d.len())
             .map(|i| matches!(&d.algorithm1, Some(Ok(r)) if r.modifications.iter().any(|m| m.keyframe == i)))
             .collect();
+        let mut keyframe = vec![None; d.len()];
+        for (i, &k) in d.keyframe_knot.iter().enumerate() {
+            keyframe[k] = Some(i);
+        }
         let keyframes = (0..d.len())
             .map(|i| KeyframeOut {
+                keyframe: keyframe[i],
                 time: d.times[i],
                 param: d.param[i],
                 q: arr4(d.q[i]),
@@ -214,6 +226,7 @@ impl Solution {
                 let failure = s.status().err();
                 SegmentOut {
                     segment: s.segment,
+                    interval: d.interval_of(s.segment),
                     kind: s.kind,
                     out_of_plane: s.out_of_plane.min(f64::MAX),
                     status: if cand.is_some() { Status::Admissible } else { Status::Error },

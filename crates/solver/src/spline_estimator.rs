@@ -493,12 +493,73 @@ pub fn data(
     c: &[DVec3],
     body_rest: &[bool],
 ) -> (Vec<Option<[DVec4; 3]>>, Vec<Option<[DVec3; 3]>>) {
+    let (rot, cen, _) = data_with_inner_knots(t, q, c, body_rest, false);
+    (rot, cen)
+}
+
+/// A knot of the spline inside a keyframe interval ([`data_with_inner_knots`]): the motion gets
+/// a knot there too, whose data are the spline's value and derivatives (the value is not a unit
+/// quaternion: the segments on both sides are then the spline's own quartics, `lambda = 0`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InnerKnot {
+    /// The interval's second keyframe `l`: the knot lies between keyframes `l - 1` and `l`.
+    pub interval: usize,
+    /// Its parameter, the interval's midpoint.
+    pub param: f64,
+    /// `[p, p', p'', p''']` of the orientation part.
+    pub q: [DVec4; 4],
+    /// `[p, p', p'', p''']` of the centre part.
+    pub c: [DVec3; 4],
+}
+
+/// The distance beyond which a segment of the spline through the keyframes alone gets a knot at
+/// its midpoint ([`data_with_inner_knots`]): the largest of `|p / |p| - r|` (the orientation;
+/// about half the angle in radians) and `|p_c - r_c|` over the centres' extent, at the five
+/// Gauss nodes, between the spline and its reference.
+pub const SPLIT_DISTANCE: f64 = 1e-7;
+
+/// The alternation ([`alternation`]) below which a run's deviations from the reference are the
+/// undamped mode. Measured (the torque-free body with noise of 1e-5 to 1e-3 at 33 to 801
+/// keyframes): -0.94 to -0.998. Clean data: the smooth benchmark motion at h = 1, -0.96 (where
+/// the inner knots lower the error from 3.6e-2 to 1.4e-2 rad); at h = 0.5, -0.62 and at
+/// h <= 0.25 positive (where they would raise it, from 5.1e-4 to 6.7e-4 rad at h = 0.5: the
+/// spline through the keyframes alone is closer to the motion than the reference is).
+pub const ALTERNATING: f64 = -0.8;
+
+/// [`data`] that, on request (`split`), gives a segment a knot at its midpoint where the spline
+/// through the keyframes alone strays from its reference by more than [`SPLIT_DISTANCE`] and the
+/// run's deviations alternate ([`ALTERNATING`]), and fits again.
+///
+/// # Why
+/// On equally spaced knots the alternating sequence `c_j = (-1)^j` vanishes at every knot
+/// (`N_j(t_i)` are `1, 11, 11, 1` over 24): interpolation at the knots alone is ill-posed, and
+/// noise in the keyframes at the knots' alternating frequency is amplified and carried along the
+/// whole run (measured on a scalar function with `sigma = 1e-3`: 4.5 sigma at 32 knots, 8.7 at
+/// 128, 13 at 512). With a knot at the middle of each such interval the interpolation
+/// conditions no longer meet that mode, and the spline follows the reference (2.8, 3.6 and 4.1
+/// sigma, the reference's own error). Only where the deviation is that mode: on smooth data the
+/// spline through the keyframes alone is often closer to the motion than the reference is (its
+/// deviation from it is not its error), and the spline and the motion stay as they were.
+///
+/// Only the joint fit (orientation and centre runs agree) splits; the inner knots are in
+/// increasing order.
+#[allow(clippy::type_complexity)]
+pub fn data_with_inner_knots(
+    t: &[f64],
+    q: &[DVec4],
+    c: &[DVec3],
+    body_rest: &[bool],
+    split: bool,
+) -> (Vec<Option<[DVec4; 3]>>, Vec<Option<[DVec3; 3]>>, Vec<InnerKnot>) {
     let (rest_q, runs_q) = rotation_rests(q);
     let (rest_c, runs_c, corner) = centre_structure(c);
     if runs_q != runs_c {
-        return (rotation_data(t, q, body_rest), centre_data(t, c, body_rest));
+        return (rotation_data(t, q, body_rest), centre_data(t, c, body_rest), Vec::new());
     }
+    let (lo, hi) = c.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    let extent = (hi - lo).max_element().max(f64::MIN_POSITIVE);
     let (mut rot, mut cen) = (vec![None; q.len()], vec![None; c.len()]);
+    let mut inner = Vec::new();
     for run in runs_q {
         let pts: Vec<[f64; 7]> = (run.0..=run.1)
             .map(|i| {
@@ -507,64 +568,197 @@ pub fn data(
             })
             .collect();
         let clamp = clamps(run, q.len(), body_rest);
-        let fit = QuarticSpline::fit_clamped(
-            &t[run.0..=run.1],
-            &pts,
-            |k| {
-                // rotation_reference and centre_reference, with one set of Lagrange
-                // coefficients where their windows agree (the usual case).
-                let l = run.0 + k;
-                let nodes = nodes_on(t, l);
-                let r = RotationWindow::new(q, run, k);
-                let coef_r = lagrange_coefficients(t, r.window, nodes);
-                let win_c = centre_window(l, run, &corner);
-                let coef_c = if win_c == r.window { coef_r } else { lagrange_coefficients(t, win_c, nodes) };
-                let a = r.at(&coef_r);
-                let b = lagrange_apply(&coef_c, win_c, |j| c[j]).map(|v| v.to_array());
-                core::array::from_fn(|g| {
-                    let (a, b) = (a[g], b[g]);
-                    [a[0], a[1], a[2], a[3], b[0], b[1], b[2]]
-                })
+        let n = run.1 - run.0;
+        // The reference of the run's segment `k` at five parameters of it: rotation_reference
+        // and centre_reference, with one set of Lagrange coefficients where their windows agree
+        // (the usual case).
+        let reference = |k: usize, nodes: [f64; 5]| -> [[f64; 7]; 5] {
+            let l = run.0 + k;
+            let r = RotationWindow::new(q, run, k);
+            let coef_r = lagrange_coefficients(t, r.window, nodes);
+            let win_c = centre_window(l, run, &corner);
+            let coef_c = if win_c == r.window { coef_r } else { lagrange_coefficients(t, win_c, nodes) };
+            let a = r.at(&coef_r);
+            let b = lagrange_apply(&coef_c, win_c, |j| c[j]).map(|v| v.to_array());
+            core::array::from_fn(|g| {
+                let (a, b) = (a[g], b[g]);
+                [a[0], a[1], a[2], a[3], b[0], b[1], b[2]]
+            })
+        };
+        let whole = |k: usize| reference(k, nodes_on(t, run.0 + k));
+        let breaks = &t[run.0..=run.1];
+        let first = if split {
+            // The reference is kept to measure the distance from it.
+            let refs: Vec<[[f64; 7]; 5]> = if crate::spline::parallel(n) {
+                use rayon::prelude::*;
+                (1..=n).into_par_iter().map(whole).collect()
+            } else {
+                (1..=n).map(whole).collect()
+            };
+            QuarticSpline::fit_clamped(breaks, &pts, |k| refs[k - 1], clamp).map(|s| {
+                let stray: Vec<bool> = if alternation(&s, &refs, extent) < ALTERNATING {
+                    (1..=n).map(|k| strays(&s, k, &refs[k - 1], extent) && general(&s, k)).collect()
+                } else {
+                    vec![false; n]
+                };
+                (s, stray)
+            })
+        } else {
+            QuarticSpline::fit_clamped(breaks, &pts, whole, clamp).map(|s| (s, Vec::new()))
+        };
+        let Ok((spline, stray)) = first else { continue };
+        let spline = match stray.iter().any(|&x| x).then(|| refit(breaks, &pts, &stray, &reference, clamp)) {
+            Some(Ok((r, index))) => {
+                for (j, w) in index.windows(2).enumerate() {
+                    if w[1] - w[0] == 2 {
+                        let jet = r.jet_at_break(w[0] + 1);
+                        inner.push(InnerKnot {
+                            interval: run.0 + j + 1,
+                            param: 0.5 * (breaks[j] + breaks[j + 1]),
+                            q: jet.map(|v| DVec4::new(v[0], v[1], v[2], v[3])),
+                            c: jet.map(|v| DVec3::new(v[4], v[5], v[6])),
+                        });
+                    }
+                }
+                Fitted::Refit(r, index)
+            }
+            _ => Fitted::Keyframes(spline),
+        };
+        // One jet per breakpoint for both parts: the second pass reads the first's.
+        let mut jets: Vec<(usize, [[f64; 7]; 3])> = Vec::with_capacity(n + 1);
+        let rotation = |v: &[f64; 7]| DVec4::new(v[0], v[1], v[2], v[3]);
+        store_with(
+            |i| {
+                let j = spline.derivatives_at_keyframe(i);
+                jets.push((i, j));
+                j
             },
+            run,
+            &rest_q,
             clamp,
+            &mut rot,
+            rotation,
         );
-        if let Ok(spline) = fit {
-            // One jet per breakpoint for both parts: the second pass reads the first's.
-            let mut jets: Vec<(usize, [[f64; 7]; 3])> = Vec::with_capacity(run.1 - run.0 + 1);
-            let rotation = |v: &[f64; 7]| DVec4::new(v[0], v[1], v[2], v[3]);
-            store_with(
-                |i| {
-                    let j = spline.derivatives_at_break(i);
-                    jets.push((i, j));
-                    j
-                },
-                run,
-                &rest_q,
-                clamp,
-                &mut rot,
-                rotation,
-            );
-            let mut next = 0;
-            let centre = |v: &[f64; 7]| DVec3::new(v[4], v[5], v[6]);
-            store_with(
-                |i| {
-                    while next < jets.len() && jets[next].0 < i {
-                        next += 1;
-                    }
-                    match jets.get(next) {
-                        Some(&(k, j)) if k == i => j,
-                        _ => spline.derivatives_at_break(i),
-                    }
-                },
-                run,
-                &rest_c,
-                clamp,
-                &mut cen,
-                centre,
-            );
+        let mut next = 0;
+        let centre = |v: &[f64; 7]| DVec3::new(v[4], v[5], v[6]);
+        store_with(
+            |i| {
+                while next < jets.len() && jets[next].0 < i {
+                    next += 1;
+                }
+                match jets.get(next) {
+                    Some(&(k, j)) if k == i => j,
+                    _ => spline.derivatives_at_keyframe(i),
+                }
+            },
+            run,
+            &rest_c,
+            clamp,
+            &mut cen,
+            centre,
+        );
+    }
+    (rot, cen, inner)
+}
+
+/// The spline of a run through the keyframes at `breaks` with a knot at the midpoint of each
+/// segment `k` with `stray[k - 1]` (and the reference read at the Gauss nodes of each half), and
+/// `index[j]`: keyframe `j`'s breakpoint in it.
+fn refit(
+    breaks: &[f64],
+    pts: &[[f64; 7]],
+    stray: &[bool],
+    reference: &(impl Fn(usize, [f64; 5]) -> [[f64; 7]; 5] + Sync),
+    clamp: [usize; 2],
+) -> Result<(QuarticSpline<7>, Vec<usize>), crate::quartic_spline::FitError> {
+    let mut fine = Vec::with_capacity(breaks.len() + stray.len());
+    // The run's segment each fine segment lies in.
+    let mut within = Vec::with_capacity(breaks.len() + stray.len());
+    let mut index = Vec::with_capacity(breaks.len());
+    for (j, &x) in breaks.iter().enumerate() {
+        if j > 0 && stray[j - 1] {
+            fine.push(0.5 * (breaks[j - 1] + x));
+            within.push(j);
+        }
+        index.push(fine.len());
+        fine.push(x);
+        if j + 1 < breaks.len() {
+            within.push(j + 1);
         }
     }
-    (rot, cen)
+    let fit = QuarticSpline::fit_through(
+        &fine,
+        |b| index.binary_search(&b).ok().map(|j| pts[j]),
+        |f| {
+            let (a, b) = (fine[f - 1], fine[f]);
+            reference(within[f - 1], GAUSS_NODES.map(|g| a + (b - a) * g))
+        },
+        clamp,
+    )?;
+    Ok((fit, index))
+}
+
+/// A run's spline: through the keyframes alone, or refitted with inner knots (`index[j]`: the
+/// run's keyframe `j`'s breakpoint).
+enum Fitted {
+    Keyframes(QuarticSpline<7>),
+    Refit(QuarticSpline<7>, Vec<usize>),
+}
+
+impl Fitted {
+    /// `[p', p'', p''']` at the run's keyframe `j`.
+    fn derivatives_at_keyframe(&self, j: usize) -> [[f64; 7]; 3] {
+        match self {
+            Fitted::Keyframes(s) => s.derivatives_at_break(j),
+            Fitted::Refit(s, index) => s.derivatives_at_break(index[j]),
+        }
+    }
+}
+
+/// How much the deviations `d_k = p - r` of the spline from its reference at the segments'
+/// midpoints alternate from segment to segment: `sum <d_k, d_(k+1)> / sum |d_k|^2` over the run
+/// (the orientation part as it is, the centre part over `extent`). Near -1 the deviation is the
+/// undamped mode `c_j = (-1)^j` ([`data_with_inner_knots`]), which inner knots remove.
+fn alternation(s: &QuarticSpline<7>, refs: &[[[f64; 7]; 5]], extent: f64) -> f64 {
+    let d: Vec<[f64; 7]> = (1..=s.segments())
+        .map(|k| {
+            let (a, b) = s.segment_span(k);
+            let (p, r) = (s.jet_on(k, 0.5 * (a + b))[0], refs[k - 1][2]);
+            core::array::from_fn(|i| (p[i] - r[i]) / if i < 4 { 1.0 } else { extent })
+        })
+        .collect();
+    let dot = |x: &[f64; 7], y: &[f64; 7]| x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>();
+    let num: f64 = d.windows(2).map(|w| dot(&w[0], &w[1])).sum();
+    let den: f64 = d.iter().map(|x| dot(x, x)).sum();
+    if den > 0.0 { num / den } else { 0.0 }
+}
+
+/// Whether segment `k`'s rotation data from the spline are general
+/// ([`crate::special::is_general`]): a segment of a turn about one axis keeps its one piece (the
+/// planar construction takes any data in the plane, and the motion keeps inner knots only on
+/// general segments, `Prepared::insert_inner_knots`).
+fn general(s: &QuarticSpline<7>, k: usize) -> bool {
+    let rotation = |v: [f64; 7]| DVec4::new(v[0], v[1], v[2], v[3]);
+    let (a, b) = (s.jet_at_break(k - 1), s.jet_at_break(k));
+    let d = crate::segment::SegmentData::from_rotation_data(
+        [rotation(a[0]), rotation(b[0])],
+        [[1, 2, 3].map(|i| rotation(a[i])), [1, 2, 3].map(|i| rotation(b[i]))],
+    );
+    crate::special::is_general(&d)
+}
+
+/// Whether segment `k` of the spline strays from its reference `r` (at the Gauss nodes) by more
+/// than [`SPLIT_DISTANCE`] (the orientation: `|p / |p| - r|`; the centre: over `extent`).
+fn strays(s: &QuarticSpline<7>, k: usize, r: &[[f64; 7]; 5], extent: f64) -> bool {
+    let (a, b) = s.segment_span(k);
+    GAUSS_NODES.iter().zip(r).any(|(&g, r)| {
+        let p = s.jet_on(k, a + (b - a) * g)[0];
+        let pq = DVec4::new(p[0], p[1], p[2], p[3]);
+        let rq = DVec4::new(r[0], r[1], r[2], r[3]);
+        let dq = (pq / pq.length() - rq).length();
+        let dc = DVec3::new(p[4] - r[4], p[5] - r[5], p[6] - r[6]).length() / extent;
+        !(dq.max(dc) <= SPLIT_DISTANCE)
+    })
 }
 
 #[cfg(test)]

@@ -249,8 +249,10 @@ fn time_maps_keyframe_times_to_knots_and_is_monotone() {
         let p = random_pose_project(&mut rng, 7);
         let m = Motion::new(&p).unwrap();
         for (i, k) in p.keyframes.iter().enumerate() {
+            // Keyframe i's knot (after any inner knots, `g3motion_solver::inner_knots`).
             let s = m.param_at_time(k.time.unwrap());
-            assert!((s - i as f64).abs() < 1e-9, "keyframe {i}: {s}");
+            let knot = m.data().keyframe_knot[i] as f64;
+            assert!((s - knot).abs() < 1e-9, "keyframe {i}: {s} (knot {knot})");
             let pose = m.pose_at_time(k.time.unwrap());
             let q = DQuat::from_xyzw(k.q[1], k.q[2], k.q[3], k.q[0]).normalize();
             assert!(pose.rotation.dot(q).abs() > 1.0 - 1e-12);

@@ -269,3 +269,79 @@ fn hand_typed_keyframes_have_no_spike() {
         }
     }
 }
+
+/// The rigid body sampled like a capture: each orientation turned by a random rotation vector of
+/// standard deviation `sigma` per axis, each centre moved by `sigma` per axis. A standard normal
+/// by Box–Muller from two uniform numbers.
+fn noisy_body_project(body: &RigidBody, stride: usize, sigma: f64, rng: &mut Rng) -> Project {
+    let mut normal = || {
+        let (a, b) = (rng.next_f64().max(1e-300), rng.next_f64());
+        (-2.0 * a.ln()).sqrt() * (core::f64::consts::TAU * b).cos()
+    };
+    let keyframes = (0..body.q.len())
+        .step_by(stride)
+        .map(|i| {
+            let t = i as f64 * body.dt;
+            // exp of the half rotation vector: (cos |v|, sin |v| v / |v|) with v = sigma n / 2.
+            let v = DVec3::new(normal(), normal(), normal()) * (0.5 * sigma);
+            let a = v.length();
+            let s = if a > 0.0 { a.sin() / a } else { 1.0 };
+            let turn = DVec4::new(a.cos(), v.x * s, v.y * s, v.z * s);
+            let q = mul(body.q[i], turn);
+            let c = RigidBody::centre(t) + DVec3::new(normal(), normal(), normal()) * sigma;
+            Keyframe { time: Some(t), ..Keyframe::pose(q.to_array(), c.to_array()) }
+        })
+        .collect();
+    Project { keyframes, ..Project::default() }
+}
+
+/// Capture-like noisy samples of the rigid body (noise of 1e-3 rad and 1e-3 in position at 33,
+/// 161 and 401 keyframes): the motion stays within a few sigma of the truth at every time, and
+/// the error does not grow with the number of keyframes. Without the spline estimator's inner
+/// knots (`spline_estimator::data_with_inner_knots`) it was 4.6, 11 and 17 sigma in rotation:
+/// interpolation at the keyframes alone amplifies the noise. Every interval gets its inner knot,
+/// every segment is admissible, the trajectories of body points are G^3 at every knot, and the
+/// same motion without noise, sampled densely, has no inner knot.
+#[test]
+fn noisy_samples_are_followed_not_amplified() {
+    let body = RigidBody::new(8000, 0.0005);
+    let sigma = 1e-3;
+    let mut rng = Rng::new(2026);
+    let mut errors = Vec::new();
+    for stride in [250, 50, 20] {
+        let n = body.q.len().div_ceil(stride);
+        let m = Motion::new(&noisy_body_project(&body, stride, sigma, &mut rng)).unwrap();
+        assert!(m.all_admissible(), "{n} keyframes");
+        let norm = smallest_norm(&m);
+        assert!(norm >= 0.9, "{n} keyframes: |q|^2 {norm}");
+        let inner = m.data().inner.iter().filter(|&&x| x).count();
+        assert_eq!(inner, n - 1, "{n} keyframes: inner knots");
+        let (mut rot, mut pos) = (0.0f64, 0.0f64);
+        for (i, q) in body.q.iter().enumerate() {
+            let t = i as f64 * body.dt;
+            let p = m.pose_at_time(t);
+            rot = rot.max(angle(p.rotation, *q));
+            pos = pos.max((p.translation - RigidBody::centre(t)).length());
+        }
+        let points = [DVec3::new(0.5, 0.25, 0.125), DVec3::new(-0.3, 0.7, 0.2)];
+        let (g3, compared, _) = verify_common::g3_jumps(&m, &points, "noisy body");
+        println!(
+            "{n} keyframes, sigma {sigma:e}: rotation {:.2} sigma, centre {:.2} sigma; {inner} inner knots; \
+             |q|^2 >= {norm:.3}; G^3 jumps at {compared} knots {g3:?}",
+            rot / sigma,
+            pos / sigma
+        );
+        assert!(rot <= 8.0 * sigma && pos <= 8.0 * sigma, "{n} keyframes: rotation {rot:e}, centre {pos:e}");
+        // Rounding, relative to the local geometry: the worst jumps are where a noisy trajectory
+        // is nearly degenerate (at 401 keyframes d(kappa)/ds jumps by 1.8e-6 of itself where the
+        // torsion is -2527, the osculating plane spinning; torsion by 1.1e-7). On the exact
+        // motions of `special_motions.rs` the same measure stays below 1e-8.
+        assert!(g3.iter().all(|&x| x <= 1e-5), "{n} keyframes: G^3 jumps {g3:?}");
+        errors.push(rot);
+        // Without noise, 161 and 401 keyframes follow the reference to 1e-7 through the
+        // keyframes alone (33, 1/8 s apart, do not: 31 of their 32 intervals get the knot).
+        let clean = Motion::new(&body.project(stride)).unwrap();
+        assert!(n < 100 || !clean.data().inner.iter().any(|&x| x), "{n} clean keyframes got inner knots");
+    }
+    assert!(errors[2] <= 2.0 * errors[0], "the error grows with the keyframes: {errors:?}");
+}

@@ -312,7 +312,7 @@ impl EditorApp {
     }
     /// Where the Fig. 1 point of the selected knot was drawn last frame.
     pub fn beta_point_screen_pos(&self) -> Option<egui::Pos2> {
-        let r = self.doc.region(self.selected)?;
+        let r = self.doc.region(self.doc.knot(self.selected))?;
         self.regions_plot.point_screen_pos(r.current)
     }
     /// Where a point of the Fig. 1 plane was drawn last frame.
@@ -441,7 +441,7 @@ impl EditorApp {
     /// # Errors
     /// When the knot has no region or the result cannot be interpolated.
     pub fn set_beta_point(&mut self, k: usize, point: [f64; 2]) -> Result<(), EditorError> {
-        let u3 = u3_for_point(&self.doc, k, point).ok_or(EditorError::NoRegion)?;
+        let u3 = u3_for_point(&self.doc, self.doc.knot(k), point).ok_or(EditorError::NoRegion)?;
         let mut p = self.doc.project.clone();
         p.keyframes[k].u3 = Some(u3);
         Ok(self.commit(p, &format!("keyframe {k}: U^[3] pinned from the Fig. 1 plane"))?)
@@ -480,8 +480,8 @@ impl eframe::App for EditorApp {
         egui::Panel::left("keyframes").resizable(true).default_size(200.0).show(ui, |ui| {
             ui.add_space(4.0);
             ui.label(RichText::new("Keyframes").strong());
-            let failing: Vec<bool> = self.doc.segments.iter().map(|s| s.error.is_some()).collect();
-            let times = self.doc.motion.data().times.clone();
+            let failing = self.doc.failing_intervals();
+            let times = self.doc.motion.data().keyframe_times();
             if let Some(a) = keyframes::panel(ui, &self.doc.project, &times, &failing, self.selected) {
                 self.keyframe_action(a);
             }

@@ -21,8 +21,14 @@ use std::time::{Duration, Instant};
 /// A segment's status in words.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SegmentStatus {
-    /// `l`, 1-based.
+    /// `l`, 1-based: the motion's segment, between knots `l - 1` and `l`.
     pub segment: usize,
+    /// The keyframe interval it lies in, 1-based: `segment` itself unless an inner knot of the
+    /// spline estimator comes before it (`g3motion_solver::inner_knots`).
+    pub interval: usize,
+    /// Its name in the segment list and the status bar: the interval, "3", or its half where
+    /// the interval has an inner knot, "3a" and "3b".
+    pub label: String,
     /// Which construction solved it: the general one of Section 4, planar or constant.
     pub kind: SegmentKind,
     /// The failure text (`segment l: ...`) when there is no admissible interpolant.
@@ -157,13 +163,22 @@ impl Document {
 
     fn derive(&mut self) {
         let solution = Solution::new(&self.motion, self.project.gamma);
+        let pieces = |l: usize| self.motion.data().segments_of(l);
         self.segments = solution
             .segments
             .iter()
             .map(|s| {
                 let violated = s.theorems.map(|t| t.violated()).unwrap_or_default();
+                let iv = pieces(s.interval);
+                let label = if iv.start() == iv.end() {
+                    s.interval.to_string()
+                } else {
+                    format!("{}{}", s.interval, if s.segment == *iv.start() { "a" } else { "b" })
+                };
                 SegmentStatus {
                     segment: s.segment,
+                    interval: s.interval,
+                    label,
                     kind: s.kind,
                     error: s.error.clone(),
                     condition: s.failure.as_ref().map(|f| f.condition()),
@@ -176,7 +191,7 @@ impl Document {
             .collect();
         self.regions = knot_regions_by_knot(&self.motion);
         self.algorithm1_error = solution.algorithm1.and_then(|a| a.error);
-        let n = self.motion.data().len();
+        let n = self.keyframe_count();
         if let Some(sel) = self.scene_options.selected
             && sel >= n
         {
@@ -191,6 +206,29 @@ impl Document {
         self.project.keyframes.len()
     }
 
+    /// Keyframe `i`'s knot in the motion's data (`i` unless inner knots come before it).
+    pub fn knot(&self, i: usize) -> usize {
+        self.motion.data().keyframe_knot.get(i).copied().unwrap_or(i)
+    }
+
+    /// The name of the motion's segment `l` ([`SegmentStatus::label`]).
+    pub fn segment_label(&self, l: usize) -> String {
+        self.segments.get(l.wrapping_sub(1)).map_or_else(|| l.to_string(), |s| s.label.clone())
+    }
+
+    /// For each keyframe interval, whether a segment in it fails.
+    pub fn failing_intervals(&self) -> Vec<bool> {
+        let mut out = vec![false; self.keyframe_count().saturating_sub(1)];
+        for s in &self.segments {
+            if s.error.is_some()
+                && let Some(x) = out.get_mut(s.interval.wrapping_sub(1))
+            {
+                *x = true;
+            }
+        }
+        out
+    }
+
     /// The failing segments' numbers and conditions, e.g. "3 (21), 5 (19)", a planar or constant
     /// segment with its kind ("2 constant (3)"): the first five, then how many more.
     pub fn failing_summary(&self) -> String {
@@ -201,7 +239,7 @@ impl Document {
             .take(SHOWN)
             .map(|s| {
                 let kind = if s.kind == SegmentKind::General { "" } else { s.kind.label() };
-                [s.segment.to_string().as_str(), kind, s.condition.unwrap_or("")]
+                [s.label.as_str(), kind, s.condition.unwrap_or("")]
                     .into_iter()
                     .filter(|x| !x.is_empty())
                     .collect::<Vec<_>>()
@@ -239,7 +277,7 @@ impl Document {
         if low.is_empty() {
             return None;
         }
-        let mut list: Vec<String> = low.iter().take(SHOWN).map(|x| x.0.to_string()).collect();
+        let mut list: Vec<String> = low.iter().take(SHOWN).map(|x| self.segment_label(x.0)).collect();
         if low.len() > SHOWN {
             list.push(format!("and {} more", low.len() - SHOWN));
         }
@@ -289,13 +327,13 @@ impl Document {
                     SegmentKind::Subspace => "in a 3-space",
                     other => other.label(),
                 };
-                let l = s.segment;
+                let l = &s.label;
                 Some(match &s.error {
                     None => {
                         format!("segment {l} is {kind} ({meaning}): no region of Theorem 2 is needed, it is admissible")
                     }
                     Some(e) => {
-                        let e = e.strip_prefix(&format!("segment {l}: ")).unwrap_or(e);
+                        let e = e.strip_prefix(&format!("segment {}: ", s.segment)).unwrap_or(e);
                         format!("segment {l} is {kind} ({meaning}): Theorem 2 does not apply to it; it fails: {e}")
                     }
                 })

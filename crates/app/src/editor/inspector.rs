@@ -81,7 +81,7 @@ fn keyframe_pose(ui: &mut Ui, doc: &Document, i: usize, buffers: &mut FieldBuffe
     let k = &doc.project.keyframes[i];
     let id = |name: &str| Id::unique(("inspector", i, name.to_string()));
     // Time.
-    let t = doc.motion.data().times[i];
+    let t = doc.motion.data().times[doc.knot(i)];
     ui.horizontal(|ui| {
         ui.label("Time (s)");
         if k.time.is_none() {
@@ -151,7 +151,7 @@ fn keyframe_pose(ui: &mut Ui, doc: &Document, i: usize, buffers: &mut FieldBuffe
     {
         edit = Some((edit_keyframe(doc, i, |k| k.q = with_e(&v)), format!("keyframe {i}: orientation (Euler)")));
     }
-    if doc.motion.data().flipped[i] {
+    if doc.motion.data().flipped[doc.knot(i)] {
         ui.label(RichText::new("Q is negated for <Q_{i-1}, Q_i> >= 0 (Section 3)").weak().small());
     }
     edit
@@ -210,6 +210,7 @@ impl Field {
     /// The value interpolated, in the project's scale.
     fn current(self, doc: &Document, i: usize) -> Vec<f64> {
         let d = doc.motion.data();
+        let i = doc.knot(i);
         match self {
             Field::U => d.to_project_scale(i, d.u[i]).to_array().to_vec(),
             Field::U2 => d.to_project_scale(i, d.u2[i]).to_array().to_vec(),
@@ -220,7 +221,7 @@ impl Field {
         }
     }
     fn source(self, doc: &Document, i: usize) -> Source {
-        let s = doc.motion.data().sources[i];
+        let s = doc.motion.data().sources[doc.knot(i)];
         match self {
             Field::U => s.u,
             Field::U2 => s.u2,
@@ -420,7 +421,8 @@ fn segments(ui: &mut Ui, doc: &Document) -> Edit {
         ui.label(RichText::new(format!("All segments admissible; |q|² dips on {} of them", low.len())).color(WARN));
     } else {
         ui.label(RichText::new(format!("{failing} of {} segments fail", doc.segments.len())).color(BAD));
-        let all: Vec<usize> = doc.segments.iter().filter(|s| s.error.is_some()).map(|s| s.segment).collect();
+        let mut all: Vec<usize> = doc.segments.iter().filter(|s| s.error.is_some()).map(|s| s.interval).collect();
+        all.dedup();
         if ui
             .button("Repair all failing segments")
             .on_hover_text(
@@ -433,12 +435,12 @@ fn segments(ui: &mut Ui, doc: &Document) -> Edit {
         }
     }
     for s in &doc.segments {
-        let l = s.segment;
+        let l = &s.label;
         ui.separator();
         // A planar or constant segment is named by its kind ("Segment 2: planar, admissible").
         let kind = s.kind_name().map_or(String::new(), |k| format!(" {k},"));
         match &s.error {
-            None => match low.iter().find(|x| x.0 == l) {
+            None => match low.iter().find(|x| x.0 == s.segment) {
                 None => {
                     ui.label(RichText::new(format!("Segment {l}:{kind} admissible")).color(GOOD));
                 }
@@ -458,7 +460,7 @@ fn segments(ui: &mut Ui, doc: &Document) -> Edit {
                     )
                     .clicked()
                 {
-                    edit = Some(repair_edit(doc, &[l]));
+                    edit = Some(repair_edit(doc, &[s.interval]));
                 }
             }
         }
@@ -492,8 +494,12 @@ fn segments(ui: &mut Ui, doc: &Document) -> Edit {
                     .small(),
             );
         }
-        // A planar or constant segment has one solution: there is no root to choose.
-        if !s.candidates.is_empty() && s.kind == SegmentKind::General {
+        // A planar or constant segment has one solution: there is no root to choose; nor has
+        // the half of an interval with an inner knot (the spline's own quartic). The project
+        // names root choices by keyframe interval.
+        let whole = doc.motion.data().segments_of(s.interval).count() == 1;
+        if !s.candidates.is_empty() && s.kind == SegmentKind::General && whole {
+            let l = s.interval;
             let current = doc.project.root_choice(l);
             let text = |c: Option<usize>| match c {
                 None => "minimal length (paper)".to_string(),

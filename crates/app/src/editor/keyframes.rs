@@ -49,7 +49,7 @@ pub type Edited = Result<(Project, usize), EditError>;
 pub fn with_times(project: &Project, motion: &Motion) -> Project {
     let mut p = project.clone();
     if p.keyframes.iter().any(|k| k.time.is_none()) {
-        for (k, t) in p.keyframes.iter_mut().zip(&motion.data().times) {
+        for (k, t) in p.keyframes.iter_mut().zip(&motion.data().keyframe_times()) {
             k.time = Some(*t);
         }
     }
@@ -316,7 +316,12 @@ pub fn repair_by_unpinning(project: &Project, segments: &[usize]) -> Result<(Pro
             p.u3_rule = U3Mode::Repair;
         }
         let Ok(m) = Motion::new(&p) else { continue };
-        if segments.iter().all(|&l| m.segments().get(l - 1).is_some_and(|s| !s.is_fallback())) {
+        let solved = |l: usize| {
+            l >= 1
+                && l < m.data().keyframe_count()
+                && m.data().segments_of(l).all(|s| m.segments().get(s - 1).is_some_and(|s| !s.is_fallback()))
+        };
+        if segments.iter().all(|&l| solved(l)) {
             let alg = if project.algorithm1 { "" } else { "; Algorithm 1 on (repair mode)" };
             return Ok((p, format!("segments {segs}: unpinned {what} at keyframes {}{alg}", names(&knots))));
         }

@@ -160,8 +160,9 @@ impl RegionsPlot {
         self.transform.as_ref().map(|t| t.position_from_point(&PlotPoint::new(point[0], point[1])))
     }
 
-    /// Shows the panel for knot `k`.
-    pub fn ui(&mut self, ui: &mut Ui, doc: &Document, k: usize, total_height: f32) -> BetaDrag {
+    /// Shows the panel for keyframe `i`'s knot.
+    pub fn ui(&mut self, ui: &mut Ui, doc: &Document, i: usize, total_height: f32) -> BetaDrag {
+        let k = doc.knot(i);
         let height = (total_height - STATUS_HEIGHT - 34.0).max(100.0);
         let mut out = BetaDrag::default();
         let notes = doc.knot_notes(k);
@@ -169,7 +170,7 @@ impl RegionsPlot {
             // A planar or constant segment at the knot: its alpha, beta and (21) do not exist,
             // so neither does the region; say why instead of plotting zeros.
             (false, _) => {
-                ui.label(RichText::new(format!("Knot {k}: no region of Theorem 2")).strong());
+                ui.label(RichText::new(format!("Knot {i}: no region of Theorem 2")).strong());
                 for note in notes {
                     ui.label(note);
                 }
@@ -195,9 +196,13 @@ impl RegionsPlot {
         };
         ui.horizontal(|ui| {
             let title = match region.kind {
-                KnotKind::First => "Knot 0 — (27), segment 1".to_string(),
-                KnotKind::Interior => format!("Knot {k} — (31) of segment {k}, (32) of segment {}", k + 1),
-                KnotKind::Last => format!("Knot {n} — (26), segment {n}"),
+                KnotKind::First => format!("Knot 0 — (27), segment {}", doc.segment_label(1)),
+                KnotKind::Interior => format!(
+                    "Knot {i} — (31) of segment {}, (32) of segment {}",
+                    doc.segment_label(k),
+                    doc.segment_label(k + 1)
+                ),
+                KnotKind::Last => format!("Knot {n} — (26), segment {}", doc.segment_label(k)),
             };
             ui.label(RichText::new(title).strong());
             if ui.small_button("Fit").on_hover_text("Fit the view to the region's vertex and the point").clicked() {
@@ -364,6 +369,7 @@ impl RegionsPlot {
         for eq in &violated {
             let (l, cond) = affected_segment(region, eq);
             let status = doc.segments.get(l - 1).and_then(|s| s.error.clone());
+            let l = doc.segment_label(l);
             let text = match status {
                 Some(e) => format!("{eq} violated: Theorem 2's {cond} fails for segment {l}; {e}"),
                 None => format!(

@@ -8,8 +8,9 @@
 #![allow(dead_code)]
 
 use g3motion_solver::examples::curve38;
+use g3motion_solver::trajectory::CurveGeometry;
 use g3motion_solver::{Candidate, Motion, Project, SegmentData};
-use glam::DVec4;
+use glam::{DVec3, DVec4};
 
 /// Relative tolerance of the residual of (3) at each end, for each derivative order.
 pub const RESIDUAL_TOL: f64 = 1e-9;
@@ -384,4 +385,63 @@ pub fn derivative_noise(b: &[DVec4; 5]) -> [[f64; 3]; 2] {
 pub fn rel_diff(a: f64, b: f64) -> f64 {
     let m = a.abs().max(b.abs());
     if m == 0.0 { 0.0 } else { (a - b).abs() / m }
+}
+
+// ---------------------------------------------------------------------------------------------
+// G^3 of body-point trajectories.
+
+/// The jumps of tangent, curvature, torsion and d(curvature)/ds at the interior knots of the
+/// trajectories of `points`, each relative to a scale that stays meaningful on straight and
+/// planar trajectories: with `L` the size (bounding-box diagonal) of the whole trajectory,
+/// curvature jumps relative to `max(kappa, 1/L)`, torsion jumps relative to
+/// `max(|tau|, kappa, 1/L)`, d(kappa)/ds jumps relative to `max(|dkappa/ds|, kappa^2, 1/L^2)`.
+/// Torsion is skipped where `kappa L < 1e-6` (a straight piece has no osculating plane). Knots
+/// where the point is at rest (speed below `1e-9 L` per unit parameter) are skipped and counted:
+/// there is no tangent to compare. Returns `(worst jumps, knots compared, knots at rest)`.
+pub fn g3_jumps(m: &Motion, points: &[DVec3], name: &str) -> ([f64; 4], usize, usize) {
+    let mut worst = [0.0f64; 4];
+    let (mut compared, mut resting) = (0, 0);
+    for &ph in points {
+        let curves: Vec<_> = m.segments().iter().map(|s| s.trajectory(ph).expect("solved")).collect();
+        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        for c in &curves {
+            for i in 0..=50 {
+                let p = c.eval(i as f64 / 50.0);
+                lo = lo.min(p);
+                hi = hi.max(p);
+            }
+        }
+        let size = (hi - lo).length().max(1e-300);
+        for l in 1..curves.len() {
+            let (dl, dr) = (curves[l - 1].derivatives(1.0), curves[l].derivatives(0.0));
+            if dl[1].length().min(dr[1].length()) < 1e-9 * size {
+                resting += 1;
+                continue;
+            }
+            let (a, b) = (CurveGeometry::new(&dl), CurveGeometry::new(&dr));
+            let kappa = a.curvature.max(b.curvature);
+            let e = [
+                (a.tangent - b.tangent).length(),
+                (a.curvature - b.curvature).abs() / kappa.max(1.0 / size),
+                if kappa * size < 1e-6 {
+                    0.0
+                } else {
+                    (a.torsion - b.torsion).abs() / a.torsion.abs().max(b.torsion.abs()).max(kappa).max(1.0 / size)
+                },
+                (a.dkappa_ds - b.dkappa_ds).abs()
+                    / a.dkappa_ds.abs().max(b.dkappa_ds.abs()).max(kappa * kappa).max(1.0 / (size * size)),
+            ];
+            if e.iter().any(|x| x.is_nan() || *x > 1e-8) {
+                println!(
+                    "  {name}, p^ {ph}, knot {l}: T {:?}|{:?} kappa {:e}|{:e} tau {:e}|{:e} dkappa/ds {:e}|{:e}",
+                    a.tangent, b.tangent, a.curvature, b.curvature, a.torsion, b.torsion, a.dkappa_ds, b.dkappa_ds
+                );
+            }
+            for i in 0..4 {
+                worst[i] = worst[i].max(if e[i].is_nan() { f64::INFINITY } else { e[i] });
+            }
+            compared += 1;
+        }
+    }
+    (worst, compared, resting)
 }

@@ -137,7 +137,7 @@ impl EditorApp {
     pub(super) fn transport(&mut self, ui: &mut Ui) {
         let range = self.doc.motion.time_range();
         let param = self.doc.motion.param_at_time(self.playback.time);
-        let times = self.doc.motion.data().times.clone();
+        let times = self.doc.motion.data().keyframe_times();
         self.playback.ui(ui, range, param, &times);
     }
 
@@ -151,7 +151,7 @@ impl EditorApp {
                 self.beta_drag = true;
             }
             if let Some(pt) = drag.point
-                && let Some(u3) = u3_for_point(&self.doc, self.selected, pt)
+                && let Some(u3) = u3_for_point(&self.doc, self.doc.knot(self.selected), pt)
             {
                 let mut p = self.doc.project.clone();
                 p.keyframes[self.selected].u3 = Some(u3);
@@ -218,7 +218,7 @@ impl EditorApp {
             let offset = glam::DVec3::from_array(self.doc.project.cuboid_offset);
             let mut best: Option<(usize, f32)> = None;
             for i in 0..self.doc.keyframe_count() {
-                let p = self.doc.motion.pose(i as f64);
+                let p = self.doc.motion.keyframe_pose(i);
                 let c = (p.translation + p.rotation * offset).as_vec3();
                 if let Some(s) = view.project(c) {
                     let d = (s - pos).length();

@@ -280,6 +280,8 @@ fn prepared_bytes_per_keyframe() -> usize {
         spline,
         phi,
         options: _,
+        keyframe_knot,
+        inner,
     } = &p;
     let per_keyframe = [
         elem(times),
@@ -301,6 +303,8 @@ fn prepared_bytes_per_keyframe() -> usize {
         elem(u3_given),
         elem(phi),
         elem(spline),
+        elem(keyframe_knot),
+        elem(inner),
     ];
     per_keyframe.iter().sum()
 }
