@@ -40,7 +40,8 @@ impl PoseSource for MotionSource<'_> {
         self.motion.time_range()
     }
     fn keyframe_times(&self) -> Vec<f64> {
-        self.motion.data().times.clone()
+        // The project's keyframes, not the inner knots of the spline estimator.
+        self.motion.data().keyframe_times()
     }
     fn pose(&self, t: f64) -> GPose {
         Self::at(self.motion, self.offset, t)

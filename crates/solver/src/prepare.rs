@@ -526,14 +526,16 @@ fn choose_run(
     }
 }
 
-/// The complete data of every keyframe, as interpolated.
+/// The complete data of every knot, as interpolated: the keyframes', and those of any inner knots
+/// ([`crate::inner_knots`]) between them. Every vector holds one entry per knot (`phi` one per
+/// segment); [`Prepared::keyframe_knot`] maps the project's keyframes to their knots.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Prepared {
     /// Playback times in seconds.
     pub times: Vec<f64>,
     /// The data parameter that derivative data refer to.
     pub param: Vec<f64>,
-    /// Unit orientations, sign-aligned.
+    /// Unit orientations, sign-aligned (at an inner knot the spline's value, near unit).
     pub q: Vec<DVec4>,
     /// `U_i`.
     pub u: Vec<DVec4>,
@@ -549,7 +551,7 @@ pub struct Prepared {
     pub f2: Vec<DVec3>,
     /// `f_i^[3]`.
     pub f3: Vec<DVec3>,
-    /// Whether keyframe `i`'s quaternion data were negated (step 2).
+    /// Whether knot `i`'s quaternion data were negated (step 2; never at an inner knot).
     pub flipped: Vec<bool>,
     /// The norm of the given `q` (step 1).
     pub input_norm: Vec<f64>,
@@ -609,7 +611,7 @@ fn v3(a: [f64; 3]) -> DVec3 {
 }
 
 impl Prepared {
-    /// Keyframe `i`'s quaternion datum `v` (of `q`, `U`, `U^[2]` or `U^[3]`, as interpolated:
+    /// Knot `i`'s quaternion datum `v` (of `q`, `U`, `U^[2]` or `U^[3]`, as interpolated:
     /// normalised and sign-aligned) in the project's scale and sign, the inverse of steps 1–2:
     /// `v |Q_i| (-1 if flipped)`. What the project must hold to reproduce `v` when pinned.
     pub fn to_project_scale(&self, i: usize, v: DVec4) -> DVec4 {
@@ -679,7 +681,11 @@ impl Prepared {
                     let body = body_rests(&q, &c);
                     let (fitted, fitted_c) = match (need_q, need_c) {
                         (true, true) => {
-                            let (r, c, inner) = spline_estimator::data_with_inner_knots(&param, &q, &c, &body, true);
+                            // Inner knots only where Algorithm 1 does not run on every knot (it
+                            // would move the keyframes' U^[3] around the inner knots' spline data,
+                            // out of the spline: the paper's mode keeps its knots).
+                            let split = !project.algorithm1 || project.u3_rule == U3Mode::Repair;
+                            let (r, c, inner) = spline_estimator::data_with_inner_knots(&param, &q, &c, &body, split);
                             inner_knots = inner;
                             (r, c)
                         }
@@ -891,7 +897,8 @@ impl Prepared {
         }
     }
 
-    /// The number of keyframes, `N + 1`.
+    /// The number of knots, `N + 1`: the keyframes, and any inner knots
+    /// ([`Prepared::keyframe_count`] counts the keyframes alone).
     pub fn len(&self) -> usize {
         self.q.len()
     }

@@ -523,7 +523,10 @@ pub const SPLIT_DISTANCE: f64 = 1e-7;
 /// keyframes): -0.94 to -0.998. Clean data: the smooth benchmark motion at h = 1, -0.96 (where
 /// the inner knots lower the error from 3.6e-2 to 1.4e-2 rad); at h = 0.5, -0.62 and at
 /// h <= 0.25 positive (where they would raise it, from 5.1e-4 to 6.7e-4 rad at h = 0.5: the
-/// spline through the keyframes alone is closer to the motion than the reference is).
+/// spline through the keyframes alone is closer to the motion than the reference is). Over `n`
+/// segments the alternation is at least `-cos(pi / (n + 1))`, so runs of up to three segments
+/// never split, and four only just can: the mode needs many knots to grow (at 5 to 17 noisy
+/// keyframes the sampling error dominates, with or without inner knots).
 pub const ALTERNATING: f64 = -0.8;
 
 /// [`data`] that, on request (`split`), gives a segment a knot at its midpoint where the spline

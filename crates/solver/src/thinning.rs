@@ -222,7 +222,12 @@ pub fn thin(
             let (k, worst) = (w[0] + 1..w[1])
                 .map(|i| (i, t.normalised[i]))
                 .fold((w[0] + 1, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
-            if worst > 1.0 || segments.get(j).is_some_and(|s| s.is_fallback()) {
+            // Interval j + 1 of the keyframes: one segment of the motion, or two where it has
+            // an inner knot (`crate::inner_knots`).
+            let d = t.motion.data();
+            let fails = j + 1 < d.keyframe_count()
+                && d.segments_of(j + 1).any(|l| segments.get(l - 1).is_some_and(|s| s.is_fallback()));
+            if worst > 1.0 || fails {
                 next.push(k);
             }
         }

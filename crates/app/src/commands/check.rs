@@ -3,20 +3,38 @@
 
 use anyhow::Result;
 use g3motion_solver::Solution;
-use g3motion_solver::solution::Status;
+use g3motion_solver::solution::{SegmentOut, Status};
 use g3motion_solver::special::SegmentKind;
 use std::fmt::Write as _;
 use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
 
+/// How the report names segment `s`: "segment 5", and where the spline estimator gave its
+/// keyframe interval an inner knot, which half: "segment 5 (interval 3, first half)".
+fn name(solution: &Solution, s: &SegmentOut) -> String {
+    let halves: Vec<usize> = solution.segments.iter().filter(|x| x.interval == s.interval).map(|x| x.segment).collect();
+    match halves[..] {
+        [first, _] => format!(
+            "segment {} (interval {}, {} half)",
+            s.segment,
+            s.interval,
+            if s.segment == first { "first" } else { "second" }
+        ),
+        _ => format!("segment {}", s.segment),
+    }
+}
+
 /// The report of a solution, one block per segment.
 pub fn report(solution: &Solution) -> String {
     let mut out = String::new();
     let n = solution.segments.len();
-    let _ = writeln!(out, "{} keyframes, {n} segments, gamma = {}", solution.keyframes.len(), solution.gamma);
-    for k in solution.keyframes.iter().enumerate().filter(|(_, k)| k.flipped) {
-        let _ = writeln!(out, "  keyframe {}: quaternion negated so that <Q_i-1, Q_i> >= 0", k.0);
+    let keyframes = solution.keyframes.iter().filter(|k| k.keyframe.is_some()).count();
+    let inner = solution.keyframes.len() - keyframes;
+    let inner = if inner > 0 { format!(" ({inner} inner knots of the spline estimator)") } else { String::new() };
+    let _ = writeln!(out, "{keyframes} keyframes, {n} segments{inner}, gamma = {}", solution.gamma);
+    for i in solution.keyframes.iter().filter(|k| k.flipped).filter_map(|k| k.keyframe) {
+        let _ = writeln!(out, "  keyframe {i}: quaternion negated so that <Q_i-1, Q_i> >= 0");
     }
     if let Some(a) = &solution.algorithm1 {
         match &a.error {
@@ -49,13 +67,13 @@ pub fn report(solution: &Solution) -> String {
                         format!("phi_0,1 = {}, phi_1,1 = {}", short(p[0][0]), short(p[1][0]))
                     }
                 });
-                let _ = writeln!(out, "segment {}: {}, admissible; {phi}", s.segment, kind.unwrap_or_default());
+                let _ = writeln!(out, "{}: {}, admissible; {phi}", name(solution, s), kind.unwrap_or_default());
             }
             Status::Admissible => {
                 let _ = writeln!(
                     out,
-                    "segment {}: admissible; u = {:.9e}, v = {:.9e} ({} of {} admissible candidates; real roots of (21): [{}]; {})",
-                    s.segment,
+                    "{}: admissible; u = {:.9e}, v = {:.9e} ({} of {} admissible candidates; real roots of (21): [{}]; {})",
+                    name(solution, s),
                     s.u.unwrap_or(f64::NAN),
                     s.v.unwrap_or(f64::NAN),
                     s.chosen.map_or(0, |c| c + 1),
@@ -72,9 +90,9 @@ pub fn report(solution: &Solution) -> String {
                 // "segment l:" prefix the solution's error text carries).
                 let kind = kind.map_or(String::new(), |k| format!(" {k},"));
                 let _ = match &s.failure {
-                    Some(f) => writeln!(out, "segment {}:{kind} FAILS {}: {f}", s.segment, f.condition()),
+                    Some(f) => writeln!(out, "{}:{kind} FAILS {}: {f}", name(solution, s), f.condition()),
                     None => {
-                        writeln!(out, "segment {}:{kind} FAILS: {}", s.segment, s.error.as_deref().unwrap_or("unknown"))
+                        writeln!(out, "{}:{kind} FAILS: {}", name(solution, s), s.error.as_deref().unwrap_or("unknown"))
                     }
                 };
             }

@@ -451,6 +451,11 @@ fn segments(ui: &mut Ui, doc: &Document) -> Edit {
             Some(e) => {
                 let cond = s.condition.map_or(String::new(), |c| format!(" — {c}"));
                 ui.label(RichText::new(format!("Segment {l}:{kind} FAILS{cond}")).color(BAD).strong());
+                // The solver's text names the motion's segment; the list names it by its label.
+                let e = match e.strip_prefix(&format!("segment {}: ", s.segment)) {
+                    Some(rest) => format!("segment {l}: {rest}"),
+                    None => e.clone(),
+                };
                 ui.label(RichText::new(e).color(BAD).small());
                 if ui
                     .button(format!("Repair segment {l}"))
@@ -498,6 +503,17 @@ fn segments(ui: &mut Ui, doc: &Document) -> Edit {
         // the half of an interval with an inner knot (the spline's own quartic). The project
         // names root choices by keyframe interval.
         let whole = doc.motion.data().segments_of(s.interval).count() == 1;
+        if !whole && doc.project.explicit_root_choice(s.interval).is_some() && s.label.ends_with('a') {
+            ui.label(
+                RichText::new(format!(
+                    "The project's root choice for interval {} is not used: the interval has an inner knot, and \
+                     each half is the spline's own quartic",
+                    s.interval
+                ))
+                .weak()
+                .small(),
+            );
+        }
         if !s.candidates.is_empty() && s.kind == SegmentKind::General && whole {
             let l = s.interval;
             let current = doc.project.root_choice(l);
