@@ -63,6 +63,7 @@ pub const MAX_HALF_ANGLE: f64 = 0.375 * core::f64::consts::PI;
 
 /// The keyframes `lo..=hi` of segment `l`'s reference: at most [`WINDOW`], within the run
 /// `a..=b`, as centred as the run allows, and only keyframes `j` with `ok(j)`.
+#[cfg(test)]
 fn window(l: usize, run: (usize, usize), ok: impl Fn(usize) -> bool) -> (usize, usize) {
     window_stopping(l, run, ok, |_| false)
 }
@@ -70,12 +71,23 @@ fn window(l: usize, run: (usize, usize), ok: impl Fn(usize) -> bool) -> (usize, 
 /// [`window`], not extending past a keyframe `j` with `stop(j)` (which it may end at).
 fn window_stopping(
     l: usize,
+    run: (usize, usize),
+    ok: impl Fn(usize) -> bool,
+    stop: impl Fn(usize) -> bool,
+) -> (usize, usize) {
+    window_of(WINDOW, l, run, ok, stop)
+}
+
+/// [`window_stopping`] of at most `width` keyframes (at most [`WINDOW`]).
+fn window_of(
+    width: usize,
+    l: usize,
     (a, b): (usize, usize),
     ok: impl Fn(usize) -> bool,
     stop: impl Fn(usize) -> bool,
 ) -> (usize, usize) {
     let (mut lo, mut hi) = (l - 1, l);
-    while hi - lo + 1 < WINDOW {
+    while hi - lo + 1 < width.min(WINDOW) {
         let can_left = lo > a && !stop(lo) && ok(lo - 1);
         let can_right = hi < b && !stop(hi) && ok(hi + 1);
         if can_left && ((l - 1 - lo) <= (hi - l) || !can_right) {
@@ -217,11 +229,16 @@ impl RotationWindow {
     /// the test, the window is that one: the growth takes the same side at every step (a side it
     /// takes passes; a side it does not take is decided by the balance and the other side alone).
     /// Otherwise the growth is run with the test, each logarithm computed once.
-    fn new(q: &[DVec4], (a, b): (usize, usize), k: usize) -> Self {
+    fn new(q: &[DVec4], run: (usize, usize), k: usize) -> Self {
+        Self::of_width(WINDOW, q, run, k)
+    }
+
+    /// [`RotationWindow::new`] with at most `width` keyframes.
+    fn of_width(width: usize, q: &[DVec4], (a, b): (usize, usize), k: usize) -> Self {
         let l = a + k;
         let chart = (q[l - 1] + q[l]).normalize();
         let c = conj(chart);
-        let guess = window(l, (a, b), |_| true);
+        let guess = window_of(width, l, (a, b), |_| true, |_| false);
         let mut logs = [DVec3::ZERO; WINDOW];
         for j in guess.0..=guess.1 {
             logs[j - guess.0] = log(mul(c, q[j]));
@@ -246,7 +263,7 @@ impl RotationWindow {
             slot.set(Some(v));
             v
         };
-        let win = window(l, (a, b), |j| log_of(j).length() <= MAX_HALF_ANGLE);
+        let win = window_of(width, l, (a, b), |j| log_of(j).length() <= MAX_HALF_ANGLE, |_| false);
         for j in win.0..=win.1 {
             logs[j - win.0] = log_of(j);
         }
@@ -518,6 +535,11 @@ pub struct InnerKnot {
 /// Gauss nodes, between the spline and its reference.
 pub const SPLIT_DISTANCE: f64 = 1e-7;
 
+/// The reference's window, in keyframes, where a run gets inner knots: a cubic through four
+/// keyframes instead of the quintic through [`WINDOW`] (the run's keyframes are noisy there, and
+/// a polynomial through more of them overshoots more between them).
+pub const NOISY_WINDOW: usize = 4;
+
 /// The alternation ([`alternation`]) below which a run's deviations from the reference are the
 /// undamped mode. Measured (the torque-free body with noise of 1e-5 to 1e-3 at 33 to 801
 /// keyframes): -0.94 to -0.998. Clean data: the smooth benchmark motion at h = 1, -0.96 (where
@@ -575,11 +597,11 @@ pub fn data_with_inner_knots(
         // The reference of the run's segment `k` at five parameters of it: rotation_reference
         // and centre_reference, with one set of Lagrange coefficients where their windows agree
         // (the usual case).
-        let reference = |k: usize, nodes: [f64; 5]| -> [[f64; 7]; 5] {
+        let reference = |k: usize, nodes: [f64; 5], width: usize| -> [[f64; 7]; 5] {
             let l = run.0 + k;
-            let r = RotationWindow::new(q, run, k);
+            let r = RotationWindow::of_width(width, q, run, k);
             let coef_r = lagrange_coefficients(t, r.window, nodes);
-            let win_c = centre_window(l, run, &corner);
+            let win_c = window_of(width, l, run, |_| true, |j| corner[j]);
             let coef_c = if win_c == r.window { coef_r } else { lagrange_coefficients(t, win_c, nodes) };
             let a = r.at(&coef_r);
             let b = lagrange_apply(&coef_c, win_c, |j| c[j]).map(|v| v.to_array());
@@ -588,7 +610,7 @@ pub fn data_with_inner_knots(
                 [a[0], a[1], a[2], a[3], b[0], b[1], b[2]]
             })
         };
-        let whole = |k: usize| reference(k, nodes_on(t, run.0 + k));
+        let whole = |k: usize| reference(k, nodes_on(t, run.0 + k), WINDOW);
         let breaks = &t[run.0..=run.1];
         let first = if split {
             // The reference is kept to measure the distance from it.
@@ -610,7 +632,8 @@ pub fn data_with_inner_knots(
             QuarticSpline::fit_clamped(breaks, &pts, whole, clamp).map(|s| (s, Vec::new()))
         };
         let Ok((spline, stray)) = first else { continue };
-        let spline = match stray.iter().any(|&x| x).then(|| refit(breaks, &pts, &stray, &reference, clamp)) {
+        let noisy = |k: usize, nodes: [f64; 5]| reference(k, nodes, NOISY_WINDOW);
+        let spline = match stray.iter().any(|&x| x).then(|| refit(breaks, &pts, &stray, &noisy, clamp)) {
             Some(Ok((r, index))) => {
                 for (j, w) in index.windows(2).enumerate() {
                     if w[1] - w[0] == 2 {
