@@ -20,6 +20,12 @@
 //! equations, ballistic centre), sampled at h = 1/2, ..., 1/32 s over 4 s, with the same
 //! interpolants from its poses (Hermite with the exact velocities) and the centre error.
 //!
+//! A third: the same body sampled like a motion capture, keyframes every stride-th sample of a
+//! fine integration (33 to 801 keyframes) with Gaussian noise of 1e-4 to 1e-2 on orientations and
+//! centres (a fixed seed), the default, RotationSpline, Slerp and SQUAD against the noise-free
+//! truth at every one of its samples, with the default's inner knots, admissibility, smallest
+//! `|q|^2` and largest angular speed.
+//!
 //! `cargo run --release -p g3motion-studies --bin approximation-order -- docs/` writes
 //! `docs/approximation-order.md`, `docs/approximation-order.png` and
 //! `docs/approximation-order-rigid-body.png`. scipy runs in the Python environment of the
@@ -29,7 +35,7 @@
 use anyhow::{Context, Result};
 use g3motion_solver::examples::{TorqueFreeBody, curve38};
 use g3motion_solver::prepare::U3Mode;
-use g3motion_solver::quat::from_dquat;
+use g3motion_solver::quat::{from_dquat, mul};
 use g3motion_solver::{Keyframe, Motion, Project};
 use g3motion_studies::args::Args;
 use g3motion_studies::compare::format::observed_orders;
@@ -37,7 +43,7 @@ use g3motion_studies::compare::python::{self, Keyed, ScipyAt, Versions};
 use g3motion_studies::interpolants::{Squad, hermite};
 use g3motion_studies::plot::{Series, loglog};
 use g3motion_studies::rotation_angle;
-use glam::DVec4;
+use glam::{DVec3, DVec4};
 use plotters::style::RGBColor;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -52,6 +58,16 @@ const BODY_STRIDES: [usize; 5] = [32, 16, 8, 4, 2];
 /// ... and the truth from a second integration, `BODY_FINE` times finer: 16 samples per segment at
 /// the finest spacing.
 const BODY_FINE: usize = 8;
+/// Capture-like noisy samples of the same body: keyframes every stride-th sample of
+/// `TorqueFreeBody::new(NOISY_SAMPLES, NOISY_DT)` (4 s, 8001 samples, the truth; 33, 161, 401 and
+/// 801 keyframes) ...
+const NOISY_SAMPLES: usize = 8000;
+const NOISY_DT: f64 = 0.0005;
+const NOISY_STRIDES: [usize; 4] = [250, 50, 20, 10];
+/// ... with noise of these standard deviations (radians per axis of the rotation vector, length
+/// units per axis of the centre), every case drawn from the generator seeded with `NOISY_SEED`.
+const NOISY_SIGMAS: [f64; 3] = [1e-4, 1e-3, 1e-2];
+const NOISY_SEED: u64 = 2026;
 
 fn project(h: f64, exact_curvature: bool) -> Project {
     let n = (S_END / h).round() as usize;
@@ -143,6 +159,7 @@ struct Row {
     estimated_admissible: usize,
     estimated_geometric: f64,
     poses_admissible: usize,
+    poses_segments: usize,
     poses: f64,
     rs: Option<f64>,
     slerp: Option<f64>,
@@ -196,6 +213,7 @@ fn measure(h: f64, scipy: Option<&ScipyAt>) -> Result<Row> {
         estimated_admissible: admissible(&me),
         estimated_geometric,
         poses_admissible: admissible(&mp),
+        poses_segments: mp.segment_count(),
         poses: at(&|s| from_dquat(mp.pose_at_time(s).rotation)),
         rs: scipy.map(|x| max_angle(&x.rotation_spline, &truth)),
         slerp: scipy.map(|x| max_angle(&x.slerp, &truth)),
@@ -242,6 +260,7 @@ struct BodyRow {
     h: f64,
     keyframes: usize,
     admissible: usize,
+    segments: usize,
     poses: f64,
     centre: f64,
     rs: Option<f64>,
@@ -264,12 +283,166 @@ fn measure_body(body: &Body, stride: usize, scipy: Option<&ScipyAt>) -> Result<B
         h: t[1] - t[0],
         keyframes: t.len(),
         admissible: admissible(&m),
+        segments: m.segment_count(),
         poses: at(&|s| from_dquat(m.pose_at_time(s).rotation)),
         centre: centre / body.extent,
         rs: scipy.map(|x| max_angle(&x.rotation_spline, truth)),
         slerp: scipy.map(|x| max_angle(&x.slerp, truth)),
         hermite: at(&|s| hermite(&t, &q, &u, s)),
         squad: at(&|s| squad.eval(s)),
+    })
+}
+
+/// xorshift64* (Vigna): reproducible uniform numbers, and standard normal ones from them.
+struct Rng(u64);
+
+impl Rng {
+    /// The stream of a non-zero `seed`.
+    fn new(seed: u64) -> Self {
+        Rng(seed.max(1))
+    }
+
+    /// Uniform in `[0, 1)`.
+    fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// A standard normal by Box–Muller from two uniform numbers (the cosine branch).
+    fn normal(&mut self) -> f64 {
+        let (a, b) = (self.uniform().max(1e-300), self.uniform());
+        (-2.0 * a.ln()).sqrt() * (core::f64::consts::TAU * b).cos()
+    }
+
+    /// Three standard normals, x first.
+    fn normal3(&mut self) -> DVec3 {
+        let x = self.normal();
+        let y = self.normal();
+        DVec3::new(x, y, self.normal())
+    }
+}
+
+/// One case of the capture-like samples: the keyframes as a capture would give them.
+struct Noisy {
+    stride: usize,
+    sigma: f64,
+    t: Vec<f64>,
+    q: Vec<DVec4>,
+    c: Vec<DVec3>,
+    /// The largest angle between a noisy orientation and the truth's at its time (the largest
+    /// `|v|`): no interpolant through the keyframes can be closer to the truth.
+    noise: f64,
+}
+
+impl Noisy {
+    /// Every `stride`-th sample of `truth` with noise of standard deviation `sigma` per axis: the
+    /// orientation turned by a rotation vector `v ~ N(0, sigma^2 I)`, `q exp(v / 2)` (scalar
+    /// first; `logmap::exp` takes the half rotation vector), the centre moved by `N(0, sigma^2 I)`;
+    /// per keyframe, in time order, the three normals of `v`, then the centre's three.
+    fn new(truth: &TorqueFreeBody, stride: usize, sigma: f64) -> Self {
+        let mut rng = Rng::new(NOISY_SEED);
+        let (mut t, mut q, mut c, mut noise) = (Vec::new(), Vec::new(), Vec::new(), 0.0f64);
+        for i in (0..truth.q.len()).step_by(stride) {
+            let time = i as f64 * truth.dt;
+            let v = rng.normal3() * sigma;
+            let turned = mul(truth.q[i], g3motion_solver::logmap::exp(v * 0.5));
+            noise = noise.max(rotation_angle(turned, truth.q[i]));
+            q.push(turned);
+            c.push(TorqueFreeBody::centre(time) + rng.normal3() * sigma);
+            t.push(time);
+        }
+        Noisy { stride, sigma, t, q, c, noise }
+    }
+
+    /// Poses and times only, every setting at `Project::default()`.
+    fn project(&self) -> Project {
+        let keyframes = (0..self.t.len())
+            .map(|i| Keyframe { time: Some(self.t[i]), ..Keyframe::pose(self.q[i].to_array(), self.c[i].to_array()) })
+            .collect();
+        Project { keyframes, ..Project::default() }
+    }
+}
+
+/// The noisy cases, by sigma, then by the number of keyframes.
+fn noisy_cases(truth: &TorqueFreeBody) -> Vec<Noisy> {
+    NOISY_SIGMAS
+        .iter()
+        .flat_map(|&sigma| NOISY_STRIDES.iter().map(move |&stride| Noisy::new(truth, stride, sigma)))
+        .collect()
+}
+
+/// The times of the truth's samples.
+fn sample_times(truth: &TorqueFreeBody) -> Vec<f64> {
+    (0..truth.q.len()).map(|j| j as f64 * truth.dt).collect()
+}
+
+/// The largest angular speed of orientations `q` sampled every `dt`: finite differences,
+/// `angle(q_{j+1}, q_j) / dt`.
+fn max_speed(q: &[DVec4], dt: f64) -> f64 {
+    q.windows(2).map(|w| rotation_angle(w[1], w[0]) / dt).fold(0.0, f64::max)
+}
+
+/// The smallest `|q|^2` over the solved segments (`MotionSegment::norm_minimum`).
+fn smallest_norm(m: &Motion) -> f64 {
+    m.segments().iter().filter_map(|s| s.norm_minimum()).map(|(_, v)| v).fold(f64::INFINITY, f64::min)
+}
+
+struct NoisyRow {
+    sigma: f64,
+    keyframes: usize,
+    segments: usize,
+    inner: usize,
+    admissible: usize,
+    norm: f64,
+    noise: f64,
+    poses: f64,
+    /// The time of the default's largest rotation error.
+    poses_at: f64,
+    centre: f64,
+    rs: Option<f64>,
+    slerp: Option<f64>,
+    squad: f64,
+    speed: f64,
+    rs_speed: Option<f64>,
+}
+
+/// One noisy case against the noise-free truth at every one of its samples, at equal time.
+fn measure_noisy(truth: &TorqueFreeBody, case: &Noisy, scipy: Option<&ScipyAt>) -> Result<NoisyRow> {
+    let m = Motion::new(&case.project())?;
+    let times = sample_times(truth);
+    let poses: Vec<_> = times.iter().map(|&s| m.pose_at_time(s)).collect();
+    let q: Vec<DVec4> = poses.iter().map(|p| from_dquat(p.rotation)).collect();
+    let (worst, poses_error) = q
+        .iter()
+        .zip(&truth.q)
+        .map(|(a, b)| rotation_angle(*a, *b))
+        .enumerate()
+        .fold((0, 0.0), |(j, v), (k, x)| if x > v { (k, x) } else { (j, v) });
+    let centre = times
+        .iter()
+        .zip(&poses)
+        .map(|(&s, p)| (p.translation - TorqueFreeBody::centre(s)).length())
+        .fold(0.0, f64::max);
+    let squad = Squad::new(&case.t, &case.q);
+    let sq: Vec<DVec4> = times.iter().map(|&s| squad.eval(s)).collect();
+    Ok(NoisyRow {
+        sigma: case.sigma,
+        keyframes: case.t.len(),
+        segments: m.segment_count(),
+        inner: m.data().inner.iter().filter(|&&x| x).count(),
+        admissible: admissible(&m),
+        norm: smallest_norm(&m),
+        noise: case.noise,
+        poses: poses_error,
+        poses_at: times[worst],
+        centre,
+        rs: scipy.map(|x| max_angle(&x.rotation_spline, &truth.q)),
+        slerp: scipy.map(|x| max_angle(&x.slerp, &truth.q)),
+        squad: max_angle(&sq, &truth.q),
+        speed: max_speed(&q, truth.dt),
+        rs_speed: scipy.map(|x| max_speed(&x.rotation_spline, truth.dt)),
     })
 }
 
@@ -334,8 +507,165 @@ fn opt(v: Option<f64>) -> String {
     v.map_or("–".into(), e)
 }
 
-/// scipy on every keyframe set of both tables, in one run: curve (38)'s rows, then the body's.
-fn run_scipy(venv: &Path, hs: &[f64], body: &Body) -> Result<(Vec<ScipyAt>, Versions)> {
+/// `v` in units of `sigma`.
+fn in_sigma(v: f64, sigma: f64) -> String {
+    format!("{:.2}", v / sigma)
+}
+
+/// `v` and `v / sigma`, two table cells; dashes without `v`.
+fn with_sigma(v: Option<f64>, sigma: f64) -> String {
+    v.map_or("– | –".into(), |v| format!("{} | {}", e(v), in_sigma(v, sigma)))
+}
+
+/// The section of the capture-like noisy samples: what the data are, the table, and the measured
+/// facts under it.
+fn write_noisy(md: &mut String, truth: &TorqueFreeBody, rows: &[NoisyRow]) {
+    let counts: Vec<String> = NOISY_STRIDES.iter().map(|s| ((truth.q.len() - 1) / s + 1).to_string()).collect();
+    let strides: Vec<String> = NOISY_STRIDES.iter().map(|s| s.to_string()).collect();
+    let sigmas: Vec<String> = NOISY_SIGMAS.iter().map(|s| format!("{s:e}")).collect();
+    let truth_speed = max_speed(&truth.q, truth.dt);
+    let _ = writeln!(md, "\n## Capture-like noisy samples\n");
+    let _ = writeln!(
+        md,
+        "The same body sampled like a motion capture. The truth: `TorqueFreeBody::new({NOISY_SAMPLES}, {NOISY_DT})`, \
+         {} samples over [0, {}] s. Keyframes: every stride-th sample (strides {}: {} keyframes), each \
+         orientation turned by a random rotation vector `v ~ N(0, sigma^2 I)`, `q exp(v / 2)` (scalar-first \
+         quaternions), each centre moved by `N(0, sigma^2 I)`, for sigma = {} (radians per axis of `v`, length \
+         units per axis of the centre). The deviates: xorshift64* seeded with {NOISY_SEED} for every case, standard \
+         normals by Box–Muller (the cosine branch of two uniform numbers), per keyframe in time order the three of \
+         `v`, then the centre's three; so keyframe k carries the same deviates, scaled by sigma, in every case. \
+         Every interpolant gets the noisy keyframes only (times and poses) and is compared at equal time with the \
+         noise-free truth at all {} samples, the keyframe times included: the largest rotation angle, in radians \
+         and in units of sigma. *largest \\|v\\|*: the keyframes' own largest noise angle, below which no \
+         interpolant through them can be. *G^3 (default)*: a project of the poses and times only, every setting \
+         at `Project::default()`, `Motion::new`, `Motion::pose_at_time`; scipy's *RotationSpline* and *Slerp* and \
+         Shoemake's *SQUAD* through the same noisy orientations; *centre*: the default's largest centre error. \
+         The default fits a C^3 quartic spline through the keyframes; where that spline strays from its \
+         reference in the alternating mode that interpolation at the knots alone cannot damp, the interval gets \
+         a knot at its midpoint (*inner knots*, `spline_estimator::data_with_inner_knots`), each half a segment \
+         of its own; *admissible* counts all segments, the inner knots' included, and *smallest \\|q\\|^2* is \
+         the least `MotionSegment::norm_minimum` over them. *Largest angular speed*: finite differences \
+         `angle(q(t_{{j+1}}), q(t_j)) / dt` over the truth's samples (dt = {NOISY_DT} s); the truth's own, by the \
+         same differences, is {:.4} rad/s.\n",
+        truth.q.len(),
+        (truth.q.len() - 1) as f64 * truth.dt,
+        strides.join(", "),
+        counts.join(", "),
+        sigmas.join(", "),
+        truth.q.len(),
+        truth_speed,
+    );
+    let _ = writeln!(
+        md,
+        "| sigma | keyframes | inner knots | admissible | smallest \\|q\\|^2 | largest \\|v\\| | / sigma | G^3 (default) | / sigma | RotationSpline | / sigma | G^3 / RotationSpline | Slerp | / sigma | SQUAD | / sigma | centre (G^3) | / sigma | largest angular speed, G^3 (rad/s) | largest angular speed, RotationSpline (rad/s) |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for r in rows {
+        let _ = writeln!(
+            md,
+            "| {:e} | {} | {} | {} of {} | {:.4} | {} | {} | {} | {} | {} | {} | {} | {:.4} | {} |",
+            r.sigma,
+            r.keyframes,
+            r.inner,
+            r.admissible,
+            r.segments,
+            r.norm,
+            with_sigma(Some(r.noise), r.sigma),
+            with_sigma(Some(r.poses), r.sigma),
+            with_sigma(r.rs, r.sigma),
+            r.rs.map_or("–".into(), |rs| format!("{:.3}", r.poses / rs)),
+            with_sigma(r.slerp, r.sigma),
+            with_sigma(Some(r.squad), r.sigma),
+            with_sigma(Some(r.centre), r.sigma),
+            r.speed,
+            r.rs_speed.map_or("–".into(), |v| format!("{v:.4}")),
+        );
+    }
+    let _ = writeln!(md, "\n{}", noisy_facts(rows, truth_speed));
+}
+
+/// `f` of the rows of `sigma` (by the number of keyframes), formatted and joined by `/`; `None`
+/// where one is missing.
+fn per_count(rows: &[NoisyRow], sigma: f64, f: &dyn Fn(&NoisyRow) -> Option<String>) -> Option<String> {
+    let v: Option<Vec<String>> = rows.iter().filter(|r| r.sigma == sigma).map(f).collect();
+    v.map(|v| v.join("/"))
+}
+
+/// `f` of the rows of each sigma, `"a/b/c/d at sigma = s"` joined by `", "`, or `"a/b/c/d at every
+/// sigma"` where the sigmas agree to the digits shown.
+fn per_sigma(rows: &[NoisyRow], f: &dyn Fn(&NoisyRow) -> Option<String>) -> Option<String> {
+    let v: Vec<String> = NOISY_SIGMAS.iter().map(|&sigma| per_count(rows, sigma, f)).collect::<Option<_>>()?;
+    if v.iter().all(|x| *x == v[0]) {
+        return Some(format!("{} at every sigma", v[0]));
+    }
+    let at: Vec<String> = v.iter().zip(&NOISY_SIGMAS).map(|(x, sigma)| format!("{x} at sigma = {sigma:e}")).collect();
+    Some(at.join(", "))
+}
+
+/// The measured facts under the noisy table, as sentences.
+fn noisy_facts(rows: &[NoisyRow], truth_speed: f64) -> String {
+    let counts: Vec<String> =
+        rows.iter().filter(|r| r.sigma == NOISY_SIGMAS[0]).map(|r| r.keyframes.to_string()).collect();
+    let sig = |f: fn(&NoisyRow) -> Option<f64>| move |r: &NoisyRow| f(r).map(|v| in_sigma(v, r.sigma));
+    let mut s = format!(
+        "Measured, in units of sigma at {} keyframes: the default's largest rotation error is {}",
+        counts.join("/"),
+        per_sigma(rows, &sig(|r| Some(r.poses))).unwrap_or_default()
+    );
+    if let Some(rs) = per_sigma(rows, &sig(|r| r.rs)) {
+        let _ = write!(s, "; RotationSpline's {rs}");
+    }
+    let _ = write!(
+        s,
+        "; the keyframes' largest |v| {}. The default's error over that |v| is {}; the time (s) of its largest \
+         error {} (the motion ends at {} s).",
+        per_sigma(rows, &sig(|r| Some(r.noise))).unwrap_or_default(),
+        per_sigma(rows, &|r| Some(format!("{:.3}", r.poses / r.noise))).unwrap_or_default(),
+        per_sigma(rows, &|r| Some(format!("{:.4}", r.poses_at))).unwrap_or_default(),
+        NOISY_SAMPLES as f64 * NOISY_DT
+    );
+    if rows.iter().all(|r| r.rs.is_some()) {
+        let worse: Vec<String> = rows
+            .iter()
+            .filter_map(|r| {
+                let rs = r.rs?;
+                (r.poses > rs).then(|| {
+                    format!("{} keyframes at sigma = {:e} ({} against {} rad)", r.keyframes, r.sigma, e(r.poses), e(rs))
+                })
+            })
+            .collect();
+        let _ = write!(
+            s,
+            " The default's error is larger than RotationSpline's in {} of {} cases{}.",
+            worse.len(),
+            rows.len(),
+            if worse.is_empty() { String::new() } else { format!(": {}", worse.join(", ")) }
+        );
+    }
+    let every = rows.iter().filter(|r| r.inner + 1 == r.keyframes).count();
+    let all_ok = rows.iter().filter(|r| r.admissible == r.segments).count();
+    let norm = rows.iter().map(|r| r.norm).fold(f64::INFINITY, f64::min);
+    let _ = write!(
+        s,
+        " Every interval has its inner knot in {every} of {n} cases, every segment is admissible in {all_ok} of {n}, \
+         and the smallest |q|^2 of all cases is {norm:.4}.",
+        n = rows.len()
+    );
+    let _ = write!(
+        s,
+        " The largest angular speed over the truth's: the default's {}",
+        per_sigma(rows, &|r| Some(format!("{:.2}", r.speed / truth_speed))).unwrap_or_default()
+    );
+    if let Some(rs) = per_sigma(rows, &|r| r.rs_speed.map(|v| format!("{:.2}", v / truth_speed))) {
+        let _ = write!(s, "; RotationSpline's {rs}");
+    }
+    s.push('.');
+    s
+}
+
+/// scipy on every keyframe set of the tables, in one run: curve (38)'s rows, then the body's, then
+/// the noisy cases' (evaluated at the truth's samples `at`).
+fn run_scipy(venv: &Path, hs: &[f64], body: &Body, noisy: &[Noisy], at: &[f64]) -> Result<(Vec<ScipyAt>, Versions)> {
     let py = python::ensure_venv(venv)?;
     let mut cases = Vec::new();
     for &h in hs {
@@ -345,6 +675,10 @@ fn run_scipy(venv: &Path, hs: &[f64], body: &Body) -> Result<(Vec<ScipyAt>, Vers
     for &stride in &BODY_STRIDES {
         let (t, q) = body.keyframes(stride);
         cases.push(Keyed { name: format!("body-{stride}"), times: t, q, at: body.times() });
+    }
+    for c in noisy {
+        let name = format!("noisy-{}-{:e}", c.stride, c.sigma);
+        cases.push(Keyed { name, times: c.t.clone(), q: c.q.clone(), at: at.to_vec() });
     }
     let dir = std::env::temp_dir().join(format!("g3motion-order-{}", std::process::id()));
     let out = python::interpolate(&py, &dir, &cases);
@@ -359,9 +693,11 @@ fn main() -> Result<()> {
     std::fs::create_dir_all(&dir)?;
     let hs = [1.0, 0.5, 0.25, 0.125, 0.0625, 0.03125];
     let body = Body::new()?;
+    let truth = TorqueFreeBody::new(NOISY_SAMPLES, NOISY_DT);
+    let noisy = noisy_cases(&truth);
     let (scipy, versions) = match &venv {
         Some(v) => {
-            let (s, ver) = run_scipy(v, &hs, &body)
+            let (s, ver) = run_scipy(v, &hs, &body, &noisy, &sample_times(&truth))
                 .context("running scipy (needs python3 with venv; --no-scipy leaves its columns out)")?;
             (Some(s), Some(ver))
         }
@@ -374,6 +710,9 @@ fn main() -> Result<()> {
         .enumerate()
         .map(|(i, &stride)| measure_body(&body, stride, sc(hs.len() + i)))
         .collect::<Result<_>>()?;
+    let first_noisy = hs.len() + BODY_STRIDES.len();
+    let noisy_rows: Vec<NoisyRow> =
+        noisy.iter().enumerate().map(|(i, c)| measure_noisy(&truth, c, sc(first_noisy + i))).collect::<Result<_>>()?;
 
     let col = |f: fn(&Row) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
     let (g, t, est, pz, hm, sq) = (
@@ -459,7 +798,7 @@ fn main() -> Result<()> {
             "| 1/{} | {} of {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             (1.0 / r.h).round(),
             r.poses_admissible,
-            r.segments,
+            r.poses_segments,
             e(r.poses),
             op[i],
             opt(r.rs),
@@ -535,7 +874,7 @@ fn main() -> Result<()> {
             (1.0 / r.h).round(),
             r.keyframes,
             r.admissible,
-            r.keyframes - 1,
+            r.segments,
             e(r.poses),
             obp[i],
             opt(r.rs),
@@ -558,6 +897,7 @@ fn main() -> Result<()> {
         let _ = writeln!(md, "\nThe default's error over RotationSpline's: {}.", ratios.join(", "));
     }
     let _ = writeln!(md, "\n![rigid body: errors against spacing](approximation-order-rigid-body.png)");
+    write_noisy(&mut md, &truth, &noisy_rows);
     print!("{md}");
 
     let pts = |h: &[f64], v: &[f64]| h.iter().zip(v).map(|(&h, &e)| (h, e)).collect::<Vec<_>>();
