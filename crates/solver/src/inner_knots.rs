@@ -27,10 +27,11 @@ impl Prepared {
             .iter()
             .filter(|k| {
                 let l = k.interval;
-                self.spline[l - 1]
-                    && self.spline[l]
-                    && self.phi[l - 1].is_none()
-                    && crate::special::is_general(&self.segment_data(l))
+                k.forced
+                    || self.spline[l - 1]
+                        && self.spline[l]
+                        && self.phi[l - 1].is_none()
+                        && crate::special::is_general(&self.segment_data(l))
             })
             .collect();
         if keep.is_empty() {
@@ -73,7 +74,9 @@ impl Prepared {
         };
         let mut next = keep.iter().peekable();
         for i in 0..n1 {
-            if let Some(k) = next.next_if(|k| k.interval == i) {
+            let mut split = false;
+            while let Some(k) = next.next_if(|k| k.interval == i) {
+                split = true;
                 let (p0, p1) = (self.param[i - 1], self.param[i]);
                 let s = (k.param - p0) / (p1 - p0);
                 out.times.push(self.times[i - 1] + (self.times[i] - self.times[i - 1]) * s);
@@ -96,6 +99,8 @@ impl Prepared {
                 out.spline.push(true);
                 out.inner.push(true);
                 out.phi.push(None);
+            }
+            if split {
                 out.phi.push(None);
             } else if i > 0 {
                 out.phi.push(self.phi[i - 1]);

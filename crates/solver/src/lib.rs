@@ -45,6 +45,7 @@ pub mod json;
 pub mod logmap;
 pub mod motion;
 pub mod near_planar;
+pub mod orientation_rests;
 pub mod poly;
 pub mod pose_kernel;
 pub mod prepare;

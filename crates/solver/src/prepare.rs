@@ -13,7 +13,9 @@
 //! 4. **Estimate** what is missing, by the project's estimator: the log map ([`crate::logmap`],
 //!    the default) or the paper's local polynomials ([`crate::estimate`]); `U_i, U_i^[2], U_i^[3]`
 //!    and `f_i, f_i^[2], f_i^[3]`; the spline estimator comes to rest at rests of the whole body
-//!    (`p' = p'' = 0`, its jerk free: [`crate::spline_estimator`]). Then the data next to the
+//!    (`p' = p'' = 0`, its jerk free: [`crate::spline_estimator`]), and the runs next to rests of
+//!    the orientation alone are fitted clamped to a planar jet there, with knots inside their
+//!    intervals ([`crate::orientation_rests`]). Then the data next to the
 //!    other rests are made to fit them (`project_next_to_rests`: onto the plane of the rotating
 //!    neighbour, and the knot after it onto the 3-space that plane leaves), and the jerks at the
 //!    rests the spline does not cover are set (`start_from_rest_with_jerk`, `solve_jerks`).
@@ -205,6 +207,35 @@ fn project_next_to_rests(
         }
     }
     changed
+}
+
+/// The runs next to rests of the orientation alone that the spline estimator fitted clamped to
+/// a planar jet ([`crate::orientation_rests`]): where no keyframe of such a run has a pinned
+/// rotation datum, its keyframes take the spline's data (and count as the spline's), its
+/// segments no fixed reparameterisation, and its intervals the inner knots at their midpoints.
+fn take_clamped_runs(
+    runs: crate::orientation_rests::ClampedRuns,
+    given: &[&[Option<DVec4>]; 3],
+    rot: &mut [[DVec4; 3]],
+    spline: &mut [bool],
+    fixed_phi: &mut [Option<[[f64; 3]; 2]>],
+    inner_knots: &mut Vec<spline_estimator::InnerKnot>,
+) {
+    for &((k0, m0), (first, last)) in &runs.runs {
+        if (k0..=m0).any(|k| given.iter().any(|g| g[k].is_some())) {
+            continue;
+        }
+        for k in k0..=m0 {
+            rot[k] = runs.data[k].unwrap_or_default();
+            spline[k] = true;
+        }
+        for l in first..=last {
+            fixed_phi[l - 1] = None;
+        }
+        inner_knots.retain(|k| k.interval < first || k.interval > last);
+        inner_knots.extend(runs.inner.iter().filter(|k| k.interval >= first && k.interval <= last).copied());
+    }
+    inner_knots.sort_by(|a, b| a.param.total_cmp(&b.param));
 }
 
 /// For each keyframe, whether the whole body rests on one of its segments: equal orientations
@@ -677,11 +708,18 @@ impl Prepared {
                     let need_c =
                         (0..n1).any(|i| given_f[i].is_none() || given_f2[i].is_none() || given_f3[i].is_none());
                     let body = body_rests(&q, &c);
+                    let mut rest_runs = crate::orientation_rests::ClampedRuns::default();
                     let (fitted, fitted_c) = match (need_q, need_c) {
                         (true, true) => {
-                            let (r, c, inner) = spline_estimator::data_with_inner_knots(&param, &q, &c, &body, true);
+                            let (r, cd, inner) = spline_estimator::data_with_inner_knots(&param, &q, &c, &body, true);
                             inner_knots = inner;
-                            (r, c)
+                            rest_runs = crate::orientation_rests::clamped_runs(
+                                &param,
+                                &q,
+                                &body,
+                                spline_estimator::centre_jets(&param, &c, &body),
+                            );
+                            (r, cd)
                         }
                         (true, false) => (spline_estimator::rotation_data(&param, &q, &body), vec![None; n1]),
                         (false, true) => (vec![None; n1], spline_estimator::centre_data(&param, &c, &body)),
@@ -706,6 +744,14 @@ impl Prepared {
                         &mut rot,
                         &mut spline,
                         &mut fixed_phi,
+                    );
+                    take_clamped_runs(
+                        rest_runs,
+                        &[&given_u, &given_u2, &given_u3],
+                        &mut rot,
+                        &mut spline,
+                        &mut fixed_phi,
+                        &mut inner_knots,
                     );
                     // Where U is pinned, the paper's local polynomials through the given
                     // velocities (Example 4's estimator) give U^[2] and U^[3]: on curve (38) with

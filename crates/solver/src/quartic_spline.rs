@@ -51,6 +51,10 @@ pub struct QuarticSpline<const D: usize> {
     coef: Vec<[f64; D]>,
 }
 
+/// A condition of the KKT system besides interpolation: where its multiplier goes (the key
+/// of its ordering), its entries `(coefficient, weight)` and its right-hand side.
+type ConditionRow<const D: usize> = (f64, Vec<(usize, f64)>, [f64; D]);
+
 /// Why a spline cannot be fitted.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum FitError {
@@ -242,8 +246,31 @@ impl<const D: usize> QuarticSpline<D> {
         reference: impl Fn(usize) -> [[f64; D]; 5] + Sync,
         clamp: [usize; 2],
     ) -> Result<Self, FitError> {
+        if clamp[0] + clamp[1] > 3 {
+            return Err(FitError::TooFew);
+        }
+        Self::fit_with_jets(breaks, point, reference, clamp, [None, None])
+    }
+
+    /// [`QuarticSpline::fit_through`] that may also be **clamped to a jet** at an end:
+    /// `jets[j] = Some([D_1, D_2, D_3])` asks for `p^(k) = D_k`, `k = 1, 2, 3`, at end `j`
+    /// (rows `sum_a N^(k)_a(t) c_a = D_k` of the KKT system, each with its multiplier; at the
+    /// first breakpoint only `c_0 .. c_k` enter). An end takes a jet or a `clamp`, not both, and
+    /// all the conditions together may not exceed the coefficients the points leave free (`N + 4`
+    /// less the number of points: with a knot inside every interval, `N / 2 + 3`).
+    ///
+    /// # Errors
+    /// As [`QuarticSpline::fit_through`]; [`FitError::TooFew`] also when the conditions are too
+    /// many.
+    pub fn fit_with_jets(
+        breaks: &[f64],
+        point: impl Fn(usize) -> Option<[f64; D]>,
+        reference: impl Fn(usize) -> [[f64; D]; 5] + Sync,
+        clamp: [usize; 2],
+        jets: [Option<[[f64; D]; 3]>; 2],
+    ) -> Result<Self, FitError> {
         let n1 = breaks.len();
-        if n1 < 2 || clamp[0] > 2 || clamp[1] > 2 || clamp[0] + clamp[1] > 3 {
+        if n1 < 2 || clamp[0] > 2 || clamp[1] > 2 || (0..2).any(|j| jets[j].is_some() && clamp[j] > 0) {
             return Err(FitError::TooFew);
         }
         let given: Vec<(usize, [f64; D])> = (0..n1).filter_map(|i| point(i).map(|p| (i, p))).collect();
@@ -251,6 +278,10 @@ impl<const D: usize> QuarticSpline<D> {
             return Err(FitError::TooFew);
         }
         let n_given = given.len();
+        let conditions = clamp[0] + clamp[1] + 3 * jets.iter().filter(|j| j.is_some()).count();
+        if conditions + n_given > n1 + 3 {
+            return Err(FitError::TooFew);
+        }
         for i in 1..n1 {
             if !(breaks[i] > breaks[i - 1]) || !breaks[i].is_finite() {
                 return Err(FitError::NotIncreasing(i));
@@ -285,12 +316,27 @@ impl<const D: usize> QuarticSpline<D> {
             ));
         }
         // The clamps: rows `c_{j+1} - c_j = 0` for j = 0 (, 1) at the start and m - 2 (, m - 3)
-        // at the end.
-        let clamps: Vec<usize> = (0..clamp[0]).chain((0..clamp[1]).map(|k| m - 2 - k)).collect();
-        for (k, &j) in clamps.iter().enumerate() {
-            keys.push((j as f64 + 0.6, m + n_given + k));
+        // at the end; the jets: rows `sum_a N^(k)_a c_a = D_k` on the end span's coefficients.
+        // Each row: its key (where its multiplier goes), its entries and its right-hand side.
+        let mut rows: Vec<ConditionRow<D>> = Vec::new();
+        for j in (0..clamp[0]).chain((0..clamp[1]).map(|k| m - 2 - k)) {
+            rows.push((j as f64 + 0.6, vec![(j, -1.0), (j + 1, 1.0)], [0.0; D]));
         }
-        let total = m + n_given + clamps.len();
+        for (end, jet) in jets.iter().enumerate() {
+            let Some(jet) = jet else { continue };
+            let (s, x) = if end == 0 { (P, breaks[0]) } else { (n + P - 1, breaks[n]) };
+            let b = basis(&knots, s, x);
+            for k in 1..=3 {
+                let entries: Vec<(usize, f64)> =
+                    (0..=P).filter(|&a| b[k][a] != 0.0).map(|a| (s - P + a, b[k][a])).collect();
+                let key = if end == 0 { (k - 1) as f64 + 0.6 } else { (m - 1 - k) as f64 + 0.6 };
+                rows.push((key, entries, jet[k - 1]));
+            }
+        }
+        for (k, row) in rows.iter().enumerate() {
+            keys.push((row.0, m + n_given + k));
+        }
+        let total = m + n_given + rows.len();
         keys.sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut pos = vec![0usize; total];
         for (p, &(_, v)) in keys.iter().enumerate() {
@@ -318,8 +364,8 @@ impl<const D: usize> QuarticSpline<D> {
                 }
             }
         }
-        for (k, &j) in clamps.iter().enumerate() {
-            for c in [j, j + 1] {
+        for (k, row) in rows.iter().enumerate() {
+            for &(c, _) in &row.1 {
                 widen(pos[m + n_given + k], pos[c]);
                 widen(pos[c], pos[m + n_given + k]);
             }
@@ -384,12 +430,13 @@ impl<const D: usize> QuarticSpline<D> {
             }
             rhs[y] = given[i].1;
         }
-        for (k, &j) in clamps.iter().enumerate() {
+        for (k, (_, entries, d)) in rows.iter().enumerate() {
             let row = pos[m + n_given + k];
-            for (c, v) in [(j, -1.0), (j + 1, 1.0)] {
+            for &(c, v) in entries {
                 kkt.add(row, pos[c], v);
                 kkt.add(pos[c], row, v);
             }
+            rhs[row] = *d;
         }
         kkt.factor()?;
         let mut x = rhs;
@@ -626,6 +673,46 @@ mod tests {
         for clamp in [[2, 2], [3, 0]] {
             assert_eq!(QuarticSpline::<2>::fit_clamped(&breaks, &pts, r, clamp), Err(FitError::TooFew), "{clamp:?}");
         }
+    }
+
+    /// Clamped to jets at both ends, with a knot inside every interval (points at the
+    /// keyframes only): the jets hold, the points are interpolated, and a reference that
+    /// disagrees with the jets does not move them; too many conditions are refused.
+    #[test]
+    fn clamped_to_jets_at_both_ends() {
+        let keys = [0.0, 0.4, 1.1, 1.5];
+        let breaks: Vec<f64> =
+            (0..=6).map(|f| if f % 2 == 0 { keys[f / 2] } else { 0.5 * (keys[f / 2] + keys[f / 2 + 1]) }).collect();
+        let on = |l: usize, g: f64| breaks[l - 1] + (breaks[l] - breaks[l - 1]) * g;
+        let point = |f: usize| f.is_multiple_of(2).then(|| [breaks[f].sin(), breaks[f].cos()]);
+        let r = |l: usize| GAUSS_NODES.map(|g| [on(l, g).sin(), on(l, g).cos()]);
+        let jets = [Some([[1.0, -2.0], [0.5, 3.0], [-4.0, 1.0]]), Some([[0.0, 1.0], [2.0, 0.0], [0.0, -6.0]])];
+        let s = QuarticSpline::<2>::fit_with_jets(&breaks, point, r, [0, 0], jets).unwrap();
+        for (j, i) in [0, breaks.len() - 1].into_iter().enumerate() {
+            let jet = s.jet_at_break(i);
+            let want = jets[j].unwrap();
+            for k in 0..3 {
+                for d in 0..2 {
+                    assert!(
+                        (jet[k + 1][d] - want[k][d]).abs() < 1e-9 * (1.0 + want[k][d].abs()),
+                        "end {j} order {k}: {jet:?}"
+                    );
+                }
+            }
+        }
+        for f in (0..breaks.len()).step_by(2) {
+            let v = s.value(breaks[f]);
+            assert!((v[0] - breaks[f].sin()).abs() < 1e-12 && (v[1] - breaks[f].cos()).abs() < 1e-12, "{f}");
+        }
+        // Three intervals without inner knots leave 3 coefficients: two jets (6) are too many.
+        let pts: Vec<[f64; 2]> = keys.iter().map(|&x| [x.sin(), x.cos()]).collect();
+        let r3 = |l: usize| {
+            GAUSS_NODES.map(|g| {
+                let x = keys[l - 1] + (keys[l] - keys[l - 1]) * g;
+                [x.sin(), x.cos()]
+            })
+        };
+        assert_eq!(QuarticSpline::<2>::fit_with_jets(&keys, |i| Some(pts[i]), r3, [0, 0], jets), Err(FitError::TooFew));
     }
 
     /// Through points at some breakpoints only (knots at the others): a quartic as the points

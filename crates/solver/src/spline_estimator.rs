@@ -340,6 +340,67 @@ pub fn reference_rotations(t: &[f64], q: &[DVec4], run: (usize, usize)) -> Vec<[
     (1..=run.1 - run.0).map(|k| r(k).map(DVec4::from_array)).collect()
 }
 
+/// The runs of the orientations (between their rests).
+pub(crate) fn rotation_runs(q: &[DVec4]) -> Vec<(usize, usize)> {
+    rotation_rests(q).1
+}
+
+/// The spline of [`rotation_data`] on one run.
+pub(crate) fn rotation_spline(
+    t: &[f64],
+    q: &[DVec4],
+    run: (usize, usize),
+    body_rest: &[bool],
+) -> Option<QuarticSpline<4>> {
+    let pts: Vec<[f64; 4]> = q[run.0..=run.1].iter().copied().map(to4).collect();
+    let clamp = clamps(run, q.len(), body_rest);
+    QuarticSpline::fit_clamped(&t[run.0..=run.1], &pts, rotation_reference(t, q, run), clamp).ok()
+}
+
+/// The reference rotation of the run's segment `k` (1-based) at the parameters `nodes`.
+pub(crate) fn rotation_reference_at<'a>(
+    t: &'a [f64],
+    q: &'a [DVec4],
+    run: (usize, usize),
+) -> impl Fn(usize, [f64; 5]) -> [[f64; 4]; 5] + Sync + 'a {
+    move |k, nodes| {
+        let r = RotationWindow::new(q, run, k);
+        r.at(&lagrange_coefficients(t, r.window, nodes))
+    }
+}
+
+/// [`clamps`] for other modules.
+pub(crate) fn run_clamps(run: (usize, usize), n: usize, body_rest: &[bool]) -> [usize; 2] {
+    clamps(run, n, body_rest)
+}
+
+/// The splines of [`centre_data`], as `[c, c', c'', c''']` at a parameter `x` inside the
+/// interval ending at keyframe `l` (`[c_l, 0, 0, 0]` where the centre rests there).
+pub(crate) fn centre_jets(t: &[f64], c: &[DVec3], body_rest: &[bool]) -> impl Fn(usize, f64) -> [DVec3; 4] {
+    let (_, runs, corner) = centre_structure(c);
+    let fits: Vec<((usize, usize), Option<QuarticSpline<3>>)> = runs
+        .into_iter()
+        .map(|run| {
+            let pts: Vec<[f64; 3]> = c[run.0..=run.1].iter().map(|p| p.to_array()).collect();
+            let clamp = clamps(run, c.len(), body_rest);
+            let fit = QuarticSpline::fit_clamped(&t[run.0..=run.1], &pts, centre_reference(t, c, run, &corner), clamp);
+            (run, fit.ok())
+        })
+        .collect();
+    let c = c.to_vec();
+    move |l, x| {
+        for (run, fit) in &fits {
+            if run.0 < l
+                && l <= run.1
+                && let Some(s) = fit
+            {
+                return s.jet_on(l - run.0, x).map(DVec3::from_array);
+            }
+        }
+        [c[l], DVec3::ZERO, DVec3::ZERO, DVec3::ZERO]
+    }
+}
+
 /// The rests of the orientations and their runs.
 fn rotation_rests(q: &[DVec4]) -> (Vec<bool>, Vec<(usize, usize)>) {
     let same = |j: usize| crate::special::equal_orientations(q[j - 1], q[j]);
@@ -510,6 +571,9 @@ pub struct InnerKnot {
     pub q: [DVec4; 4],
     /// `[p, p', p'', p''']` of the centre part.
     pub c: [DVec3; 4],
+    /// Inserted whatever the interval's data are (a run clamped next to a rest of the
+    /// orientation alone, [`crate::orientation_rests`]: the knot is one of its conditions).
+    pub forced: bool,
 }
 
 /// The distance beyond which a segment of the spline through the keyframes alone gets a knot at
@@ -617,6 +681,7 @@ pub fn data_with_inner_knots(
                             param: 0.5 * (breaks[j] + breaks[j + 1]),
                             q: jet.map(|v| DVec4::new(v[0], v[1], v[2], v[3])),
                             c: jet.map(|v| DVec3::new(v[4], v[5], v[6])),
+                            forced: false,
                         });
                     }
                 }

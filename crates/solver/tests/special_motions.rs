@@ -638,11 +638,12 @@ fn hand_typed_turns_with_pauses_measured() {
     // The known gap (docs/special-motions.md), asserted at the level measured so that it cannot
     // grow unnoticed: without a rest at most 1 case in 155; with a pause of the whole body 6 of
     // the 245 with a rest (116 before the clamped spline and the subspace segments); with the
-    // centre sliding on through the pauses, 157 (178 before).
+    // centre sliding on through the pauses, 4 (178 before the subspace segments, 157 before the
+    // runs clamped to a planar jet next to those pauses, `orientation_rests`).
     assert!(bad_body.0 <= 1 && bad_orientation.0 <= 1, "{} / {} cases without a rest", bad_body.0, bad_orientation.0);
     assert!(bad_body.1 <= 6, "{} of {rest_body} cases with a pause of the whole body", bad_body.1);
     assert!(
-        bad_orientation.1 <= 157,
+        bad_orientation.1 <= 4,
         "{} of {rest_orientation} cases with a pause of the orientation",
         bad_orientation.1
     );
@@ -651,12 +652,24 @@ fn hand_typed_turns_with_pauses_measured() {
 /// The 400 cases of [`hand_typed_turns_with_pauses_measured`]; with `body_pause` the centre
 /// stays too where the orientation pauses (a pause of the whole body), otherwise it goes on to
 /// its random grid point. Returns the numbers of bad cases (a segment failing or `|q|^2 <
-/// 0.25`) without a rest and with one, and the number of cases with a rest.
+/// 0.25`) without a rest and with one, and the number of cases with a rest. With pauses of the
+/// orientation alone every case solved is also checked: the orientation constant during the
+/// rests to 1e-9 rad; and measured: the residual of (3) from the control points
+/// (`verify_candidate`: 6.7e-14), the cases with a G^3 jump of body points above 1e-8
+/// (`g3_jumps`: 39 of the 241 solved, at knots beside planar segments; before, 27 of the 88
+/// then solved; docs/special-motions.md) and the largest angular speed (45.5 rad/s; 19.0 over
+/// the 88).
 fn hand_typed(body_pause: bool) -> ((usize, usize), usize) {
     let mut rng = verify_common::Rng::new(5);
     let mut bad = 0;
     let (mut bad_rest, mut total_rest) = (0, 0);
     let mut worst_norm = f64::INFINITY;
+    // The largest angular speed (rad per second) over the good cases with a rest.
+    let mut fastest: f64 = 0.0;
+    let mut worst_rest = f64::INFINITY;
+    // Over the cases solved with pauses of the orientation alone: the largest residual of (3)
+    // from the control points, and the number of cases with a G^3 jump above 1e-8.
+    let (mut worst_residual, mut rough): (f64, usize) = (0.0, 0);
     for k in 0..400 {
         let n = 2 + (rng.range(0.0, 8.0) as usize).min(7);
         let mut e = [0.0f64; 3];
@@ -707,6 +720,34 @@ fn hand_typed(body_pause: bool) -> ((usize, usize), usize) {
             .filter(|x| x.1 < 0.25)
             .map(|(l, v)| (l, m.spherical().segments[l - 1].kind, m.data().spline[l - 1] && m.data().spline[l], v))
             .collect();
+        if !body_pause && fails.is_empty() && m.all_admissible() {
+            // Every case solved is checked as `rests_inside_general_motions_are_g3_and_admissible`
+            // checks its motions: the orientation constant during the rests, (3) from the
+            // control points at both ends of every segment that is not general, G^3 of body
+            // points at every interior knot.
+            let name = format!("hand-typed case {k}");
+            let drift = drift_during_rests(&m);
+            assert!(drift <= 1e-9, "{name}: the body turns by {drift:e} rad during a rest");
+            for s in &m.spherical().segments {
+                let v = verify_candidate(&m.data().segment_data(s.segment), s.candidate().unwrap());
+                worst_residual = worst_residual.max(v.max_residual());
+            }
+            let (w, _, _) = g3_jumps(&m, &body_points(), &name);
+            let jump = w.iter().fold(0.0f64, |a, &b| a.max(b));
+            if jump > 1e-8 {
+                rough += 1;
+            }
+            // The largest angular speed, by differences over 1e-6 of the motion's duration.
+            let (t0, t1) = m.time_range();
+            let dt = 1e-6 * (t1 - t0);
+            for i in 0..400 {
+                let t = t0 + (t1 - t0 - dt) * i as f64 / 399.0;
+                let w = rotation_distance(m.pose_at_time(t).rotation, m.pose_at_time(t + dt).rotation) / dt;
+                if rest && norm >= 0.25 {
+                    fastest = fastest.max(w);
+                }
+            }
+        }
         if !fails.is_empty() || norm < 0.25 {
             bad += 1;
             if rest {
@@ -716,11 +757,16 @@ fn hand_typed(body_pause: bool) -> ((usize, usize), usize) {
                 println!("case {k} ({n} keyframes, rest {rest}): failing {fails:?}, |q|^2 < 0.25 on {lows:?}");
             }
         }
+        if rest {
+            worst_rest = worst_rest.min(norm);
+        }
         total_rest += usize::from(rest);
     }
     println!(
         "hand-typed, pauses of the {}: {bad} of 400 with a failing segment or |q|^2 < 0.25 ({bad_rest} of the \
-         {total_rest} with a rest, {} of the {} without); smallest |q|^2 {worst_norm:.3e}",
+         {total_rest} with a rest, {} of the {} without); smallest |q|^2 {worst_norm:.3e} ({worst_rest:.3e} with a rest); largest angular speed \
+         of the good cases with a rest {fastest:.2} rad/s; residual of (3) {worst_residual:.1e}; {rough} solved \
+         cases with a G^3 jump above 1e-8",
         if body_pause { "whole body" } else { "orientation alone" },
         bad - bad_rest,
         400 - total_rest
@@ -823,9 +869,10 @@ fn drift_during_rests(m: &Motion) -> f64 {
 ///
 /// How: a run of keyframes ending at a pause of the whole body is fitted by the spline
 /// estimator clamped there (`p' = p'' = 0`, its jerk free), so its segment into the rest is the
-/// spline's own; a keyframe next to a rest of the orientation alone has data in the plane of the
-/// two (G^3 forces it), and the keyframe after it has data in the 3-space that plane leaves,
-/// solved by `subspace` (docs/special-motions.md).
+/// spline's own; next to a rest of the orientation alone G^3 forces the turning neighbour into
+/// the plane of its two orientations, and the run beyond is the spline estimator's clamped to
+/// a planar jet there, with knots inside its intervals (`orientation_rests`,
+/// docs/special-motions.md).
 #[test]
 fn rests_inside_general_motions_are_g3_and_admissible() {
     let o = [0.0; 3];
@@ -904,22 +951,24 @@ fn rests_inside_general_motions_are_g3_and_admissible() {
 
 /// A slide (the orientation resting, the centre moving), a quarter turn about z, a quarter turn
 /// about x: G^3 holds the turn out of the slide on the z axis to third order at keyframe 2, and
-/// no quartic leaves that axis for x within the stretch limit. The segment fails with a failure
-/// that says so and what to do; with the centre resting too (a pause of the whole body) the
-/// same orientations solve.
+/// no quartic leaves that axis for x within the stretch limit (the 3-space solve of `subspace`
+/// found only `phi -> 0`). The run from keyframe 2 is now the spline estimator's, clamped there
+/// to a planar jet with a knot inside each interval (`orientation_rests`): every segment is
+/// solved, with no near pole, the orientation constant during the slide and the body points G^3.
+/// With the centre resting too (a pause of the whole body) the same orientations solve.
 #[test]
-fn a_turn_onto_another_axis_after_a_slide_says_why_it_fails() {
+fn a_turn_onto_another_axis_after_a_slide_is_solved() {
     let x1 = [1.0, 0.0, 0.0];
     let slide = stepped(&[('z', 0.0, x1), ('z', 90.0, x1), ('x', 90.0, x1)]);
     let m = Motion::new(&slide).unwrap();
-    let s = &m.spherical().segments[2];
-    match s.status() {
-        Err(e @ g3motion_solver::SegmentFailure::NoSubspaceSolution { .. }) => {
-            assert_eq!(e.condition(), "(6)");
-            assert!(e.to_string().contains("let the centre rest with the orientation"), "{e}");
-        }
-        other => panic!("segment 3: {other:?}"),
-    }
+    assert_admissible(&m, "slide, z90, x90");
+    let norm = min_norm(&m);
+    let drift = drift_during_rests(&m);
+    let (w, _, _) = g3_jumps(&m, &body_points(), "slide, z90, x90");
+    println!("slide, z90, x90: kinds {:?}; |q|^2 {norm:.3}; drift {drift:.1e}; G^3 {w:?}", kinds(&m));
+    assert!(norm >= 0.25, "|q|^2 {norm}");
+    assert!(drift <= 1e-9, "drift {drift:e}");
+    assert!(w.iter().all(|x| *x <= 1e-8), "G^3 jumps {w:?}");
     let mut pause = slide.clone();
     pause.keyframes[1].c = pause.keyframes[0].c;
     let m = Motion::new(&pause).unwrap();
