@@ -34,7 +34,9 @@ use glam::{DVec3, DVec4};
 
 /// Whether a run next to a rest of the orientation alone starts at a point `X` inside the
 /// interval from the rest (the planar segment `R'–X` is then a part of that interval) rather
-/// than at the keyframe `K` after it. Always where no keyframe lies between two such rests.
+/// than at the keyframe `K` after it. Always where no keyframe lies between two such rests;
+/// at every rest it was measured worse (`hand_typed_turns_with_pauses_measured`: 48 of the 245
+/// cases with a pause of the orientation alone bad instead of 4).
 const SPLIT_EVERY_REST_INTERVAL: bool = false;
 
 /// A parameter the fit of [`clamped_runs`] interpolates: its keyframe (`None` for a point `X`
