@@ -13,22 +13,21 @@
 //! estimator's quartic spline, **clamped at `K` to a planar jet** `p(t_K) = Q_K`,
 //! `p^(k)(t_K) = D_k` ([`QuarticSpline::fit_with_jets`]), with a knot at the midpoint of every
 //! interval of the run (interpolation at the keyframes alone leaves three free coefficients,
-//! and a jet takes three). The jet is the spline's own through the whole run (`R'` included),
-//! projected onto `P`, with the speed rule of [`crate::prepare`] (at least the chord's speed
-//! along the geodesic away from the rest). Every segment after `K` is then the spline's own
+//! and a jet takes three). The jet is that of a planar quartic from the rest, at the pace of
+//! the spline's own jet through the whole run (`R'` included) projected onto `P`. Every segment after `K` is then the spline's own
 //! quartic (the linear construction with `lambda = 0`), `K` is G^3 because its data are shared,
-//! and the planar segment takes the jet as its data ([`planar_jet`] chooses it among the jets
-//! the planar quartics from the rest can have, keeping `|q|^2 >= 0.5` there). A run that ends
+//! and the planar segment takes the jet as its data ([`planar_jet`]: that of
+//! `Q_R + s^4 (Q_K - Q_R)`, whose `|q|^2 >= 0.5`, at the pace the spline's own jet suggests). A run that ends
 //! at such a rest is the mirror image, and a run between two such rests gets a jet at each end.
 //! Where no keyframe lies between the two rests (a keyframe `K` between two pauses would need
 //! data in two planes), the run starts instead at a point `X` inside the interval from the rest
 //! (its middle; a third where a single interval joins the two rests), `X` the unit value of
 //! the run's spline there: `R'–X` is the planar segment, `X` an inner knot with the planar jet.
 //! Measured on `hand_typed_turns_with_pauses_measured`: 157 of the 245 cases with a pause of
-//! the orientation alone had a failing segment or `|q|^2 < 0.25`, now 4.
+//! the orientation alone had a failing segment or `|q|^2 < 0.25`, now 3.
 
 use crate::quartic_spline::QuarticSpline;
-use crate::special::{REST_NORM, plane_basis, project};
+use crate::special::{plane_basis, project};
 use crate::spline_estimator::InnerKnot;
 use glam::{DVec3, DVec4};
 
@@ -36,7 +35,8 @@ use glam::{DVec3, DVec4};
 /// interval from the rest (the planar segment `R'–X` is then a part of that interval) rather
 /// than at the keyframe `K` after it. Always where no keyframe lies between two such rests;
 /// at every rest it was measured worse (`hand_typed_turns_with_pauses_measured`: 48 of the 245
-/// cases with a pause of the orientation alone bad instead of 4).
+/// cases with a pause of the orientation alone bad instead of 4, with the jets of an earlier
+/// [`planar_jet`]).
 const SPLIT_EVERY_REST_INTERVAL: bool = false;
 
 /// A parameter the fit of [`clamped_runs`] interpolates: its keyframe (`None` for a point `X`
@@ -187,49 +187,32 @@ pub fn clamped_runs(
 }
 
 /// The jet `[D_1, D_2, D_3]` at the keyframe `K` next to a rest `R` of the orientation alone
-/// (`h = t_K - t_R`, negative where the rest comes after `K`), closest to the `target` (the
-/// spline's own jet projected onto `P = span(Q_R, Q_K)`) among the jets of the planar quartics
-/// the rest allows. With `s` from the rest (0) to `K` (1), such a quartic is
+/// (`h = t_K - t_R`, negative where the rest comes after `K`), from the `target` (the spline's
+/// own jet projected onto `P = span(Q_R, Q_K)`). With `s` from the rest (0) to `K` (1), the
+/// planar quartics the rest allows are
 /// `q(s) = Q_R (b_0 + beta_1 b_1 + beta_2 b_2 + beta_3 b_3)(s) + s^4 Q_K` (Bernstein `b_i`;
-/// `B_0 .. B_3` on the line of `Q_R`, which (3) needs at the rest with zero data), and its jet
+/// `B_0 .. B_3` on the line of `Q_R`, which (3) needs at the rest with zero data), and the jet
 /// at `K` with `phi_{K,1} = sigma |h|`, `phi_{K,2} = phi_{K,3} = 0` and `lambda = 0` is
 /// `D_k = (±1 / (sigma |h|))^k q^(k)(1)`, with `q^(1)(1) = 4 (Q_K - beta_3 Q_R)`,
 /// `q^(2)(1) = 12 (Q_K - (2 beta_3 - beta_2) Q_R)` and
-/// `q^(3)(1) = 24 (Q_K - (3 beta_3 - 3 beta_2 + beta_1) Q_R)`.
-/// Writing `target_k = a_k Q_K + b_k Q_R`, `sigma` matches `a_1` (on the planar construction's
-/// grid `4^(j/12)`, `|j| <= 12`, so that it finds this quartic) and the `beta` match
-/// `b_1 .. b_3`; they are drawn towards `beta = 1` (`q = Q_R + s^4 (Q_K - Q_R)`, whose
-/// `|q|^2 >= (1 + <Q_R, Q_K>) / 2 >= 0.5`) until `|q|^2 >=` [`REST_NORM`] on 33 points with the
-/// speed at `K` leaving the rest (`beta_3 > 0`).
+/// `q^(3)(1) = 24 (Q_K - (3 beta_3 - 3 beta_2 + beta_1) Q_R)`: every jet in `P` is one of them.
+/// Taken: `beta = 1`, `q = Q_R + s^4 (Q_K - Q_R)`, whose `|q|^2 >= (1 + <Q_R, Q_K>) / 2 >= 0.5`
+/// (sign-aligned keyframes), and `sigma` from the coefficient `a_1` of `Q_K` in `target_1 =
+/// a_1 Q_K + b_1 Q_R` (`4 / (sigma |h|) = ±a_1`; 4 where `±a_1 <= 0`), on the planar
+/// construction's grid `4^(j/12)`, `|j| <= 12`, so that it finds this very quartic.
+/// (Measured on `hand_typed_turns_with_pauses_measured`, against 3 of 245 bad cases, 20 with a
+/// G^3 jump above 1e-8 and 53.1 rad/s at most: `sigma = 1`, 33 bad and 260 rad/s; the `beta`
+/// too fitted to `b_1 .. b_3`, drawn towards 1 until `|q|^2 >= 0.5`, 4 bad, 39 and 45.5 rad/s.)
 pub fn planar_jet(qr: DVec4, qk: DVec4, h: f64, target: [DVec4; 3]) -> [DVec4; 3] {
     let sign = h.signum();
     let h = h.abs();
     let c = qk.dot(qr);
-    let det = 1.0 - c * c;
-    let coords = |x: DVec4| {
-        let (p, r) = (x.dot(qk), x.dot(qr));
-        ((p - c * r) / det, (r - c * p) / det)
-    };
-    let (a1, _) = coords(target[0]);
+    // The coefficient of Q_K in target_1 (Q_R, Q_K independent: a plane exists).
+    let a1 = (target[0].dot(qk) - c * target[0].dot(qr)) / (1.0 - c * c);
     let raw = if sign * a1 > 0.0 { 4.0 / (h * sign * a1) } else { 4.0 };
     let step = (12.0 * raw.clamp(0.25, 4.0).ln() / 4f64.ln()).round();
     let sigma = 4f64.powf(step / 12.0);
-    let g: [f64; 3] = core::array::from_fn(|k| coords(target[k]).1 * (sigma * h * sign).powi(k as i32 + 1));
-    let b3 = -g[0] / 4.0;
-    let b2 = g[1] / 12.0 + 2.0 * b3;
-    let b1 = -g[2] / 24.0 + 3.0 * b2 - 3.0 * b3;
-    let mut beta = [1.0; 3];
-    for tau in [1.0, 0.75, 0.5, 0.25, 0.125, 0.0] {
-        beta = [b1, b2, b3].map(|b| 1.0 + tau * (b - 1.0));
-        let cp = [qr, qr * beta[0], qr * beta[1], qr * beta[2], qk];
-        let low =
-            (0..=32).map(|i| crate::bezier::eval(&cp, i as f64 / 32.0).length_squared()).fold(f64::INFINITY, f64::min);
-        if low >= REST_NORM && beta[2] > 0.0 {
-            break;
-        }
-    }
-    let [b1, b2, b3] = if beta[2] > 0.0 { beta } else { [1.0; 3] };
-    let d = [(qk - qr * b3) * 4.0, (qk - qr * (2.0 * b3 - b2)) * 12.0, (qk - qr * (3.0 * b3 - 3.0 * b2 + b1)) * 24.0];
+    let d = qk - qr;
     let f = sign / (sigma * h);
-    [d[0] * f, d[1] * (f * f), d[2] * (f * f * f)]
+    [d * (4.0 * f), d * (12.0 * f * f), d * (24.0 * f * f * f)]
 }

@@ -638,12 +638,12 @@ fn hand_typed_turns_with_pauses_measured() {
     // The known gap (docs/special-motions.md), asserted at the level measured so that it cannot
     // grow unnoticed: without a rest at most 1 case in 155; with a pause of the whole body 6 of
     // the 245 with a rest (116 before the clamped spline and the subspace segments); with the
-    // centre sliding on through the pauses, 4 (178 before the subspace segments, 157 before the
+    // centre sliding on through the pauses, 3 (178 before the subspace segments, 157 before the
     // runs clamped to a planar jet next to those pauses, `orientation_rests`).
     assert!(bad_body.0 <= 1 && bad_orientation.0 <= 1, "{} / {} cases without a rest", bad_body.0, bad_orientation.0);
     assert!(bad_body.1 <= 6, "{} of {rest_body} cases with a pause of the whole body", bad_body.1);
     assert!(
-        bad_orientation.1 <= 4,
+        bad_orientation.1 <= 3,
         "{} of {rest_orientation} cases with a pause of the orientation",
         bad_orientation.1
     );
@@ -655,10 +655,10 @@ fn hand_typed_turns_with_pauses_measured() {
 /// 0.25`) without a rest and with one, and the number of cases with a rest. With pauses of the
 /// orientation alone every case solved is also checked: the orientation constant during the
 /// rests to 1e-9 rad; and measured: the residual of (3) from the control points
-/// (`verify_candidate`: 6.7e-14), the cases with a G^3 jump of body points above 1e-8
-/// (`g3_jumps`: 39 of the 241 solved, at knots beside planar segments; before, 27 of the 88
-/// then solved; docs/special-motions.md) and the largest angular speed (45.5 rad/s; 19.0 over
-/// the 88).
+/// (`verify_candidate`: 7.1e-13), the cases with a G^3 jump of body points above 1e-8
+/// (`g3_jumps`: 19 of the 400, at knots beside planar segments; before, 27 of the cases then
+/// solved; docs/special-motions.md) and the largest angular speed (53.1 rad/s; 19.0 over the
+/// cases good before).
 fn hand_typed(body_pause: bool) -> ((usize, usize), usize) {
     let mut rng = verify_common::Rng::new(5);
     let mut bad = 0;
