@@ -119,7 +119,10 @@ fn check_names_planar_and_constant_segments() {
     let text = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(0), "{text}");
     assert!(text.contains("segment 1: constant (rest), admissible; phi linear, h = "), "{text}");
-    assert!(text.contains("segment 2: planar (turn about one axis), admissible"), "{text}");
+    // The turn out of the rest: the planar segment from the rest to a third of the interval, then
+    // the spline clamped to its jet there (inner knots, `orientation_rests.rs`), planar too.
+    assert!(text.contains("segment 2 (interval 2, piece 1 of 3): planar (turn about one axis), admissible"), "{text}");
+    assert!(text.contains("segment 4 (interval 2, piece 3 of 3): planar (turn about one axis), admissible"), "{text}");
     let out = run(&["solve", p.to_str().unwrap()]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["segments"][0]["kind"], "constant");

@@ -155,7 +155,10 @@ fn a_rest_with_rotation_data_fails_and_names_its_kind() {
     assert_eq!(doc.segments[0].condition, Some("(3)"));
     assert_eq!(doc.failing_summary(), "1 constant (3)");
     assert!(h.query_by_label("Segment 1: constant (rest), FAILS — (3)").is_some());
-    assert!(h.query_by_label("Segment 2: planar, admissible").is_some());
+    // The turn out of the rest, in three planar pieces (inner knots, `orientation_rests.rs`).
+    for piece in ["2a", "2b", "2c"] {
+        assert!(h.query_by_label(&format!("Segment {piece}: planar, admissible")).is_some(), "{piece}");
+    }
     assert!(h.query_by_label("segment 1 constant (3) fails").is_some());
     let note = &h.state().document().knot_notes(0)[0];
     assert!(

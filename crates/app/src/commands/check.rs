@@ -11,17 +11,27 @@ use std::path::Path;
 use std::process::ExitCode;
 
 /// How the report names segment `s`: "segment 5", and where the spline estimator gave its
-/// keyframe interval an inner knot, which half: "segment 5 (interval 3, first half)".
+/// keyframe interval inner knots, which piece: "segment 5 (interval 3, first half)", "segment 7
+/// (interval 3, piece 2 of 3)".
 fn name(solution: &Solution, s: &SegmentOut) -> String {
-    let halves: Vec<usize> = solution.segments.iter().filter(|x| x.interval == s.interval).map(|x| x.segment).collect();
-    match halves[..] {
+    let pieces: Vec<usize> = solution.segments.iter().filter(|x| x.interval == s.interval).map(|x| x.segment).collect();
+    match pieces[..] {
+        [_] | [] => format!("segment {}", s.segment),
         [first, _] => format!(
             "segment {} (interval {}, {} half)",
             s.segment,
             s.interval,
             if s.segment == first { "first" } else { "second" }
         ),
-        _ => format!("segment {}", s.segment),
+        [first, ..] => {
+            format!(
+                "segment {} (interval {}, piece {} of {})",
+                s.segment,
+                s.interval,
+                s.segment - first + 1,
+                pieces.len()
+            )
+        }
     }
 }
 

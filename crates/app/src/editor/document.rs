@@ -26,8 +26,8 @@ pub struct SegmentStatus {
     /// The keyframe interval it lies in, 1-based: `segment` itself unless an inner knot of the
     /// spline estimator comes before it (`g3motion_solver::inner_knots`).
     pub interval: usize,
-    /// Its name in the segment list and the status bar: the interval, "3", or its half where
-    /// the interval has an inner knot, "3a" and "3b".
+    /// Its name in the segment list and the status bar: the interval, "3", or its piece where
+    /// the interval has inner knots, "3a", "3b" (and "3c", ... where it has several).
     pub label: String,
     /// Which construction solved it: the general one of Section 4, planar or constant.
     pub kind: SegmentKind,
@@ -170,10 +170,12 @@ impl Document {
             .map(|s| {
                 let violated = s.theorems.map(|t| t.violated()).unwrap_or_default();
                 let iv = pieces(s.interval);
+                // The pieces of an interval with inner knots: a, b, c, ... in order.
                 let label = if iv.start() == iv.end() {
                     s.interval.to_string()
                 } else {
-                    format!("{}{}", s.interval, if s.segment == *iv.start() { "a" } else { "b" })
+                    let piece = s.segment.saturating_sub(*iv.start()).min(25) as u8;
+                    format!("{}{}", s.interval, char::from(b'a' + piece))
                 };
                 SegmentStatus {
                     segment: s.segment,
