@@ -604,7 +604,7 @@ pub const SPLIT_DISTANCE: f64 = 1e-7;
 /// a polynomial through more of them overshoots more between them).
 pub const NOISY_WINDOW: usize = 4;
 
-/// The alternation ([`alternation`]) below which a run's deviations from the reference are the
+/// The alternation (`alternation`: the midpoint deviations of consecutive segments, correlated) below which a run's deviations from the reference are the
 /// undamped mode. Measured (the torque-free body with noise of 1e-5 to 1e-3 at 33 to 801
 /// keyframes): -0.94 to -0.998. Clean data: the smooth benchmark motion at h = 1, -0.96 (where
 /// the inner knots lower the error from 3.6e-2 to 1.4e-2 rad); at h = 0.5, -0.62 and at
