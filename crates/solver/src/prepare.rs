@@ -719,7 +719,10 @@ impl Prepared {
                             let split = !project.algorithm1 || project.u3_rule == U3Mode::Repair;
                             let (r, cd, inner) = spline_estimator::data_with_inner_knots(&param, &q, &c, &body, split);
                             inner_knots = inner;
-                            if split {
+                            // Only with a rest of the orientation alone (the centre moving):
+                            // the centres' jets are a fit of their own.
+                            let rest = logmap::rests(n1, |j| equal_orientations(q[j - 1], q[j]));
+                            if split && (0..n1).any(|i| rest[i] && !body[i]) {
                                 rest_runs = crate::orientation_rests::clamped_runs(
                                     &param,
                                     &q,
