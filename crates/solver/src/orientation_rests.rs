@@ -115,7 +115,7 @@ pub fn clamped_runs(
         if nodes.len() < 2 || (open[0] && first.3.is_none()) || (open[1] && last.3.is_none()) {
             continue;
         }
-        let mut clamp = crate::spline_estimator::run_clamps(run, n1, body_rest);
+        let mut clamp = crate::spline_estimator::clamps(run, n1, body_rest);
         for j in 0..2 {
             if open[j] {
                 clamp[j] = 0;

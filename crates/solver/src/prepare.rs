@@ -710,6 +710,7 @@ impl Prepared {
                     let need_c =
                         (0..n1).any(|i| given_f[i].is_none() || given_f2[i].is_none() || given_f3[i].is_none());
                     let body = body_rests(&q, &c);
+                    let rest = logmap::rests(n1, |j| equal_orientations(q[j - 1], q[j]));
                     let mut rest_runs = crate::orientation_rests::ClampedRuns::default();
                     let (fitted, fitted_c) = match (need_q, need_c) {
                         (true, true) => {
@@ -721,7 +722,6 @@ impl Prepared {
                             inner_knots = inner;
                             // Only with a rest of the orientation alone (the centre moving):
                             // the centres' jets are a fit of their own.
-                            let rest = logmap::rests(n1, |j| equal_orientations(q[j - 1], q[j]));
                             if split && (0..n1).any(|i| rest[i] && !body[i]) {
                                 rest_runs = crate::orientation_rests::clamped_runs(
                                     &param,
@@ -769,7 +769,6 @@ impl Prepared {
                     // exact U they are within 1.5e-3 rad at every spacing, the log map's windows
                     // 2.8 rad at h = 1 and 3e-3 at h = 1/32.
                     let u_all: Vec<DVec4> = (0..n1).map(|i| given_u[i].unwrap_or(rot[i][0])).collect();
-                    let rest = logmap::rests(n1, |j| equal_orientations(q[j - 1], q[j]));
                     for i in 0..n1 {
                         if given_u[i].is_some() && !rest[i] {
                             let (e2, e3) = estimate::curvature_quaternions(&param, &q, &u_all, i);

@@ -207,10 +207,8 @@ fn rotation_reference<'a>(
     q: &'a [DVec4],
     run: (usize, usize),
 ) -> impl Fn(usize) -> [[f64; 4]; 5] + Sync + 'a {
-    move |k| {
-        let r = RotationWindow::new(q, run, k);
-        r.at(&lagrange_coefficients(t, r.window, nodes_on(t, run.0 + k)))
-    }
+    let at = rotation_reference_at(t, q, run);
+    move |k| at(k, nodes_on(t, run.0 + k))
 }
 
 /// Segment `k`'s window of the reference rotation: its chart `Q_c`, its keyframes and their
@@ -386,24 +384,11 @@ pub(crate) fn rotation_reference_at<'a>(
     }
 }
 
-/// [`clamps`] for other modules.
-pub(crate) fn run_clamps(run: (usize, usize), n: usize, body_rest: &[bool]) -> [usize; 2] {
-    clamps(run, n, body_rest)
-}
-
 /// The splines of [`centre_data`], as `[c, c', c'', c''']` at a parameter `x` inside the
 /// interval ending at keyframe `l` (`[c_l, 0, 0, 0]` where the centre rests there).
 pub(crate) fn centre_jets(t: &[f64], c: &[DVec3], body_rest: &[bool]) -> impl Fn(usize, f64) -> [DVec3; 4] {
     let (_, runs, corner) = centre_structure(c);
-    let fits: Vec<((usize, usize), Option<QuarticSpline<3>>)> = runs
-        .into_iter()
-        .map(|run| {
-            let pts: Vec<[f64; 3]> = c[run.0..=run.1].iter().map(|p| p.to_array()).collect();
-            let clamp = clamps(run, c.len(), body_rest);
-            let fit = QuarticSpline::fit_clamped(&t[run.0..=run.1], &pts, centre_reference(t, c, run, &corner), clamp);
-            (run, fit.ok())
-        })
-        .collect();
+    let fits = centre_splines(t, c, &runs, &corner, body_rest);
     let c = c.to_vec();
     move |l, x| {
         for (run, fit) in &fits {
@@ -514,7 +499,7 @@ fn store_with<const D: usize, V: Default>(
 ///   interpolation alone, whose alternating mode `c_j = (-1)^j` is not damped);
 /// - both, on one segment: none; the caller's jerk rule gives that turn its shape
 ///   (`prepare::start_from_rest_with_jerk`).
-fn clamps((a, b): (usize, usize), n: usize, body_rest: &[bool]) -> [usize; 2] {
+pub(crate) fn clamps((a, b): (usize, usize), n: usize, body_rest: &[bool]) -> [usize; 2] {
     match (a > 0 && body_rest[a], b + 1 < n && body_rest[b]) {
         (true, true) if b - a >= 2 => [1, 1],
         (true, true) => [0, 0],
@@ -534,9 +519,8 @@ pub fn rotation_data(t: &[f64], q: &[DVec4], body_rest: &[bool]) -> Vec<Option<[
     let (rest, runs) = rotation_rests(q);
     let mut out = vec![None; q.len()];
     for run in runs {
-        let pts: Vec<[f64; 4]> = q[run.0..=run.1].iter().copied().map(to4).collect();
-        let clamp = clamps(run, q.len(), body_rest);
-        if let Ok(spline) = QuarticSpline::fit_clamped(&t[run.0..=run.1], &pts, rotation_reference(t, q, run), clamp) {
+        if let Some(spline) = rotation_spline(t, q, run, body_rest) {
+            let clamp = clamps(run, q.len(), body_rest);
             store(&spline, run, &rest, clamp, &mut out, |v| DVec4::from_array(*v));
         }
     }
@@ -549,15 +533,32 @@ pub fn rotation_data(t: &[f64], q: &[DVec4], body_rest: &[bool]) -> Vec<Option<[
 pub fn centre_data(t: &[f64], c: &[DVec3], body_rest: &[bool]) -> Vec<Option<[DVec3; 3]>> {
     let (rest, runs, corner) = centre_structure(c);
     let mut out = vec![None; c.len()];
-    for run in runs {
-        let pts: Vec<[f64; 3]> = c[run.0..=run.1].iter().map(|p| p.to_array()).collect();
-        let clamp = clamps(run, c.len(), body_rest);
-        let fit = QuarticSpline::fit_clamped(&t[run.0..=run.1], &pts, centre_reference(t, c, run, &corner), clamp);
-        if let Ok(spline) = fit {
-            store(&spline, run, &rest, clamp, &mut out, |v| DVec3::from_array(*v));
+    for (run, fit) in centre_splines(t, c, &runs, &corner, body_rest) {
+        if let Some(spline) = fit {
+            store(&spline, run, &rest, clamps(run, c.len(), body_rest), &mut out, |v| DVec3::from_array(*v));
         }
     }
     out
+}
+
+/// The spline of [`centre_data`] on each of the centres' `runs` (`None` where its parameters do
+/// not increase).
+#[allow(clippy::type_complexity)]
+fn centre_splines(
+    t: &[f64],
+    c: &[DVec3],
+    runs: &[(usize, usize)],
+    corner: &[bool],
+    body_rest: &[bool],
+) -> Vec<((usize, usize), Option<QuarticSpline<3>>)> {
+    runs.iter()
+        .map(|&run| {
+            let pts: Vec<[f64; 3]> = c[run.0..=run.1].iter().map(|p| p.to_array()).collect();
+            let clamp = clamps(run, c.len(), body_rest);
+            let fit = QuarticSpline::fit_clamped(&t[run.0..=run.1], &pts, centre_reference(t, c, run, corner), clamp);
+            (run, fit.ok())
+        })
+        .collect()
 }
 
 /// [`rotation_data`] and [`centre_data`] at once. Where the orientations and the centres have

@@ -31,6 +31,19 @@ fn smallest_norm(m: &Motion) -> f64 {
     m.segments().iter().filter_map(|s| s.norm_minimum()).map(|(_, v)| v).fold(f64::INFINITY, f64::min)
 }
 
+/// The largest rotation angle and centre distance of `m` from the rigid body at every one of its
+/// samples, at equal times.
+fn body_errors(m: &Motion, body: &RigidBody) -> (f64, f64) {
+    let (mut rot, mut pos) = (0.0f64, 0.0f64);
+    for (i, q) in body.q.iter().enumerate() {
+        let t = i as f64 * body.dt;
+        let p = m.pose_at_time(t);
+        rot = rot.max(angle(p.rotation, *q));
+        pos = pos.max((p.translation - RigidBody::centre(t)).length());
+    }
+    (rot, pos)
+}
+
 /// The rigid body at 9, 17, 33, 65 and 129 keyframes: errors at equal times (at every sample the
 /// keyframes do not contain) fall with an observed order of at least 4, and the centre error
 /// stays below 1e-3 of the path's extent.
@@ -42,13 +55,7 @@ fn rigid_body_from_poses_converges_at_order_four_or_more() {
         let m = Motion::new(&body.project(stride)).unwrap();
         assert!(m.all_admissible(), "stride {stride}");
         assert!(smallest_norm(&m) >= 0.25, "stride {stride}: |q|^2 {}", smallest_norm(&m));
-        let (mut rot, mut pos) = (0.0f64, 0.0f64);
-        for (i, q) in body.q.iter().enumerate() {
-            let t = i as f64 * body.dt;
-            let p = m.pose_at_time(t);
-            rot = rot.max(angle(p.rotation, *q));
-            pos = pos.max((p.translation - RigidBody::centre(t)).length());
-        }
+        let (rot, pos) = body_errors(&m, &body);
         println!("{} keyframes: rotation {rot:.3e} rad, centre {pos:.3e}", body.q.len() / stride + 1);
         rows.push((rot, pos));
     }
@@ -316,13 +323,7 @@ fn noisy_samples_are_followed_not_amplified() {
         assert!(norm >= 0.9, "{n} keyframes: |q|^2 {norm}");
         let inner = m.data().inner.iter().filter(|&&x| x).count();
         assert_eq!(inner, n - 1, "{n} keyframes: inner knots");
-        let (mut rot, mut pos) = (0.0f64, 0.0f64);
-        for (i, q) in body.q.iter().enumerate() {
-            let t = i as f64 * body.dt;
-            let p = m.pose_at_time(t);
-            rot = rot.max(angle(p.rotation, *q));
-            pos = pos.max((p.translation - RigidBody::centre(t)).length());
-        }
+        let (rot, pos) = body_errors(&m, &body);
         let points = [DVec3::new(0.5, 0.25, 0.125), DVec3::new(-0.3, 0.7, 0.2)];
         let (g3, compared, _) = verify_common::g3_jumps(&m, &points, "noisy body");
         println!(
