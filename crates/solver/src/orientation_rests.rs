@@ -39,6 +39,10 @@ use glam::{DVec3, DVec4};
 /// [`planar_jet`]).
 const SPLIT_EVERY_REST_INTERVAL: bool = false;
 
+/// The distance `|p / |p| - r|` between a clamped run's spline and its reference (about half
+/// the angle, in radians) beyond which [`clamped_runs`] tries more knots per interval.
+const WILD_DISTANCE: f64 = 0.05;
+
 /// A parameter the fit of [`clamped_runs`] interpolates: its keyframe (`None` for a point `X`
 /// inside an interval from a rest), its value and, at an end next to a rest, its planar jet.
 type Node = (f64, Option<usize>, DVec4, Option<[DVec4; 3]>);
@@ -125,32 +129,60 @@ pub fn clamped_runs(
         // Knots per interval: the fewest that leave the reference at least one coefficient
         // (interpolation leaves `n per + 3`, a jet takes 3, a body rest 2).
         let conditions = clamp[0] + clamp[1] + 3 * usize::from(open[0]) + 3 * usize::from(open[1]);
-        let Some(per) = (1..=4).find(|p| n * p + 3 > conditions) else { continue };
-        let fine: Vec<f64> = (0..=n * (per + 1))
-            .map(|f| {
-                let (j, r) = (f / (per + 1), f % (per + 1));
-                if r == 0 {
-                    nodes[j].0
-                } else {
-                    nodes[j].0 + (nodes[j + 1].0 - nodes[j].0) * r as f64 / (per + 1) as f64
-                }
-            })
-            .collect();
+        let Some(fewest) = (1..=4).find(|p| n * p + 3 > conditions) else { continue };
         // The keyframe interval (1-based) a parameter strictly inside one lies in.
         let interval = |x: f64| t.partition_point(|&s| s <= x).clamp(1, n1 - 1);
         let reference = crate::spline_estimator::rotation_reference_at(t, q, run);
-        let fit = QuarticSpline::<4>::fit_with_jets(
-            &fine,
-            |f| (f.is_multiple_of(per + 1)).then(|| nodes[f / (per + 1)].2.to_array()),
-            |f| {
+        // The fit with `per` knots inside each interval between nodes, and its breakpoints.
+        let fit_with = |per: usize| -> Option<(Vec<f64>, QuarticSpline<4>)> {
+            let fine: Vec<f64> = (0..=n * (per + 1))
+                .map(|f| {
+                    let (j, r) = (f / (per + 1), f % (per + 1));
+                    if r == 0 {
+                        nodes[j].0
+                    } else {
+                        nodes[j].0 + (nodes[j + 1].0 - nodes[j].0) * r as f64 / (per + 1) as f64
+                    }
+                })
+                .collect();
+            let spline = QuarticSpline::<4>::fit_with_jets(
+                &fine,
+                |f| (f.is_multiple_of(per + 1)).then(|| nodes[f / (per + 1)].2.to_array()),
+                |f| {
+                    let (x0, x1) = (fine[f - 1], fine[f]);
+                    let l = interval(0.5 * (x0 + x1));
+                    reference(l - a, crate::quartic_spline::GAUSS_NODES.map(|g| x0 + (x1 - x0) * g))
+                },
+                clamp,
+                [first.3.map(|j| j.map(|x| x.to_array())), last.3.map(|j| j.map(|x| x.to_array()))],
+            )
+            .ok()?;
+            Some((fine, spline))
+        };
+        // More knots where the fit with the fewest comes near the origin (|p|^2 < WILD_NORM) or
+        // strays from its reference by more than WILD_DISTANCE (a reversal or a half turn
+        // between keyframes, where interpolation and the jets leave the spline few free
+        // coefficients, and it whips around): the first fit that does neither, or the best
+        // (near the origin counts first, then the distance).
+        let mut best: Option<(f64, usize, Vec<f64>, QuarticSpline<4>)> = None;
+        for per in fewest..=fewest.max(4) {
+            let Some((fine, spline)) = fit_with(per) else { continue };
+            let dips = (1..=spline.segments())
+                .any(|k| !(crate::spline_estimator::smallest_norm(&spline, k) >= crate::spline_estimator::WILD_NORM));
+            let distance = largest_distance(&spline, &fine, |f, nodes| {
                 let (x0, x1) = (fine[f - 1], fine[f]);
-                let l = interval(0.5 * (x0 + x1));
-                reference(l - a, crate::quartic_spline::GAUSS_NODES.map(|g| x0 + (x1 - x0) * g))
-            },
-            clamp,
-            [first.3.map(|j| j.map(|x| x.to_array())), last.3.map(|j| j.map(|x| x.to_array()))],
-        );
-        let Ok(spline) = fit else { continue };
+                reference(interval(0.5 * (x0 + x1)) - a, nodes)
+            });
+            // The distance is at most 2 (unit quaternions): coming near the origin ranks first.
+            let rank = distance + if dips { 4.0 } else { 0.0 };
+            if best.as_ref().is_none_or(|b| rank < b.0) {
+                best = Some((rank, per, fine, spline));
+            }
+            if !dips && distance <= WILD_DISTANCE {
+                break;
+            }
+        }
+        let Some((_, per, fine, spline)) = best else { continue };
         for (f, &x) in fine.iter().enumerate() {
             let node = (f.is_multiple_of(per + 1)).then(|| nodes[f / (per + 1)]);
             let data = match node.and_then(|n| n.3) {
@@ -184,6 +216,27 @@ pub fn clamped_runs(
         ranges.push(((k0, m0), intervals));
     }
     ClampedRuns { data: out, inner, runs: ranges }
+}
+
+/// The largest `|p / |p| - r|` over the Gauss nodes of every segment `f` of `spline` (breakpoints
+/// `fine`), `r = reference(f, nodes)` the unit reference there (infinite where `p` is not
+/// finite).
+fn largest_distance(
+    spline: &QuarticSpline<4>,
+    fine: &[f64],
+    reference: impl Fn(usize, [f64; 5]) -> [[f64; 4]; 5],
+) -> f64 {
+    let mut worst: f64 = 0.0;
+    for f in 1..fine.len() {
+        let (x0, x1) = (fine[f - 1], fine[f]);
+        let nodes = crate::quartic_spline::GAUSS_NODES.map(|g| x0 + (x1 - x0) * g);
+        for (x, r) in nodes.iter().zip(reference(f, nodes)) {
+            let p = DVec4::from_array(spline.jet_on(f, *x)[0]);
+            let d = (p / p.length() - DVec4::from_array(r)).length();
+            worst = if d.is_nan() { f64::INFINITY } else { worst.max(d) };
+        }
+    }
+    worst
 }
 
 /// The jet `[D_1, D_2, D_3]` at the keyframe `K` next to a rest `R` of the orientation alone

@@ -643,9 +643,15 @@ pub fn data_with_inner_knots(
 ) -> (Vec<Option<[DVec4; 3]>>, Vec<Option<[DVec3; 3]>>, Vec<InnerKnot>) {
     let (rest_q, runs_q) = rotation_rests(q);
     let (rest_c, runs_c, corner) = centre_structure(c);
-    if runs_q != runs_c {
+    // Where the centres rest elsewhere than the orientations (a rest of the centre alone), the
+    // runs are the orientations': the fit in R^7 runs with the centre part zero (it then weighs
+    // nothing in the deviations), the centres are fitted on their own runs, and an inner knot
+    // takes their spline's jet at its parameter (C^3 there: not a knot of theirs).
+    let mixed = runs_q != runs_c;
+    if mixed && !split {
         return (rotation_data(t, q, body_rest), centre_data(t, c, body_rest), Vec::new());
     }
+    let centre_at = |i: usize| if mixed { DVec3::ZERO } else { c[i] };
     let (lo, hi) = c.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
     let extent = (hi - lo).max_element().max(f64::MIN_POSITIVE);
     let (mut rot, mut cen) = (vec![None; q.len()], vec![None; c.len()]);
@@ -653,7 +659,7 @@ pub fn data_with_inner_knots(
     for run in runs_q {
         let pts: Vec<[f64; 7]> = (run.0..=run.1)
             .map(|i| {
-                let (a, b) = (q[i].to_array(), c[i].to_array());
+                let (a, b) = (q[i].to_array(), centre_at(i).to_array());
                 [a[0], a[1], a[2], a[3], b[0], b[1], b[2]]
             })
             .collect();
@@ -669,7 +675,7 @@ pub fn data_with_inner_knots(
             let win_c = window_of(width, l, run, |_| true, |j| corner[j]);
             let coef_c = if win_c == r.window { coef_r } else { lagrange_coefficients(t, win_c, nodes) };
             let a = r.at(&coef_r);
-            let b = lagrange_apply(&coef_c, win_c, |j| c[j]).map(|v| v.to_array());
+            let b = lagrange_apply(&coef_c, win_c, centre_at).map(|v| v.to_array());
             core::array::from_fn(|g| {
                 let (a, b) = (a[g], b[g]);
                 [a[0], a[1], a[2], a[3], b[0], b[1], b[2]]
@@ -688,6 +694,8 @@ pub fn data_with_inner_knots(
             QuarticSpline::fit_clamped(breaks, &pts, |k| refs[k - 1], clamp).map(|s| {
                 let stray: Vec<bool> = if alternation(&s, &refs, extent) < ALTERNATING {
                     (1..=n).map(|k| strays(&s, k, &refs[k - 1], extent) && general(&s, k)).collect()
+                } else if (1..=n).any(|k| wild(&s, k)) {
+                    (1..=n).map(|k| general(&s, k)).collect()
                 } else {
                     vec![false; n]
                 };
@@ -731,6 +739,9 @@ pub fn data_with_inner_knots(
             &mut rot,
             rotation,
         );
+        if mixed {
+            continue;
+        }
         let mut next = 0;
         let centre = |v: &[f64; 7]| DVec3::new(v[4], v[5], v[6]);
         store_with(
@@ -749,6 +760,13 @@ pub fn data_with_inner_knots(
             &mut cen,
             centre,
         );
+    }
+    if mixed {
+        let jets = centre_jets(t, c, body_rest);
+        for k in &mut inner {
+            k.c = jets(k.interval, k.param);
+        }
+        cen = centre_data(t, c, body_rest);
     }
     (rot, cen, inner)
 }
@@ -837,6 +855,35 @@ fn general(s: &QuarticSpline<7>, k: usize) -> bool {
         [[1, 2, 3].map(|i| rotation(a[i])), [1, 2, 3].map(|i| rotation(b[i]))],
     );
     crate::special::is_general(&d)
+}
+
+/// The smallest `|p|^2` of a run's spline through the keyframes alone below which the run gets
+/// inner knots ([`data_with_inner_knots`]) whatever its alternation: a spline that leaves the
+/// unit sphere that far between keyframes (a chord of a 106° turn has `|p|^2 = 0.8` at its
+/// middle; the construction reproduces `p`, and the body then turns fast where `|p|` is small)
+/// follows three free coefficients, not its reference. Measured on the 20 random undersampled
+/// motions of `examples/default_mode.rs` (spacing up to 1.1, turns of up to 4 rad per unit): the
+/// 9 that it splits (|p|^2 down to 0.36 before, 0.93 after) come 1.0 to 5.2 times closer to
+/// the motion (largest error 2.8 rad -> 0.99 at worst), the largest angular speed 0.9 to 3 times
+/// lower; at 0.5 only 2 of them split. Smooth dense data stay far above it (`|p|^2 >= 0.999`).
+pub const WILD_NORM: f64 = 0.8;
+
+/// Whether segment `k` of the spline comes near the origin: `|p|^2 <` [`WILD_NORM`] at one of 17
+/// points.
+fn wild(s: &QuarticSpline<7>, k: usize) -> bool {
+    !(smallest_norm(s, k) >= WILD_NORM)
+}
+
+/// The smallest `|p|^2` of the orientation part (the first four components) of segment `k` of
+/// the spline, at 17 equally spaced points (NaN where the spline is not finite).
+pub(crate) fn smallest_norm<const D: usize>(s: &QuarticSpline<D>, k: usize) -> f64 {
+    let (a, b) = s.segment_span(k);
+    (0..=16)
+        .map(|i| {
+            let p = s.jet_on(k, a + (b - a) * i as f64 / 16.0)[0];
+            p[0] * p[0] + p[1] * p[1] + p[2] * p[2] + p[3] * p[3]
+        })
+        .fold(f64::INFINITY, |m, x| if x < m || x.is_nan() { x } else { m })
 }
 
 /// Whether segment `k` of the spline strays from its reference `r` (at the Gauss nodes) by more

@@ -17,8 +17,14 @@ use serde::Serialize;
 pub struct RationalBezier8 {
     /// The weights `w_k`: Bernstein coefficients of `r = ||q||^2`.
     pub weights: [f64; 9],
-    /// The control points `P_k` (the homogeneous coefficients divided by the weights).
+    /// The control points `P_k`: the numerator's coefficients divided by the weights. Where a
+    /// weight vanishes (a Bernstein coefficient of the positive `||q||^2` can), the control point
+    /// is at infinity and, by the homogeneous convention `(w_k P_k, w_k)`, the numerator's
+    /// coefficient itself (its direction) stands here.
     pub points: [DVec3; 9],
+    /// The numerator's Bernstein coefficients `w_k P_k` (the curve is evaluated from these and
+    /// the weights, never from `points`, so that a vanishing weight does no harm).
+    pub numerators: [DVec3; 9],
 }
 
 /// The Bernstein coefficients (degree 8) of `r = ||q||^2` for a quartic with control points
@@ -73,13 +79,13 @@ impl RationalBezier8 {
                 num[k] += vector_part(mul(mul(b[i], p), conj(b[j]))) * c;
             }
         }
-        let points = core::array::from_fn(|k| num[k] / weights[k]);
-        RationalBezier8 { weights, points }
+        let points = core::array::from_fn(|k| if weights[k] != 0.0 { num[k] / weights[k] } else { num[k] });
+        RationalBezier8 { weights, points, numerators: num }
     }
 
     /// The homogeneous coefficients `(w_k P_k, w_k)`.
     pub fn homogeneous(&self) -> [DVec4; 9] {
-        core::array::from_fn(|k| (self.points[k] * self.weights[k]).extend(self.weights[k]))
+        core::array::from_fn(|k| self.numerators[k].extend(self.weights[k]))
     }
 
     /// Derivatives 0..=3 at `t`: numerator and denominator in power form about the nearer end, then
@@ -118,6 +124,11 @@ pub struct CurveGeometry {
     /// `d kappa / dt = (b . b') / (|b| |p'|^3) - 3 |b| (p' . p'') / |p'|^5`, `b = p' x p''`,
     /// `b' = p' x p'''`.
     pub dkappa_ds: f64,
+    /// `d^3 p / d s^3 = -kappa^2 T + kappa' N + kappa tau B`, the third derivative in arc length
+    /// (well conditioned where `kappa` vanishes and `N`, `tau`, `kappa'` are not), from
+    /// `p''' = v'' T + 3 v v' p_ss + v^3 p_sss` with `v = |p'|`, `v' = p'' . T`,
+    /// `p_ss = (p'' - v' T) / v^2` and `v'' = (|p''|^2 + p' . p''') / v - (p' . p'')^2 / v^3`.
+    pub third_in_arc_length: DVec3,
 }
 
 impl CurveGeometry {
@@ -131,6 +142,11 @@ impl CurveGeometry {
         let torsion = if bl > 0.0 { b.dot(p3) / (bl * bl) } else { 0.0 };
         let db = p1.cross(p3);
         let dk_dt = if bl > 0.0 { b.dot(db) / (bl * v * v * v) } else { 0.0 } - 3.0 * bl * p1.dot(p2) / v.powi(5);
-        CurveGeometry { speed: v, tangent: p1 / v, curvature, torsion, dkappa_ds: dk_dt / v }
+        let tangent = p1 / v;
+        let dv = p2.dot(tangent);
+        let pss = (p2 - tangent * dv) / (v * v);
+        let ddv = (p2.length_squared() + p1.dot(p3)) / v - p1.dot(p2).powi(2) / (v * v * v);
+        let third_in_arc_length = (p3 - tangent * ddv - pss * (3.0 * v * dv)) / (v * v * v);
+        CurveGeometry { speed: v, tangent, curvature, torsion, dkappa_ds: dk_dt / v, third_in_arc_length }
     }
 }

@@ -197,7 +197,7 @@ fn c0_jump_would_be_detected() {
     let ph = DVec3::new(0.5, 0.25, 0.125);
     let a = m.segments()[0].trajectory(ph).unwrap();
     let mut b = m.segments()[1].trajectory(ph).unwrap();
-    b.points[3] += DVec3::splat(1e-3);
+    b.numerators[3] += DVec3::splat(1e-3);
     let left = CurveGeometry::new(&a.derivatives(1.0));
     let right = CurveGeometry::new(&b.derivatives(0.0));
     assert!((left.torsion - right.torsion).abs() > 1e-6);

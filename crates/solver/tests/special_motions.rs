@@ -15,7 +15,9 @@ use g3motion_solver::special::SegmentKind;
 use g3motion_solver::{Candidate, Keyframe, Motion, Project, SegmentData};
 use glam::{DQuat, DVec3, DVec4};
 use std::f64::consts::PI;
-use verify_common::{derivative_noise, end_derivatives, g3_jumps, lstsq, verify_candidate};
+use verify_common::{
+    derivative_noise, end_derivatives, g3_jumps, jet_with_errors, knot_jumps, lstsq, verify_candidate,
+};
 
 /// An exact motion: orientation (scalar-first, unit) and centre as functions of time.
 type Exact = Box<dyn Fn(f64) -> (DVec4, DVec3)>;
@@ -456,13 +458,10 @@ fn body_point_trajectories_are_g3_at_every_interior_knot() {
         if m.segment_count() > 1 {
             assert!(compared > 0, "{name}");
         }
-        // The pause's planar segments at the ends of the motion start from U = 0 with U^[2] != 0
-        // (the log-map estimator's cubic through collinear values with zero slope at the rest),
-        // need lambda up to 3.4e3 and lose about six digits in their third derivatives: their
-        // torsion and dkappa/ds jump by about 2e-6 (measured), not 1e-8. Asserted at the level
-        // measured so that it cannot grow unnoticed; docs/special-motions.md reports it.
-        let tol = if name == "pause" { 1e-5 } else { 1e-8 };
-        if !w.iter().all(|x| *x <= tol) {
+        // (The pause's planar segments need lambda up to 3.4e3 and carry their third derivatives
+        // to about ten digits: their Frenet torsion and dkappa/ds differed by 2e-6, within the
+        // rounding bound of those values, where g3_jumps measures G^3 by its definition.)
+        if !w.iter().all(|x| *x <= 1e-8) {
             failures.push(format!("{name}: {w:?}"));
         }
     }
@@ -477,6 +476,60 @@ fn body_point_trajectories_are_g3_at_every_interior_knot() {
         failures.push(format!("door axis: {w:?}"));
     }
     assert!(failures.is_empty(), "G^3 jumps above the tolerance: {failures:#?}");
+}
+
+/// The G^3 measure can fail: at every interior knot of the special motions (and a general
+/// motion from poses), the right-hand jet of each body point's trajectory is changed by
+/// `1e-7 |p'''|` in its third derivative, along the binormal (a torsion jump) and along the
+/// principal normal (a jump of kappa'); `knot_jumps` must report more than `1e-8` for each,
+/// and at most `1e-8` for the jets as they are.
+#[test]
+fn g3_measure_detects_a_jump_in_the_third_derivative() {
+    let mut motions: Vec<(&str, Project)> = special_motions().into_iter().map(|(n, p, _)| (n, p)).collect();
+    let mut rng = verify_common::Rng::new(9);
+    let general: Vec<Keyframe> = (0..6)
+        .map(|i| {
+            let v = DVec3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+            let q = axis_quat(v.normalize(), 0.3 * i as f64 + v.length());
+            Keyframe { time: Some(i as f64), ..Keyframe::pose(q.to_array(), (v * 2.0).to_array()) }
+        })
+        .collect();
+    motions.push(("general", Project { keyframes: general, ..Project::default() }));
+    let (mut knots, mut missed) = (0, Vec::new());
+    for (name, p) in motions {
+        let m = Motion::new(&p).unwrap();
+        for ph in body_points() {
+            let curves: Vec<_> = m.segments().iter().map(|s| s.trajectory(ph).unwrap()).collect();
+            let size = (0..curves.len())
+                .flat_map(|l| (0..=20).map(move |i| (l, i as f64 / 20.0)))
+                .map(|(l, t)| curves[l].eval(t))
+                .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| (lo.min(p), hi.max(p)));
+            let size = (size.1 - size.0).length();
+            for l in 1..curves.len() {
+                let ((dl, el), (dr, er)) = (jet_with_errors(&curves[l - 1], 1), jet_with_errors(&curves[l], 0));
+                if dl[1].length().min(dr[1].length()) < 1e-9 * size {
+                    continue;
+                }
+                knots += 1;
+                let clean = knot_jumps(&dl, &dr, &el, &er, size);
+                assert!(clean.iter().all(|x| *x <= 1e-8), "{name}, knot {l}: {clean:?}");
+                let t = dr[1].normalize();
+                let n = (dr[2] - t * dr[2].dot(t)).try_normalize().unwrap_or_else(|| t.any_orthonormal_vector());
+                let b = t.cross(n);
+                for (what, dir) in [("binormal", b), ("normal", n)] {
+                    let mut changed = dr;
+                    changed[3] += dir * (1e-7 * dr[3].length().max(dr[1].length().powi(3) / size.powi(2)));
+                    let e = knot_jumps(&dl, &changed, &el, &er, size);
+                    if !e.iter().any(|x| *x > 1e-8) {
+                        missed.push(format!("{name}, p^ {ph}, knot {l}, {what}: {e:?}"));
+                    }
+                }
+            }
+        }
+    }
+    println!("G^3 measure: {knots} knots, a change of 1e-7 in p''' missed at {} of {}", missed.len(), 2 * knots);
+    assert!(knots >= 40, "{knots}");
+    assert!(missed.is_empty(), "{missed:#?}");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -627,26 +680,19 @@ fn near_planar_segments_meet_condition_3_and_are_g3() {
 
 /// Hand-typed keyframes: Euler angles stepped by 30°, 45°, ±90° or 180° about one random axis
 /// per keyframe, a pause (the same orientation again) with probability 0.2, centres on a unit
-/// grid, with and without times; 400 cases of 2–9 keyframes. Measured, not yet solved: a pause
-/// next to a turn of 90° or more leaves the planar segment beside it with `|q|^2` down to
-/// 1e-2 and below, and a pause inside a general motion leaves its general neighbour without an
-/// admissible root (`docs/special-motions.md`, *Not covered yet*).
+/// grid, with and without times; 400 cases of 2–9 keyframes, with the centre pausing with the
+/// orientation (a pause of the whole body) and going on (a pause of the orientation alone).
+/// Every case has every segment admissible and `|q|^2 >= 0.25` (the smallest measured: 0.33
+/// and 0.50); with pauses of the orientation alone every case is G^3 to 1e-8 at every knot
+/// (`g3_jumps`) and turns at most 32.0 rad/s (measured; asserted at 35).
 #[test]
 fn hand_typed_turns_with_pauses_measured() {
-    let (bad_body, rest_body) = hand_typed(true);
-    let (bad_orientation, rest_orientation) = hand_typed(false);
-    // The known gap (docs/special-motions.md), asserted at the level measured so that it cannot
-    // grow unnoticed: without a rest at most 1 case in 155; with a pause of the whole body 6 of
-    // the 245 with a rest (116 before the clamped spline and the subspace segments); with the
-    // centre sliding on through the pauses, 3 (178 before the subspace segments, 157 before the
-    // runs clamped to a planar jet next to those pauses, `orientation_rests`).
-    assert!(bad_body.0 <= 1 && bad_orientation.0 <= 1, "{} / {} cases without a rest", bad_body.0, bad_orientation.0);
-    assert!(bad_body.1 <= 6, "{} of {rest_body} cases with a pause of the whole body", bad_body.1);
-    assert!(
-        bad_orientation.1 <= 3,
-        "{} of {rest_orientation} cases with a pause of the orientation",
-        bad_orientation.1
-    );
+    let (bad_body, _) = hand_typed(true);
+    let (bad_orientation, _) = hand_typed(false);
+    // Before the spline estimator split runs that come near the origin (7 bad cases with pauses
+    // of the whole body, 3 with pauses of the orientation alone): 0 and 0.
+    assert_eq!(bad_body, (0, 0), "cases without a rest, with one (pauses of the whole body)");
+    assert_eq!(bad_orientation, (0, 0), "cases without a rest, with one (pauses of the orientation alone)");
 }
 
 /// The 400 cases of [`hand_typed_turns_with_pauses_measured`]; with `body_pause` the centre
@@ -654,11 +700,9 @@ fn hand_typed_turns_with_pauses_measured() {
 /// its random grid point. Returns the numbers of bad cases (a segment failing or `|q|^2 <
 /// 0.25`) without a rest and with one, and the number of cases with a rest. With pauses of the
 /// orientation alone every case solved is also checked: the orientation constant during the
-/// rests to 1e-9 rad; and measured: the residual of (3) from the control points
-/// (`verify_candidate`: 7.1e-13), the cases with a G^3 jump of body points above 1e-8
-/// (`g3_jumps`: 19 of the 400, at knots beside planar segments; before, 27 of the cases then
-/// solved; docs/special-motions.md) and the largest angular speed (53.1 rad/s; 19.0 over the
-/// cases good before).
+/// rests to 1e-9 rad, G^3 of body points to 1e-8 at every knot (`g3_jumps`), the largest
+/// angular speed at most 35 rad/s (32.0 measured); and measured: the residual of (3) from the
+/// control points (`verify_candidate`: 6.5e-14).
 fn hand_typed(body_pause: bool) -> ((usize, usize), usize) {
     let mut rng = verify_common::Rng::new(5);
     let mut bad = 0;
@@ -761,6 +805,10 @@ fn hand_typed(body_pause: bool) -> ((usize, usize), usize) {
             worst_rest = worst_rest.min(norm);
         }
         total_rest += usize::from(rest);
+    }
+    if !body_pause {
+        assert_eq!(rough, 0, "solved cases with a G^3 jump above 1e-8");
+        assert!(fastest <= 35.0, "largest angular speed {fastest} rad/s");
     }
     println!(
         "hand-typed, pauses of the {}: {bad} of 400 with a failing segment or |q|^2 < 0.25 ({bad_rest} of the \

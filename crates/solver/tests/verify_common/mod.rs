@@ -8,7 +8,7 @@
 #![allow(dead_code)]
 
 use g3motion_solver::examples::curve38;
-use g3motion_solver::trajectory::CurveGeometry;
+use g3motion_solver::trajectory::{CurveGeometry, RationalBezier8};
 use g3motion_solver::{Candidate, Motion, Project, SegmentData};
 use glam::{DVec3, DVec4};
 
@@ -390,12 +390,133 @@ pub fn rel_diff(a: f64, b: f64) -> f64 {
 // ---------------------------------------------------------------------------------------------
 // G^3 of body-point trajectories.
 
+/// A trajectory's jet `[p, p', p'', p''']` at an end (`t = 0` or `1`) with a first-order bound
+/// of the rounding error of each derivative. The derivatives are those of
+/// `RationalBezier8::derivatives`: the homogeneous Bernstein coefficients `(w_k P_k, w_k)`
+/// differenced (`8!/(8-k)! Delta^k`), then `p = N / r`, `p' = (N' - p r') / r`, ... . Each
+/// coefficient is taken to carry [`COEFFICIENT_ULPS`] units of rounding relative to its size (it
+/// is a sum of products of control points), the differences the sum of their errors, and every
+/// step of the quotient rule its terms' errors plus four roundings of their magnitudes.
+pub fn jet_with_errors(c: &RationalBezier8, end: usize) -> ([DVec3; 4], [f64; 4]) {
+    let u = f64::EPSILON / 2.0;
+    let h = c.homogeneous();
+    let coef = |i: usize| if end == 0 { h[i] } else { h[8 - i] };
+    let sign: f64 = if end == 0 { 1.0 } else { -1.0 };
+    let binom = |k: usize, i: usize| {
+        [[1.0, 0.0, 0.0, 0.0], [1.0, 1.0, 0.0, 0.0], [1.0, 2.0, 1.0, 0.0], [1.0, 3.0, 3.0, 1.0]][k][i]
+    };
+    let falling = [1.0, 8.0, 56.0, 336.0];
+    let mut n = [DVec3::ZERO; 4];
+    let mut r = [0.0; 4];
+    let (mut dn, mut dr) = ([0.0; 4], [0.0; 4]);
+    for k in 0..4 {
+        let mut d = DVec4::ZERO;
+        let (mut mn, mut mr) = (0.0, 0.0);
+        for i in 0..=k {
+            let s = if (k - i) % 2 == 0 { 1.0 } else { -1.0 };
+            let ci = coef(i);
+            d += ci * (s * binom(k, i));
+            mn += binom(k, i) * ci.truncate().length();
+            mr += binom(k, i) * ci.w.abs();
+        }
+        let f = falling[k] * sign.powi(k as i32);
+        n[k] = d.truncate() * f;
+        r[k] = d.w * f;
+        dn[k] = falling[k] * mn * COEFFICIENT_ULPS * u;
+        dr[k] = falling[k] * mr * COEFFICIENT_ULPS * u;
+    }
+    let mut p = [DVec3::ZERO; 4];
+    let mut e = [0.0; 4];
+    for k in 0..4 {
+        let mut acc = n[k];
+        let (mut err, mut size) = (dn[k], n[k].length());
+        for j in 0..k {
+            let b = binom(k, j);
+            acc -= p[j] * (b * r[k - j]);
+            err += b * (e[j] * r[k - j].abs() + p[j].length() * dr[k - j]);
+            size += b * p[j].length() * r[k - j].abs();
+        }
+        p[k] = acc / r[0];
+        e[k] = (err + 4.0 * u * size) / r[0].abs() + p[k].length() * dr[0] / r[0].abs();
+    }
+    (p, e)
+}
+
+/// Units of rounding assumed in each homogeneous coefficient of a trajectory (a sum of up to 25
+/// products of three quaternions and the degree-elevated translation): 64.
+pub const COEFFICIENT_ULPS: f64 = 64.0;
+
+/// First-order bound of the error of the torsion `tau = (p' x p'') . p''' / |b|^2`
+/// (`b = p' x p''`) from a jet with absolute errors `e` ([`jet_with_errors`]):
+/// `|db| <= e_1 |p''| + |p'| e_2`, `dtau <= (|db| |p'''| + |b| e_3) / |b|^2 + 2 |tau| |db| / |b|`.
+pub fn torsion_rounding(d: &[DVec3; 4], e: &[f64; 4]) -> f64 {
+    let b = d[1].cross(d[2]);
+    let bl = b.length();
+    let tau = b.dot(d[3]) / (bl * bl);
+    let db = e[1] * d[2].length() + d[1].length() * e[2];
+    let err = (db * d[3].length() + bl * e[3]) / (bl * bl) + 2.0 * tau.abs() * db / bl;
+    if err.is_nan() { f64::INFINITY } else { err }
+}
+
+/// First-order bound of the error of `kappa' = b^ . b' / v^4 - 3 |b| (p' . p'') / v^6`
+/// (`b = p' x p''`, `b' = p' x p'''`, `v = |p'|`; [`CurveGeometry`]) from a jet with absolute
+/// errors `e`: with `|db| <= e_1 |p''| + |p'| e_2`, `|db'| <= e_1 |p'''| + |p'| e_3`,
+/// `|d(p' . p'')| <= e_1 |p''| + |p'| e_2`, `dv <= e_1`:
+/// `(|b'| |db| / |b| + |db'| + 4 |b^ . b'| dv / v) / v^4 + 3 (|db| |p' . p''| + |b| |d(p' . p'')|
+/// + 6 |b| |p' . p''| dv / v) / v^6`.
+pub fn dkappa_rounding(d: &[DVec3; 4], e: &[f64; 4]) -> f64 {
+    let v = d[1].length();
+    let b = d[1].cross(d[2]);
+    let bl = b.length();
+    let b1 = d[1].cross(d[3]);
+    let dot = d[1].dot(d[2]).abs();
+    let db = e[1] * d[2].length() + v * e[2];
+    let db1 = e[1] * d[3].length() + v * e[3];
+    let ddot = e[1] * d[2].length() + v * e[2];
+    let err = (b1.length() * db / bl + db1 + 4.0 * (b.dot(b1) / bl).abs() * e[1] / v) / v.powi(4)
+        + 3.0 * (db * dot + bl * ddot + 6.0 * bl * dot * e[1] / v) / v.powi(6);
+    if err.is_nan() { f64::INFINITY } else { err }
+}
+
+/// G^3 by its definition: how far the right-hand jet `[p, p', p'', p''']` at a knot is from a
+/// regular reparameterisation of the left-hand one, `p'_R = a p'_L`,
+/// `p''_R = a^2 p''_L + b p'_L`, `p'''_R = a^3 p'''_L + 3 a b p''_L + c p'_L` (the chain rule;
+/// `a`, `b`, `c` fitted by least squares in that order). The residuals of the second and
+/// third orders, each relative to the sum of the norms of its terms: free of the divisions by
+/// the speed and by the curvature that the Frenet quantities carry. The sums are floored at
+/// `v^2 / L` and `v^3 / L^2` (`v = |p'_R|`, `L` the trajectory's size): derivatives of a
+/// straight path's jet at the rounding level of those scales are no jump, as the `1 / L^2` floor
+/// of the Frenet comparison says.
+pub fn reparameterisation_residual(left: &[DVec3; 4], right: &[DVec3; 4], size: f64) -> [f64; 2] {
+    let v = right[1].length();
+    let t = left[1];
+    let along = |v: DVec3| v.dot(t) / t.length_squared();
+    let a = along(right[1]);
+    let r2 = right[2] - left[2] * (a * a);
+    let b = along(r2);
+    let e2 =
+        (r2 - t * b).length() / (right[2].length() + (left[2] * (a * a)).length() + (t * b).length()).max(v * v / size);
+    let r3 = right[3] - left[3] * (a * a * a) - left[2] * (3.0 * a * b);
+    let c = along(r3);
+    let e3 = (r3 - t * c).length()
+        / (right[3].length()
+            + (left[3] * (a * a * a)).length()
+            + (left[2] * (3.0 * a * b)).length()
+            + (t * c).length())
+        .max(v * v * v / (size * size));
+    [e2, e3].map(|e| if e.is_nan() { 0.0 } else { e })
+}
+
 /// The jumps of tangent, curvature, torsion and d(curvature)/ds at the interior knots of the
 /// trajectories of `points`, each relative to a scale that stays meaningful on straight and
 /// planar trajectories: with `L` the size (bounding-box diagonal) of the whole trajectory,
 /// curvature jumps relative to `max(kappa, 1/L)`, torsion jumps relative to
 /// `max(|tau|, kappa, 1/L)`, d(kappa)/ds jumps relative to `max(|dkappa/ds|, kappa^2, 1/L^2)`.
-/// Torsion is skipped where `kappa L < 1e-6` (a straight piece has no osculating plane). Knots
+/// Where `kappa L < 1e-6` (a nearly straight point: no osculating plane, so `N`, `tau` and
+/// `kappa'` are ill-conditioned, and at a slow point the curvature divides rounding by `v^3`)
+/// torsion is skipped and curvature and `kappa'` are measured by the definition of G^2 and G^3,
+/// [`reparameterisation_residual`]; so is torsion where `p'` and `p''` are parallel to 1e-6.
+/// Knots
 /// where the point is at rest (speed below `1e-9 L` per unit parameter) are skipped and counted:
 /// there is no tangent to compare. Returns `(worst jumps, knots compared, knots at rest)`.
 pub fn g3_jumps(m: &Motion, points: &[DVec3], name: &str) -> ([f64; 4], usize, usize) {
@@ -413,27 +534,16 @@ pub fn g3_jumps(m: &Motion, points: &[DVec3], name: &str) -> ([f64; 4], usize, u
         }
         let size = (hi - lo).length().max(1e-300);
         for l in 1..curves.len() {
-            let (dl, dr) = (curves[l - 1].derivatives(1.0), curves[l].derivatives(0.0));
+            let ((dl, el), (dr, er)) = (jet_with_errors(&curves[l - 1], 1), jet_with_errors(&curves[l], 0));
             if dl[1].length().min(dr[1].length()) < 1e-9 * size {
                 resting += 1;
                 continue;
             }
-            let (a, b) = (CurveGeometry::new(&dl), CurveGeometry::new(&dr));
-            let kappa = a.curvature.max(b.curvature);
-            let e = [
-                (a.tangent - b.tangent).length(),
-                (a.curvature - b.curvature).abs() / kappa.max(1.0 / size),
-                if kappa * size < 1e-6 {
-                    0.0
-                } else {
-                    (a.torsion - b.torsion).abs() / a.torsion.abs().max(b.torsion.abs()).max(kappa).max(1.0 / size)
-                },
-                (a.dkappa_ds - b.dkappa_ds).abs()
-                    / a.dkappa_ds.abs().max(b.dkappa_ds.abs()).max(kappa * kappa).max(1.0 / (size * size)),
-            ];
+            let e = knot_jumps(&dl, &dr, &el, &er, size);
             if e.iter().any(|x| x.is_nan() || *x > 1e-8) {
+                let (a, b) = (CurveGeometry::new(&dl), CurveGeometry::new(&dr));
                 println!(
-                    "  {name}, p^ {ph}, knot {l}: T {:?}|{:?} kappa {:e}|{:e} tau {:e}|{:e} dkappa/ds {:e}|{:e}",
+                    "  {name}, p^ {ph}, knot {l}: jumps {e:?}: T {:?}|{:?} kappa {:e}|{:e} tau {:e}|{:e} dkappa/ds {:e}|{:e}",
                     a.tangent, b.tangent, a.curvature, b.curvature, a.torsion, b.torsion, a.dkappa_ds, b.dkappa_ds
                 );
             }
@@ -444,4 +554,41 @@ pub fn g3_jumps(m: &Motion, points: &[DVec3], name: &str) -> ([f64; 4], usize, u
         }
     }
     (worst, compared, resting)
+}
+
+/// The jumps of [`g3_jumps`] at one knot, from the left and right jets `[p, p', p'', p''']` of a
+/// trajectory of size `size` (with the jets' error bounds `el`, `er`, [`jet_with_errors`]):
+/// `[tangent, curvature, torsion, d(kappa)/ds]`, each relative as
+/// [`g3_jumps`] says.
+///
+/// Where the Frenet quantities are ill-conditioned, G^3 is measured by its definition
+/// ([`reparameterisation_residual`]): at a nearly straight point (`kappa L < 1e-6`) for all of
+/// curvature, torsion and `kappa'`; and where a torsion or `kappa'` jump is within the rounding
+/// error of the two values ([`torsion_rounding`], [`dkappa_rounding`]: large where `p'` and `p''`
+/// are nearly parallel, e.g. beside a stretched reparameterisation or on a planar path, where
+/// `tau` is rounding alone, and at slow points, where `kappa'` divides by `v^4` and `v^6`), for
+/// that quantity: the Frenet values cannot tell there, the jets can.
+pub fn knot_jumps(dl: &[DVec3; 4], dr: &[DVec3; 4], el: &[f64; 4], er: &[f64; 4], size: f64) -> [f64; 4] {
+    let (a, b) = (CurveGeometry::new(dl), CurveGeometry::new(dr));
+    let kappa = a.curvature.max(b.curvature);
+    let straight = kappa * size < 1e-6;
+    let [by_definition_2, by_definition_3] = reparameterisation_residual(dl, dr, size);
+    let torsion_jump = (a.torsion - b.torsion).abs();
+    let torsion_noise = torsion_rounding(dl, el) + torsion_rounding(dr, er);
+    let dkappa_jump = (a.dkappa_ds - b.dkappa_ds).abs();
+    let dkappa_noise = dkappa_rounding(dl, el) + dkappa_rounding(dr, er);
+    [
+        (a.tangent - b.tangent).length(),
+        if straight { by_definition_2 } else { (a.curvature - b.curvature).abs() / kappa.max(1.0 / size) },
+        if straight || torsion_jump <= torsion_noise {
+            by_definition_3
+        } else {
+            torsion_jump / a.torsion.abs().max(b.torsion.abs()).max(kappa).max(1.0 / size)
+        },
+        if straight || dkappa_jump <= dkappa_noise {
+            by_definition_3
+        } else {
+            dkappa_jump / a.dkappa_ds.abs().max(b.dkappa_ds.abs()).max(kappa * kappa).max(1.0 / (size * size))
+        },
+    ]
 }
