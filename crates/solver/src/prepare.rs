@@ -743,8 +743,10 @@ impl Prepared {
                         *s &= d.is_some();
                     }
                     // The log map where the spline's data are not taken (planar segments, rests
-                    // and their neighbours, pinned rotation data).
-                    let log = logmap::rotation_data_where(&param, &q, &given_u, |i| !spline[i]);
+                    // and their neighbours, pinned rotation data), except where U is pinned: the
+                    // local polynomials below replace all of it there (the planar runs use
+                    // keyframes without pinned data only).
+                    let log = logmap::rotation_data_where(&param, &q, &given_u, |i| !spline[i] && given_u[i].is_none());
                     let mut rot: Vec<[DVec4; 3]> =
                         (0..n1).map(|i| if spline[i] { zero_or[i] } else { log[i] }).collect();
                     choose_planar_runs(
@@ -770,7 +772,7 @@ impl Prepared {
                     // 2.8 rad at h = 1 and 3e-3 at h = 1/32.
                     let u_all: Vec<DVec4> = (0..n1).map(|i| given_u[i].unwrap_or(rot[i][0])).collect();
                     for i in 0..n1 {
-                        if given_u[i].is_some() && !rest[i] {
+                        if given_u[i].is_some() && !rest[i] && (given_u2[i].is_none() || given_u3[i].is_none()) {
                             let (e2, e3) = estimate::curvature_quaternions(&param, &q, &u_all, i);
                             rot[i][1] = e2;
                             rot[i][2] = e3;

@@ -19,7 +19,9 @@
 //! on segment `l`, `r(x) = Q_c exp(v(x))` with `Q_c` the normalised mean of `Q_{l-1}, Q_l`, and
 //! `v` the polynomial through `v_j = log(conj(Q_c) Q_j)` over a window of up to [`WINDOW`]
 //! keyframes around the segment (degree 5: exact on turns about a fixed axis whose angle is a
-//! polynomial of degree 5 in time, and of order 6 on smooth motions). The window stops at rests
+//! polynomial of degree 5 in time, and of order 6 on smooth motions; the cubic through
+//! [`NARROW_WINDOW`] where the two disagree by more than [`UNRESOLVED`] of the segment's turn,
+//! `RotationWindow::resolved`: sparse hand-typed keyframes). The window stops at rests
 //! and at keyframes more than `3π/8` of half-angle from `Q_c` ([`MAX_HALF_ANGLE`]). A chart that is not a keyframe
 //! matters for three keyframes: relative to one of them, `exp(v(x))` stays in the 3-space of
 //! the three orientations, where (6) fails.
@@ -49,6 +51,15 @@ use glam::{DVec3, DVec4};
 /// of the square's size through five of its corners, against a fifth for the spline fitted to the
 /// polygon); a sampled smooth path turns by much less between consecutive chords.
 pub const CORNER: f64 = core::f64::consts::FRAC_PI_3;
+
+/// The narrower window the reference falls back to (`RotationWindow::resolved`), in keyframes (a
+/// cubic).
+pub const NARROW_WINDOW: usize = 4;
+
+/// The disagreement (relative to the segment's turn `|Q_l - Q_(l-1)|`) between the references
+/// through [`WINDOW`] and through [`NARROW_WINDOW`] keyframes beyond which the data are taken as
+/// not resolved by the wider one (`RotationWindow::resolved`).
+pub const UNRESOLVED: f64 = 0.1;
 
 /// The largest window of the reference, in keyframes.
 pub const WINDOW: usize = 6;
@@ -175,6 +186,21 @@ fn lagrange_apply<P: crate::bezier::Point>(
     })
 }
 
+/// The polynomial through `(t_j, x(j))`, `j` in `lo..=hi`, at `y` (Lagrange's form).
+fn lagrange_one(t: &[f64], (lo, hi): (usize, usize), y: f64, x: impl Fn(usize) -> DVec3) -> DVec3 {
+    let mut sum = DVec3::ZERO;
+    for j in lo..=hi {
+        let mut c = 1.0;
+        for k in lo..=hi {
+            if k != j {
+                c *= (y - t[k]) / (t[j] - t[k]);
+            }
+        }
+        sum += x(j) * c;
+    }
+    sum
+}
+
 /// The five local parameters of `GAUSS_NODES` on segment `l` as values of `t`.
 fn nodes_on(t: &[f64], l: usize) -> [f64; 5] {
     GAUSS_NODES.map(|s| t[l - 1] + (t[l] - t[l - 1]) * s)
@@ -227,6 +253,7 @@ impl RotationWindow {
     /// the test, the window is that one: the growth takes the same side at every step (a side it
     /// takes passes; a side it does not take is decided by the balance and the other side alone).
     /// Otherwise the growth is run with the test, each logarithm computed once.
+    #[cfg(test)]
     fn new(q: &[DVec4], run: (usize, usize), k: usize) -> Self {
         Self::of_width(WINDOW, q, run, k)
     }
@@ -266,6 +293,46 @@ impl RotationWindow {
             logs[j - win.0] = log_of(j);
         }
         RotationWindow { chart, window: win, logs }
+    }
+
+    /// The window of the run's segment `k` for the reference at `nodes` (at most `width`
+    /// keyframes), its Lagrange coefficients there and the reference's values: the polynomial
+    /// through up to `width` keyframes, or, where it and the one through [`NARROW_WINDOW`]
+    /// keyframes disagree at the middle node (`nodes[2]`, the segment's midpoint at the Gauss
+    /// nodes) by more than [`UNRESOLVED`] of the segment's own turn `|Q_l - Q_(l-1)|` (about
+    /// the half-angle between its keyframes), the narrower one. Sparse hand-typed keyframes
+    /// (steps of 20° to 90° in changing directions, irregular times) are not samples of a smooth
+    /// motion a quintic could resolve: through six of them it swings between them, most at the
+    /// ends of a run, where it is one-sided (measured: the end velocity of a run of 20° steps 10
+    /// times the steps' own rate). On smooth data the two agree to the quintic's accuracy.
+    fn resolved(
+        t: &[f64],
+        q: &[DVec4],
+        run: (usize, usize),
+        k: usize,
+        nodes: [f64; 5],
+        width: usize,
+    ) -> (Self, [[f64; WINDOW]; 5], [[f64; 4]; 5]) {
+        let wide = Self::of_width(width, q, run, k);
+        let (lo, hi) = wide.window;
+        let coef = lagrange_coefficients(t, wide.window, nodes);
+        let v = lagrange_apply(&coef, wide.window, |j| wide.logs[j - lo]);
+        if hi - lo + 1 > NARROW_WINDOW && width > NARROW_WINDOW {
+            // The narrower window grows like the wider one, among the keyframes it took (so the
+            // same logarithms), and is compared with it at the middle node.
+            let l = run.0 + k;
+            let narrow = window_of(NARROW_WINDOW, l, run, |j| lo <= j && j <= hi, |_| false);
+            let middle = lagrange_one(t, narrow, nodes[2], |j| wide.logs[j - lo]);
+            let turn = (q[l] - q[l - 1]).length();
+            if !((v[2] - middle).length() <= UNRESOLVED * turn) {
+                let n = Self::of_width(NARROW_WINDOW, q, run, k);
+                let coef_n = lagrange_coefficients(t, n.window, nodes);
+                let values = n.at(&coef_n);
+                return (n, coef_n, values);
+            }
+        }
+        let values = series_exp5(v).map(|e| to4(mul(wide.chart, e)));
+        (wide, coef, values)
     }
 
     /// The reference at the five nodes, from the window's [`lagrange_coefficients`] there.
@@ -378,10 +445,7 @@ pub(crate) fn rotation_reference_at<'a>(
     q: &'a [DVec4],
     run: (usize, usize),
 ) -> impl Fn(usize, [f64; 5]) -> [[f64; 4]; 5] + Sync + 'a {
-    move |k, nodes| {
-        let r = RotationWindow::new(q, run, k);
-        r.at(&lagrange_coefficients(t, r.window, nodes))
-    }
+    move |k, nodes| RotationWindow::resolved(t, q, run, k, nodes, WINDOW).2
 }
 
 /// The splines of [`centre_data`], as `[c, c', c'', c''']` at a parameter `x` inside the
@@ -670,11 +734,9 @@ pub fn data_with_inner_knots(
         // (the usual case).
         let reference = |k: usize, nodes: [f64; 5], width: usize| -> [[f64; 7]; 5] {
             let l = run.0 + k;
-            let r = RotationWindow::of_width(width, q, run, k);
-            let coef_r = lagrange_coefficients(t, r.window, nodes);
+            let (r, coef_r, a) = RotationWindow::resolved(t, q, run, k, nodes, width);
             let win_c = window_of(width, l, run, |_| true, |j| corner[j]);
             let coef_c = if win_c == r.window { coef_r } else { lagrange_coefficients(t, win_c, nodes) };
-            let a = r.at(&coef_r);
             let b = lagrange_apply(&coef_c, win_c, centre_at).map(|v| v.to_array());
             core::array::from_fn(|g| {
                 let (a, b) = (a[g], b[g]);

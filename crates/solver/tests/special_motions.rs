@@ -684,7 +684,7 @@ fn near_planar_segments_meet_condition_3_and_are_g3() {
 /// orientation (a pause of the whole body) and going on (a pause of the orientation alone).
 /// Every case has every segment admissible and `|q|^2 >= 0.25` (the smallest measured: 0.33
 /// and 0.50); with pauses of the orientation alone every case is G^3 to 1e-8 at every knot
-/// (`g3_jumps`) and turns at most 32.0 rad/s (measured; asserted at 35).
+/// (`g3_jumps`) and turns at most 16.9 rad/s (measured; asserted at 20).
 #[test]
 fn hand_typed_turns_with_pauses_measured() {
     let (bad_body, _) = hand_typed(true);
@@ -701,8 +701,8 @@ fn hand_typed_turns_with_pauses_measured() {
 /// 0.25`) without a rest and with one, and the number of cases with a rest. With pauses of the
 /// orientation alone every case solved is also checked: the orientation constant during the
 /// rests to 1e-9 rad, G^3 of body points to 1e-8 at every knot (`g3_jumps`), the largest
-/// angular speed at most 35 rad/s (32.0 measured); and measured: the residual of (3) from the
-/// control points (`verify_candidate`: 6.5e-14).
+/// angular speed at most 20 rad/s (16.9 measured); and measured: the residual of (3) from the
+/// control points (`verify_candidate`: 4.0e-13).
 fn hand_typed(body_pause: bool) -> ((usize, usize), usize) {
     let mut rng = verify_common::Rng::new(5);
     let mut bad = 0;
@@ -808,7 +808,7 @@ fn hand_typed(body_pause: bool) -> ((usize, usize), usize) {
     }
     if !body_pause {
         assert_eq!(rough, 0, "solved cases with a G^3 jump above 1e-8");
-        assert!(fastest <= 35.0, "largest angular speed {fastest} rad/s");
+        assert!(fastest <= 20.0, "largest angular speed {fastest} rad/s");
     }
     println!(
         "hand-typed, pauses of the {}: {bad} of 400 with a failing segment or |q|^2 < 0.25 ({bad_rest} of the \
