@@ -8,6 +8,7 @@
 mod editor_common;
 
 use editor_common::{config, harness};
+use egui::accesskit::Role;
 use egui_kittest::kittest::{NodeT, Queryable};
 use g3motion_solver::examples::TorqueFreeBody;
 use g3motion_solver::{Keyframe, Project};
@@ -83,6 +84,12 @@ fn a_noisy_capture_opens_admissible_with_inner_knots() {
     let title = "Knot 20 — (31) of segment 20b, (32) of segment 21a";
     assert!(h.query_by_label(title).is_some(), "{title}");
     assert!(h.state().beta_point_screen_pos().is_some(), "the point of keyframe 20's knot is drawn");
+    // The transport names the segment at the playhead: a quarter into the interval after
+    // keyframe 20 it is segment 21a (the spline parameter counts the halves: 40.5 of 80).
+    let t = times[20] + 0.25 * (times[21] - times[20]);
+    h.get_by_role_and_label(Role::Slider, "Time").set_value_accesskit(t);
+    h.run_steps(2);
+    assert!(h.query_by_label_contains(" (21a)").is_some(), "the readout names segment 21a");
     for bad in ["FAILS", " fail", "NaN", "inf"] {
         let hits: Vec<String> = h.query_all_by_label_contains(bad).filter_map(|n| n.accesskit_node().label()).collect();
         assert!(hits.is_empty(), "{bad:?} on screen: {hits:?}");

@@ -69,8 +69,10 @@ impl Playback {
     }
 
     /// The transport bar: jump to start, Play/Pause, jump to end, the Time slider, the speed,
-    /// Loop, and the readout of time and spline parameter. Returns whether anything changed.
-    pub fn ui(&mut self, ui: &mut Ui, range: (f64, f64), param: f64, keyframe_times: &[f64]) -> bool {
+    /// Loop, and the readout of time, spline parameter and the segment at the playhead
+    /// (`segment`, its label: "3", or "3a" where the interval has an inner knot). Returns whether
+    /// anything changed.
+    pub fn ui(&mut self, ui: &mut Ui, range: (f64, f64), param: f64, segment: &str, keyframe_times: &[f64]) -> bool {
         let mut changed = false;
         ui.horizontal(|ui| {
             if ui.button("|<").on_hover_text("Jump to start (Home)").clicked() {
@@ -99,7 +101,7 @@ impl Playback {
                 changed = true;
             }
             ui.separator();
-            let slider_width = (ui.available_width() - 430.0).max(120.0);
+            let slider_width = (ui.available_width() - 470.0).max(120.0);
             ui.spacing_mut().slider_width = slider_width;
             let mut t = self.time;
             let r = ui.add(
@@ -113,8 +115,10 @@ impl Playback {
                 self.time = t.clamp(range.0, range.1);
                 changed = true;
             }
-            ui.label(egui::RichText::new(format!("s = {param:.4}")).monospace())
-                .on_hover_text("The spline parameter s in [0, N] at the playhead");
+            ui.label(egui::RichText::new(format!("s = {param:.4} ({segment})")).monospace()).on_hover_text(
+                "The spline parameter s in [0, N] at the playhead (N segments, the halves of an \
+                 interval with an inner knot counted apart), and the segment it is on",
+            );
             ui.separator();
             ui.spacing_mut().slider_width = 90.0;
             let mut sp = self.speed;

@@ -137,8 +137,9 @@ impl EditorApp {
     pub(super) fn transport(&mut self, ui: &mut Ui) {
         let range = self.doc.motion.time_range();
         let param = self.doc.motion.param_at_time(self.playback.time);
+        let segment = self.doc.segment_label(segment_at(param, self.doc.motion.segment_count()));
         let times = self.doc.motion.data().keyframe_times();
-        self.playback.ui(ui, range, param, &times);
+        self.playback.ui(ui, range, param, &segment, &times);
     }
 
     pub(super) fn bottom(&mut self, ui: &mut Ui) {
@@ -291,7 +292,11 @@ impl EditorApp {
         ui.painter().text(
             rect.right_bottom() + egui::vec2(-8.0, -8.0),
             egui::Align2::RIGHT_BOTTOM,
-            format!("t = {t:.3} s   s = {:.4}", self.doc.motion.param_at_time(t)),
+            {
+                let s = self.doc.motion.param_at_time(t);
+                let segment = self.doc.segment_label(segment_at(s, self.doc.motion.segment_count()));
+                format!("t = {t:.3} s   s = {s:.4}   segment {segment}")
+            },
             egui::FontId::monospace(12.0),
             Color32::from_gray(60),
         );
@@ -307,4 +312,11 @@ impl EditorApp {
         }
         rendered
     }
+}
+
+/// The segment (1-based) the spline parameter `s` in `[0, n]` lies on: `s` in `[l - 1, l)`, the
+/// last segment at `s = n`.
+fn segment_at(s: f64, n: usize) -> usize {
+    // `as` saturates: NaN and negative values give 0.
+    (s as usize + 1).clamp(1, n.max(1))
 }
