@@ -19,9 +19,9 @@
 //! on segment `l`, `r(x) = Q_c exp(v(x))` with `Q_c` the normalised mean of `Q_{l-1}, Q_l`, and
 //! `v` the polynomial through `v_j = log(conj(Q_c) Q_j)` over a window of up to [`WINDOW`]
 //! keyframes around the segment (degree 5: exact on turns about a fixed axis whose angle is a
-//! polynomial of degree 5 in time, and of order 6 on smooth motions; the cubic through
-//! [`NARROW_WINDOW`] where the two disagree by more than [`UNRESOLVED`] of the segment's turn,
-//! `RotationWindow::resolved`: sparse hand-typed keyframes). The window stops at rests
+//! polynomial of degree 5 in time, and of order 6 on smooth motions; the natural cubic spline
+//! through the same keyframes where the two disagree by more than [`UNRESOLVED`] of the
+//! segment's turn, `RotationWindow::resolved`: sparse hand-typed keyframes). The window stops at rests
 //! and at keyframes more than `3π/8` of half-angle from `Q_c` ([`MAX_HALF_ANGLE`]). A chart that is not a keyframe
 //! matters for three keyframes: relative to one of them, `exp(v(x))` stays in the 3-space of
 //! the three orientations, where (6) fails.
@@ -52,13 +52,13 @@ use glam::{DVec3, DVec4};
 /// polygon); a sampled smooth path turns by much less between consecutive chords.
 pub const CORNER: f64 = core::f64::consts::FRAC_PI_3;
 
-/// The narrower window the reference falls back to (`RotationWindow::resolved`), in keyframes (a
-/// cubic).
-pub const NARROW_WINDOW: usize = 4;
-
-/// The disagreement (relative to the segment's turn `|Q_l - Q_(l-1)|`) between the references
-/// through [`WINDOW`] and through [`NARROW_WINDOW`] keyframes beyond which the data are taken as
-/// not resolved by the wider one (`RotationWindow::resolved`).
+/// The disagreement (relative to the segment's turn `|Q_l - Q_(l-1)|`) between the reference
+/// polynomial and the natural cubic spline through the same keyframes beyond which the data are
+/// taken as not resolved by the polynomial (`RotationWindow::resolved`). Measured: at 0.1 no
+/// error in `docs/approximation-order.md` changes (the smooth motions, the rigid body, curve
+/// (38), the noisy samples), and on noisy samples with `sigma = 1e-2` the largest angular speed
+/// drops (19.4 -> 17.4 rad/s at 801 keyframes); at 0.03 the errors at `h = 1` and `1/2` grow up
+/// to 4 times (the natural spline's ends, of order 2).
 pub const UNRESOLVED: f64 = 0.1;
 
 /// The largest window of the reference, in keyframes.
@@ -186,19 +186,44 @@ fn lagrange_apply<P: crate::bezier::Point>(
     })
 }
 
-/// The polynomial through `(t_j, x(j))`, `j` in `lo..=hi`, at `y` (Lagrange's form).
-fn lagrange_one(t: &[f64], (lo, hi): (usize, usize), y: f64, x: impl Fn(usize) -> DVec3) -> DVec3 {
-    let mut sum = DVec3::ZERO;
-    for j in lo..=hi {
-        let mut c = 1.0;
-        for k in lo..=hi {
-            if k != j {
-                c *= (y - t[k]) / (t[j] - t[k]);
-            }
+/// The natural cubic spline through `(t_j, x_j)`, `j` in `lo..=hi` (second derivative zero at
+/// both ends), at the five `at`, all inside `[t_lo, t_hi]`: the tridiagonal system for the second
+/// derivatives `M_j` solved by Thomas' algorithm (diagonally dominant, no pivoting needed), then
+/// `S(y) = M_j (t_{j+1} - y)^3 / 6h + M_{j+1} (y - t_j)^3 / 6h + (x_j / h - M_j h / 6)(t_{j+1} - y)
+/// + (x_{j+1} / h - M_{j+1} h / 6)(y - t_j)` on `[t_j, t_{j+1}]`, `h = t_{j+1} - t_j`.
+fn natural_spline5(t: &[f64], (lo, hi): (usize, usize), x: impl Fn(usize) -> DVec3, at: [f64; 5]) -> [DVec3; 5] {
+    let n = hi - lo + 1;
+    let xs: [DVec3; WINDOW] = core::array::from_fn(|j| x(lo + j.min(n - 1)));
+    let ts: [f64; WINDOW] = core::array::from_fn(|j| t[lo + j.min(n - 1)]);
+    let mut m = [DVec3::ZERO; WINDOW];
+    if n >= 3 {
+        // Rows 1..n-2: h_{j-1} M_{j-1} + 2 (h_{j-1} + h_j) M_j + h_j M_{j+1} = 6 (slope_j - slope_{j-1}).
+        let mut diag = [0.0; WINDOW];
+        let mut rhs = [DVec3::ZERO; WINDOW];
+        for j in 1..n - 1 {
+            let (h0, h1) = (ts[j] - ts[j - 1], ts[j + 1] - ts[j]);
+            diag[j] = 2.0 * (h0 + h1);
+            rhs[j] = ((xs[j + 1] - xs[j]) / h1 - (xs[j] - xs[j - 1]) / h0) * 6.0;
         }
-        sum += x(j) * c;
+        for j in 2..n - 1 {
+            let w = (ts[j] - ts[j - 1]) / diag[j - 1];
+            diag[j] -= w * (ts[j] - ts[j - 1]);
+            rhs[j] -= rhs[j - 1] * w;
+        }
+        for j in (1..n - 1).rev() {
+            let upper = if j + 1 < n - 1 { m[j + 1] * (ts[j + 1] - ts[j]) } else { DVec3::ZERO };
+            m[j] = (rhs[j] - upper) / diag[j];
+        }
     }
-    sum
+    at.map(|y| {
+        let j = (1..n).find(|&j| y <= ts[j]).unwrap_or(n - 1) - 1;
+        let h = ts[j + 1] - ts[j];
+        let (a, b) = (ts[j + 1] - y, y - ts[j]);
+        m[j] * (a * a * a / (6.0 * h))
+            + m[j + 1] * (b * b * b / (6.0 * h))
+            + (xs[j] / h - m[j] * (h / 6.0)) * a
+            + (xs[j + 1] / h - m[j + 1] * (h / 6.0)) * b
+    })
 }
 
 /// The five local parameters of `GAUSS_NODES` on segment `l` as values of `t`.
@@ -297,14 +322,17 @@ impl RotationWindow {
 
     /// The window of the run's segment `k` for the reference at `nodes` (at most `width`
     /// keyframes), its Lagrange coefficients there and the reference's values: the polynomial
-    /// through up to `width` keyframes, or, where it and the one through [`NARROW_WINDOW`]
-    /// keyframes disagree at the middle node (`nodes[2]`, the segment's midpoint at the Gauss
-    /// nodes) by more than [`UNRESOLVED`] of the segment's own turn `|Q_l - Q_(l-1)|` (about
-    /// the half-angle between its keyframes), the narrower one. Sparse hand-typed keyframes
+    /// through the window's keyframes (in the chart's logarithms), or, where it and the natural
+    /// cubic spline through the same keyframes ([`natural_spline5`]) disagree at one of the
+    /// nodes by more than [`UNRESOLVED`] of the segment's own turn `|Q_l - Q_(l-1)|` (about the
+    /// half-angle between its keyframes), the natural spline. Sparse hand-typed keyframes
     /// (steps of 20° to 90° in changing directions, irregular times) are not samples of a smooth
-    /// motion a quintic could resolve: through six of them it swings between them, most at the
-    /// ends of a run, where it is one-sided (measured: the end velocity of a run of 20° steps 10
-    /// times the steps' own rate). On smooth data the two agree to the quintic's accuracy.
+    /// motion that a polynomial through six of them resolves: it swings between them, most where
+    /// it is one-sided, at the ends of a run (a run of 20° steps keyed at 0.27 rad/s ended at
+    /// 5.6 rad/s). The natural spline is what scipy's RotationSpline interpolates (in its own
+    /// rotation vectors): calm between such keyframes, but only of order 2 at its ends, so it is
+    /// taken only where the polynomial does not resolve the data; on smooth data the two agree
+    /// to well within the bound away from a run's ends.
     fn resolved(
         t: &[f64],
         q: &[DVec4],
@@ -316,30 +344,17 @@ impl RotationWindow {
         let wide = Self::of_width(width, q, run, k);
         let (lo, hi) = wide.window;
         let coef = lagrange_coefficients(t, wide.window, nodes);
-        let v = lagrange_apply(&coef, wide.window, |j| wide.logs[j - lo]);
-        if hi - lo + 1 > NARROW_WINDOW && width > NARROW_WINDOW {
-            // The narrower window grows like the wider one, among the keyframes it took (so the
-            // same logarithms), and is compared with it at the middle node.
+        let mut v = lagrange_apply(&coef, wide.window, |j| wide.logs[j - lo]);
+        if hi > lo + 1 {
+            let natural = natural_spline5(t, wide.window, |j| wide.logs[j - lo], nodes);
             let l = run.0 + k;
-            let narrow = window_of(NARROW_WINDOW, l, run, |j| lo <= j && j <= hi, |_| false);
-            let middle = lagrange_one(t, narrow, nodes[2], |j| wide.logs[j - lo]);
             let turn = (q[l] - q[l - 1]).length();
-            if !((v[2] - middle).length() <= UNRESOLVED * turn) {
-                let n = Self::of_width(NARROW_WINDOW, q, run, k);
-                let coef_n = lagrange_coefficients(t, n.window, nodes);
-                let values = n.at(&coef_n);
-                return (n, coef_n, values);
+            if !(0..5).all(|g| (v[g] - natural[g]).length() <= UNRESOLVED * turn) {
+                v = natural;
             }
         }
         let values = series_exp5(v).map(|e| to4(mul(wide.chart, e)));
         (wide, coef, values)
-    }
-
-    /// The reference at the five nodes, from the window's [`lagrange_coefficients`] there.
-    fn at(&self, coef: &[[f64; WINDOW]; 5]) -> [[f64; 4]; 5] {
-        let lo = self.window.0;
-        let v = lagrange_apply(coef, self.window, |j| self.logs[j - lo]);
-        series_exp5(v).map(|e| to4(mul(self.chart, e)))
     }
 }
 
@@ -965,6 +980,28 @@ fn strays(s: &QuarticSpline<7>, k: usize, r: &[[f64; 7]; 5], extent: f64) -> boo
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Against scipy 1.17's `CubicSpline(t, x, bc_type='natural')` on irregular points (the
+    /// values printed by it to 17 digits), in each of the three components.
+    #[test]
+    fn natural_spline_matches_scipy() {
+        let t = [0.0, 0.7, 1.9, 2.4, 3.6, 4.1];
+        let x = [0.3, -0.2, 0.9, 0.4, 1.3, 0.1];
+        let want =
+            [0.17766812726811873, 0.05891475497107893, 0.8172504994730805, 0.38981632051285675, 0.40358088276586335];
+        let got =
+            natural_spline5(&t, (0, 5), |j| DVec3::new(x[j], -2.0 * x[j], 0.5 * x[j]), [0.1, 1.0, 2.0, 2.45, 4.0]);
+        for (g, w) in got.iter().zip(want) {
+            for (c, f) in [(g.x, 1.0), (g.y, -2.0), (g.z, 0.5)] {
+                assert!((c - f * w).abs() <= 1e-14, "{c} against {}", f * w);
+            }
+        }
+        // Three points: the middle second derivative -3 for (0, 0), (1, 1), (2, 0).
+        let s =
+            natural_spline5(&[0.0, 1.0, 2.0], (0, 2), |j| DVec3::splat([0.0, 1.0, 0.0][j]), [0.5, 1.0, 1.5, 0.0, 2.0]);
+        assert!((s[0].x - 0.6875).abs() < 1e-15 && (s[1].x - 1.0).abs() < 1e-15 && (s[2].x - 0.6875).abs() < 1e-15);
+        assert!(s[3].x.abs() < 1e-15 && s[4].x.abs() < 1e-15);
+    }
 
     #[test]
     fn windows_are_centred_on_the_segment_and_stay_in_the_run() {

@@ -702,7 +702,7 @@ fn hand_typed_turns_with_pauses_measured() {
 /// orientation alone every case solved is also checked: the orientation constant during the
 /// rests to 1e-9 rad, G^3 of body points to 1e-8 at every knot (`g3_jumps`), the largest
 /// angular speed at most 20 rad/s (16.9 measured); and measured: the residual of (3) from the
-/// control points (`verify_candidate`: 4.0e-13).
+/// control points (`verify_candidate`: 1.4e-13).
 fn hand_typed(body_pause: bool) -> ((usize, usize), usize) {
     let mut rng = verify_common::Rng::new(5);
     let mut bad = 0;
