@@ -26,6 +26,11 @@
 //! truth at every one of its samples, with the default's inner knots, admissibility, smallest
 //! `|q|^2` and largest angular speed.
 //!
+//! A fourth: hand-typed keyframes as users of the editor key them (a few poses, Euler angles
+//! stepped about one axis, pauses, centres on a grid; 300 drawn projects in three families),
+//! without a truth: the largest angular speed of the default against RotationSpline's, Slerp's
+//! and the keyframes' chord rate, with the smallest `|q|^2` and the failing segments.
+//!
 //! `cargo run --release -p g3motion-studies --bin approximation-order -- docs/` writes
 //! `docs/approximation-order.md`, `docs/approximation-order.png` and
 //! `docs/approximation-order-rigid-body.png`. scipy runs in the Python environment of the
@@ -663,9 +668,471 @@ fn noisy_facts(rows: &[NoisyRow], truth_speed: f64) -> String {
     s
 }
 
+/// Hand-typed keyframes: `HAND_CASES` projects per family, drawn from one xorshift64* stream
+/// ([`Rng`]) per family, seeded with `HAND_SEED` plus the family's index (0, 1, 2) ...
+const HAND_SEED: u64 = 1234;
+const HAND_CASES: usize = 100;
+/// ... each orientation the one before with this probability (a pause) ...
+const HAND_PAUSE: f64 = 0.15;
+/// ... every motion evaluated at this many equal times over its time range.
+const HAND_SAMPLES: usize = 4001;
+/// The worst cases listed under the table of hand-typed keyframes.
+const HAND_WORST: usize = 5;
+
+/// How the Euler angles of a hand-typed project change from one keyframe to the next.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Family {
+    /// (a) Turns about z only, by steps from [`Family::TURNS`].
+    AboutZ,
+    /// (b) Turns about x, y or z (drawn per keyframe), by the same steps.
+    AboutAxis,
+    /// (c) Small zig-zag steps from [`Family::ZIGZAG`] about x, y or z.
+    ZigZag,
+}
+
+impl Family {
+    /// The three families, in the order of the table.
+    const ALL: [Family; 3] = [Family::AboutZ, Family::AboutAxis, Family::ZigZag];
+    /// The steps (degrees) of families (a) and (b).
+    const TURNS: [f64; 6] = [30.0, 45.0, 90.0, -90.0, -45.0, 135.0];
+    /// The steps (degrees) of family (c).
+    const ZIGZAG: [f64; 4] = [20.0, -20.0, 40.0, -40.0];
+
+    /// The family's name in the tables.
+    fn label(self) -> &'static str {
+        match self {
+            Family::AboutZ => "(a) about z",
+            Family::AboutAxis => "(b) about x, y or z",
+            Family::ZigZag => "(c) zig-zag",
+        }
+    }
+
+    /// The steps the family draws from.
+    fn steps(self) -> &'static [f64] {
+        match self {
+            Family::AboutZ | Family::AboutAxis => &Family::TURNS,
+            Family::ZigZag => &Family::ZIGZAG,
+        }
+    }
+
+    /// The Euler angle a step changes (0, 1, 2: x, y, z), drawn where the family has a choice.
+    fn axis(self, rng: &mut Rng) -> usize {
+        match self {
+            Family::AboutZ => 2,
+            Family::AboutAxis | Family::ZigZag => pick(rng, 3),
+        }
+    }
+}
+
+/// A uniform index below `n`: `floor(n u)`, clamped.
+fn pick(rng: &mut Rng, n: usize) -> usize {
+    ((rng.uniform() * n as f64) as usize).min(n - 1)
+}
+
+/// One hand-typed project: poses and times as a user of the editor would key them.
+struct Hand {
+    family: Family,
+    /// The case's number in its family, from 0.
+    index: usize,
+    t: Vec<f64>,
+    q: Vec<DVec4>,
+    c: Vec<DVec3>,
+}
+
+impl Hand {
+    /// The next case of `family` from `rng`: the number of keyframes `3 + floor(7 u)`; Euler
+    /// angles (x, y, z) from zero, the centre's x and y `round(2 u - 1)` (z = 0); per keyframe
+    /// after the first, in this order: its time step `0.5 + 1.5 u` s, the pause draw `u` (a pause
+    /// when below [`HAND_PAUSE`]), unless a pause the axis (`floor(3 u)`, families (b) and (c))
+    /// and the step (`floor(k u)` of the family's `k` steps); then, for every keyframe, the
+    /// centre's x and y. The orientation is `DQuat::from_euler(EulerRot::XYZ, x, y, z)`, scalar
+    /// first. A case whose orientation never changes is drawn again: returns the case and the
+    /// number of such draws.
+    fn new(family: Family, index: usize, rng: &mut Rng) -> (Self, usize) {
+        let mut redrawn = 0;
+        loop {
+            let n = 3 + pick(rng, 7);
+            let (mut t, mut q, mut c) = (Vec::new(), Vec::new(), Vec::new());
+            let (mut e, mut time) = ([0.0f64; 3], 0.0);
+            for i in 0..n {
+                if i > 0 {
+                    time += 0.5 + 1.5 * rng.uniform();
+                    if rng.uniform() >= HAND_PAUSE {
+                        let axis = family.axis(rng);
+                        e[axis] += family.steps()[pick(rng, family.steps().len())];
+                    }
+                }
+                let r = e.map(f64::to_radians);
+                let quat = glam::DQuat::from_euler(glam::EulerRot::XYZ, r[0], r[1], r[2]);
+                let x = (2.0 * rng.uniform() - 1.0).round();
+                let y = (2.0 * rng.uniform() - 1.0).round();
+                t.push(time);
+                q.push(DVec4::new(quat.w, quat.x, quat.y, quat.z));
+                c.push(DVec3::new(x, y, 0.0));
+            }
+            if q.windows(2).any(|w| w[0] != w[1]) {
+                return (Hand { family, index, t, q, c }, redrawn);
+            }
+            redrawn += 1;
+        }
+    }
+
+    /// Poses and times only, every setting at `Project::default()`.
+    fn project(&self) -> Project {
+        let keyframes = (0..self.t.len())
+            .map(|i| Keyframe { time: Some(self.t[i]), ..Keyframe::pose(self.q[i].to_array(), self.c[i].to_array()) })
+            .collect();
+        Project { keyframes, ..Project::default() }
+    }
+
+    /// The [`HAND_SAMPLES`] equal times over `[t_0, t_N]`, both ends included (and none past
+    /// `t_N` by rounding: scipy refuses those).
+    fn times(&self) -> Vec<f64> {
+        let (t0, t1) = (self.t[0], self.t[self.t.len() - 1]);
+        let m = HAND_SAMPLES - 1;
+        (0..=m).map(|k| if k == m { t1 } else { (t0 + (t1 - t0) * k as f64 / m as f64).min(t1) }).collect()
+    }
+
+    /// The keyframes' largest chord rate: `angle(q_{i+1}, q_i) / (t_{i+1} - t_i)`.
+    fn chord_rate(&self) -> f64 {
+        (1..self.t.len())
+            .map(|i| rotation_angle(self.q[i], self.q[i - 1]) / (self.t[i] - self.t[i - 1]))
+            .fold(0.0, f64::max)
+    }
+
+    /// The keyframe interval `[t_i, t_{i+1}]` of `time` (0-based `i`).
+    fn interval(&self, time: f64) -> usize {
+        self.t.partition_point(|&x| x <= time).clamp(1, self.t.len() - 1) - 1
+    }
+}
+
+/// The hand-typed cases, family by family, and the number of cases drawn again (no turn).
+fn hand_cases() -> (Vec<Hand>, usize) {
+    let mut redrawn = 0;
+    let mut cases = Vec::new();
+    for (k, &family) in Family::ALL.iter().enumerate() {
+        let mut rng = Rng::new(HAND_SEED + k as u64);
+        for index in 0..HAND_CASES {
+            let (case, r) = Hand::new(family, index, &mut rng);
+            redrawn += r;
+            cases.push(case);
+        }
+    }
+    (cases, redrawn)
+}
+
+/// The largest angular speed of orientations `q` at equally spaced `times` ([`max_speed`]), the
+/// middle of the sample interval where it is, and whether that interval is the first or the
+/// last (the speed at `t_0` or `t_N`).
+fn peak_speed(q: &[DVec4], times: &[f64]) -> (f64, f64, bool) {
+    let dt = times[1] - times[0];
+    let (j, speed) = q
+        .windows(2)
+        .map(|w| rotation_angle(w[1], w[0]) / dt)
+        .enumerate()
+        .fold((0, 0.0), |(j, v), (k, x)| if x > v { (k, x) } else { (j, v) });
+    (speed, 0.5 * (times[j] + times[j + 1]), j == 0 || j + 2 == times.len())
+}
+
+/// The largest excess turn of orientations `q` at `times` over the keyframe intervals of `case`:
+/// the angles between consecutive samples summed over each interval (a sample pair counts in
+/// the interval of its middle), less the angle between the interval's keyframes; radians.
+fn excess_turn(case: &Hand, q: &[DVec4], times: &[f64]) -> f64 {
+    let mut turned = vec![0.0; case.t.len() - 1];
+    for (j, w) in q.windows(2).enumerate() {
+        turned[case.interval(0.5 * (times[j] + times[j + 1]))] += rotation_angle(w[1], w[0]);
+    }
+    turned.iter().enumerate().map(|(i, a)| a - rotation_angle(case.q[i + 1], case.q[i])).fold(0.0, f64::max)
+}
+
+/// One hand-typed case measured.
+struct HandRow {
+    family: Family,
+    index: usize,
+    keyframes: usize,
+    segments: usize,
+    failing: usize,
+    norm: f64,
+    chord: f64,
+    /// g3motion's largest angular speed by finite differences of `Motion::pose_at_time` over the
+    /// sample times, and the time of it.
+    speed: f64,
+    speed_at: f64,
+    /// Whether that speed is at `t_0` or `t_N` (the first or last sample interval).
+    speed_at_end: bool,
+    /// g3motion's largest excess turn in a keyframe interval ([`excess_turn`]).
+    excess: f64,
+    /// The largest `|Motion::pose_velocity_at_time(t).angular|` over the same times.
+    analytic: f64,
+    rs_speed: Option<f64>,
+    rs_at: Option<f64>,
+    rs_at_end: Option<bool>,
+    rs_excess: Option<f64>,
+    slerp_speed: Option<f64>,
+}
+
+impl HandRow {
+    /// g3motion's largest angular speed over RotationSpline's.
+    fn ratio(&self) -> Option<f64> {
+        self.rs_speed.map(|rs| self.speed / rs)
+    }
+}
+
+/// One hand-typed case: its motion from poses and times alone, sampled at [`Hand::times`], beside
+/// scipy's evaluations at the same times (when run).
+fn measure_hand(case: &Hand, scipy: Option<&ScipyAt>) -> Result<HandRow> {
+    let m = Motion::new(&case.project())?;
+    let times = case.times();
+    let range = m.time_range();
+    if range != (case.t[0], case.t[case.t.len() - 1]) {
+        anyhow::bail!("{} case {}: time range {range:?}, keyframes {:?}", case.family.label(), case.index, case.t);
+    }
+    let q: Vec<DVec4> = times.iter().map(|&s| from_dquat(m.pose_at_time(s).rotation)).collect();
+    let (speed, speed_at, speed_at_end) = peak_speed(&q, &times);
+    let analytic = times.iter().map(|&s| m.pose_velocity_at_time(s).angular.length()).fold(0.0, f64::max);
+    let rs = scipy.map(|x| peak_speed(&x.rotation_spline, &times));
+    Ok(HandRow {
+        family: case.family,
+        index: case.index,
+        keyframes: case.t.len(),
+        segments: m.segment_count(),
+        failing: m.segment_count() - admissible(&m),
+        norm: smallest_norm(&m),
+        chord: case.chord_rate(),
+        speed,
+        speed_at,
+        speed_at_end,
+        excess: excess_turn(case, &q, &times),
+        analytic,
+        rs_speed: rs.map(|r| r.0),
+        rs_at: rs.map(|r| r.1),
+        rs_at_end: rs.map(|r| r.2),
+        rs_excess: scipy.map(|x| excess_turn(case, &x.rotation_spline, &times)),
+        slerp_speed: scipy.map(|x| max_speed(&x.slerp, times[1] - times[0])),
+    })
+}
+
+/// The median of `v` (the mean of the middle two for an even count); NaN when empty.
+fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) }
+}
+
+/// Where in its motion a time is: the keyframe interval, first, last or inner.
+fn place(case: &Hand, time: f64) -> String {
+    let i = case.interval(time);
+    let n = case.t.len() - 1;
+    let which = if i == 0 {
+        "first"
+    } else if i + 1 == n {
+        "last"
+    } else {
+        "inner"
+    };
+    format!("{} of {n} ({which})", i + 1)
+}
+
+/// Whether `time` is in the first or the last keyframe interval of `case`.
+fn at_an_end(case: &Hand, time: f64) -> bool {
+    let i = case.interval(time);
+    i == 0 || i + 2 == case.t.len()
+}
+
+/// The section of the hand-typed keyframes: what the cases are, the table per family, the worst
+/// cases and the measured facts.
+fn write_hand(md: &mut String, cases: &[Hand], redrawn: usize, rows: &[HandRow]) {
+    let deg = |v: &[f64]| v.iter().map(|x| format!("{x}")).collect::<Vec<_>>().join(", ");
+    let _ = writeln!(md, "\n## Hand-typed keyframes\n");
+    let _ = writeln!(
+        md,
+        "What users of the editor mostly do: key a few poses by hand. There is no truth to compare with, so the \
+         measure is the largest angular speed, where a spike is what a user sees. {} projects of {} families, \
+         {HAND_CASES} each, of 3 to 9 keyframes: keyframe 0 at t = 0 s and the identity, each next one \
+         0.5 + 1.5 u s later (u uniform in [0, 1)); its Euler angles (`DQuat::from_euler(EulerRot::XYZ, x, y, z)`, \
+         glam's intrinsic XYZ, scalar-first quaternions) those of the one before, unchanged with probability \
+         {HAND_PAUSE} (a pause of the orientation; the centre goes on) and otherwise with one angle changed by one \
+         step: *{}*: z only, steps from {{{}}} degrees; *{}*: x, y or z drawn per keyframe, the same steps; *{}*: \
+         x, y or z, steps from {{{}}} degrees. Centres on a unit grid: x and y each `round(2 u - 1)`, z = 0. The \
+         deviates: xorshift64* seeded with {HAND_SEED}, {}, {} for the three families, per case the number of \
+         keyframes `3 + floor(7 u)`, then per keyframe after the first its time step, the pause draw, unless a \
+         pause the axis (`floor(3 u)`, families (b) and (c)) and the step (`floor(k u)` of the k steps), and for \
+         every keyframe the centre's x and y; a case whose orientation never changes is drawn again ({redrawn} \
+         draw{} replaced). Each is a project of poses and times only, every setting at `Project::default()`, \
+         `Motion::new`. Every motion is sampled at {HAND_SAMPLES} equal times over `Motion::time_range()` (its \
+         keyframe times `[t_0, t_N]`), and every interpolant's largest angular speed is taken by the finite \
+         differences of the noisy section, `angle(q(t_{{j+1}}), q(t_j)) / dt` over the samples: of \
+         `Motion::pose_at_time` for g3motion, of scipy's evaluations for *RotationSpline* and *Slerp* (the same \
+         times and orientations, one scipy run). *G^3 / RS*: g3motion's largest angular speed over \
+         RotationSpline's on the same keyframes; */ chord*: over the keyframes' largest chord rate, \
+         `angle(q_{{i+1}}, q_i) / (t_{{i+1}} - t_i)` (Slerp turns at exactly that rate on each interval); \
+         *smallest \\|q\\|^2*: the least `MotionSegment::norm_minimum` over all segments of the family; \
+         *failing*: segments without an admissible solution, of all the family's segments.\n",
+        cases.len(),
+        Family::ALL.len(),
+        Family::AboutZ.label(),
+        deg(&Family::TURNS),
+        Family::AboutAxis.label(),
+        Family::ZigZag.label(),
+        deg(&Family::ZIGZAG),
+        HAND_SEED + 1,
+        HAND_SEED + 2,
+        if redrawn == 1 { "" } else { "s" },
+    );
+    let _ = writeln!(
+        md,
+        "| family | cases | keyframes | median G^3 / RS | largest G^3 / RS | above 1.5x | above 2x | above 3x | median G^3 / chord | median RS / chord | median Slerp / chord | largest angular speed, G^3 (rad/s) | largest angular speed, RS (rad/s) | smallest \\|q\\|^2 | failing |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let groups: Vec<(&str, Vec<&HandRow>)> = Family::ALL
+        .iter()
+        .map(|&f| (f.label(), rows.iter().filter(|r| r.family == f).collect()))
+        .chain(std::iter::once(("all", rows.iter().collect())))
+        .collect();
+    for (label, g) in &groups {
+        let ratios: Option<Vec<f64>> = g.iter().map(|r| r.ratio()).collect();
+        let cell = |f: &dyn Fn(&[f64]) -> String| ratios.as_deref().map_or("–".into(), f);
+        let above = |x: f64| cell(&|v| v.iter().filter(|&&r| r > x).count().to_string());
+        let of_chord = |f: fn(&HandRow) -> Option<f64>| -> String {
+            let v: Option<Vec<f64>> = g.iter().map(|r| f(r).map(|s| s / r.chord)).collect();
+            v.map_or("–".into(), |v| format!("{:.3}", median(v)))
+        };
+        let kf: Vec<usize> = g.iter().map(|r| r.keyframes).collect();
+        let fastest = |f: fn(&HandRow) -> Option<f64>| -> String {
+            let v: Option<Vec<f64>> = g.iter().map(|r| f(r)).collect();
+            v.map_or("–".into(), |v| format!("{:.2}", v.into_iter().fold(0.0, f64::max)))
+        };
+        let _ = writeln!(
+            md,
+            "| {label} | {} | {}–{} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.4} | {} of {} |",
+            g.len(),
+            kf.iter().min().copied().unwrap_or(0),
+            kf.iter().max().copied().unwrap_or(0),
+            cell(&|v| format!("{:.3}", median(v.to_vec()))),
+            cell(&|v| format!("{:.3}", v.iter().copied().fold(0.0, f64::max))),
+            above(1.5),
+            above(2.0),
+            above(3.0),
+            of_chord(|r| Some(r.speed)),
+            of_chord(|r| r.rs_speed),
+            of_chord(|r| r.slerp_speed),
+            fastest(|r| Some(r.speed)),
+            fastest(|r| r.rs_speed),
+            g.iter().map(|r| r.norm).fold(f64::INFINITY, f64::min),
+            g.iter().map(|r| r.failing).sum::<usize>(),
+            g.iter().map(|r| r.segments).sum::<usize>(),
+        );
+    }
+    let mut worst: Vec<(&HandRow, &Hand)> = rows.iter().zip(cases).filter(|(r, _)| r.ratio().is_some()).collect();
+    worst.sort_by(|a, b| b.0.ratio().unwrap_or(0.0).total_cmp(&a.0.ratio().unwrap_or(0.0)));
+    if !worst.is_empty() {
+        let _ = writeln!(
+            md,
+            "\nThe {} largest G^3 / RS. *case*: its number in the family, from 0; *peak*: the middle of the sample \
+             interval of g3motion's largest angular speed; *interval*: the keyframe interval it is in (of the \
+             motion's); RotationSpline's likewise; *excess turn*: g3motion's largest in a keyframe interval (the \
+             angles between consecutive samples summed over the interval, less the angle between its keyframes).\n",
+            HAND_WORST.min(worst.len())
+        );
+        let _ = writeln!(
+            md,
+            "| family | case | keyframes | G^3 / RS | G^3 (rad/s) | RS (rad/s) | chord rate (rad/s) | peak, G^3 (s) | of [t_0, t_N] (s) | interval, G^3 | peak, RS (s) | interval, RS | excess turn, G^3 (degrees) |"
+        );
+        let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+        for (r, c) in worst.iter().take(HAND_WORST) {
+            let rs_at = r.rs_at.unwrap_or(f64::NAN);
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | [{:.3}, {:.3}] | {} | {:.3} | {} | {:.1} |",
+                r.family.label(),
+                r.index,
+                r.keyframes,
+                r.ratio().unwrap_or(f64::NAN),
+                r.speed,
+                r.rs_speed.unwrap_or(f64::NAN),
+                r.chord,
+                r.speed_at,
+                c.t[0],
+                c.t[c.t.len() - 1],
+                place(c, r.speed_at),
+                rs_at,
+                place(c, rs_at),
+                r.excess.to_degrees(),
+            );
+        }
+    }
+    let _ = writeln!(md, "\n{}", hand_facts(cases, rows));
+}
+
+/// The measured facts under the table of hand-typed keyframes, as sentences.
+fn hand_facts(cases: &[Hand], rows: &[HandRow]) -> String {
+    let n = rows.len();
+    let count = |f: &dyn Fn(&HandRow, &Hand) -> bool| rows.iter().zip(cases).filter(|(r, c)| f(r, c)).count();
+    let ends = count(&|r, c| at_an_end(c, r.speed_at));
+    let longer = count(&|_, c| c.t.len() > 3);
+    let at_ends = count(&|r, _| r.speed_at_end);
+    let mut s = format!(
+        "Measured: g3motion's largest angular speed is in the first or last keyframe interval in {ends} of {n} \
+         cases (a motion of 3 keyframes has no other; {longer} have more), at `t_0` or `t_N` itself (the first or \
+         last sample interval) in {at_ends}"
+    );
+    let rs_ends: Option<Vec<(bool, bool)>> =
+        rows.iter().zip(cases).map(|(r, c)| Some((at_an_end(c, r.rs_at?), r.rs_at_end?))).collect();
+    if let Some(v) = rs_ends {
+        let _ = write!(
+            s,
+            "; RotationSpline's in {} and {} of {n}",
+            v.iter().filter(|x| x.0).count(),
+            v.iter().filter(|x| x.1).count()
+        );
+    }
+    s.push('.');
+    if let Some(ratios) = rows.iter().map(HandRow::ratio).collect::<Option<Vec<f64>>>() {
+        let below = ratios.iter().filter(|&&r| r < 1.0).count();
+        let _ = write!(s, " g3motion turns slower at its peak than RotationSpline in {below} of {n} cases.");
+    }
+    let quarter = core::f64::consts::FRAC_PI_2;
+    let largest = |v: &mut dyn Iterator<Item = f64>| v.fold(0.0, f64::max).to_degrees();
+    let _ = write!(
+        s,
+        " Turning the long way: the largest excess turn in a keyframe interval is above 90 degrees in {} of {n} \
+         cases for g3motion (the largest {:.1} degrees)",
+        count(&|r, _| r.excess > quarter),
+        largest(&mut rows.iter().map(|r| r.excess)),
+    );
+    if let Some(v) = rows.iter().map(|r| r.rs_excess).collect::<Option<Vec<f64>>>() {
+        let _ = write!(
+            s,
+            ", in {} for RotationSpline (the largest {:.1} degrees)",
+            v.iter().filter(|&&x| x > quarter).count(),
+            largest(&mut v.iter().copied())
+        );
+    }
+    s.push('.');
+    let rel = rows.iter().map(|r| (r.analytic - r.speed).abs() / r.speed).fold(0.0, f64::max);
+    let _ = write!(
+        s,
+        " The largest `|Motion::pose_velocity_at_time(t).angular|` at the same times differs from g3motion's \
+         finite differences by at most {:.2}% of them.",
+        100.0 * rel
+    );
+    s
+}
+
 /// scipy on every keyframe set of the tables, in one run: curve (38)'s rows, then the body's, then
-/// the noisy cases' (evaluated at the truth's samples `at`).
-fn run_scipy(venv: &Path, hs: &[f64], body: &Body, noisy: &[Noisy], at: &[f64]) -> Result<(Vec<ScipyAt>, Versions)> {
+/// the noisy cases' (evaluated at the truth's samples `at`), then the hand-typed ones (at their
+/// own sample times).
+fn run_scipy(
+    venv: &Path,
+    hs: &[f64],
+    body: &Body,
+    noisy: &[Noisy],
+    at: &[f64],
+    hand: &[Hand],
+) -> Result<(Vec<ScipyAt>, Versions)> {
     let py = python::ensure_venv(venv)?;
     let mut cases = Vec::new();
     for &h in hs {
@@ -679,6 +1146,9 @@ fn run_scipy(venv: &Path, hs: &[f64], body: &Body, noisy: &[Noisy], at: &[f64]) 
     for c in noisy {
         let name = format!("noisy-{}-{:e}", c.stride, c.sigma);
         cases.push(Keyed { name, times: c.t.clone(), q: c.q.clone(), at: at.to_vec() });
+    }
+    for (k, c) in hand.iter().enumerate() {
+        cases.push(Keyed { name: format!("hand-{k}"), times: c.t.clone(), q: c.q.clone(), at: c.times() });
     }
     let dir = std::env::temp_dir().join(format!("g3motion-order-{}", std::process::id()));
     let out = python::interpolate(&py, &dir, &cases);
@@ -695,9 +1165,10 @@ fn main() -> Result<()> {
     let body = Body::new()?;
     let truth = TorqueFreeBody::new(NOISY_SAMPLES, NOISY_DT);
     let noisy = noisy_cases(&truth);
+    let (hand, redrawn) = hand_cases();
     let (scipy, versions) = match &venv {
         Some(v) => {
-            let (s, ver) = run_scipy(v, &hs, &body, &noisy, &sample_times(&truth))
+            let (s, ver) = run_scipy(v, &hs, &body, &noisy, &sample_times(&truth), &hand)
                 .context("running scipy (needs python3 with venv; --no-scipy leaves its columns out)")?;
             (Some(s), Some(ver))
         }
@@ -713,6 +1184,9 @@ fn main() -> Result<()> {
     let first_noisy = hs.len() + BODY_STRIDES.len();
     let noisy_rows: Vec<NoisyRow> =
         noisy.iter().enumerate().map(|(i, c)| measure_noisy(&truth, c, sc(first_noisy + i))).collect::<Result<_>>()?;
+    let first_hand = first_noisy + noisy.len();
+    let hand_rows: Vec<HandRow> =
+        hand.iter().enumerate().map(|(i, c)| measure_hand(c, sc(first_hand + i))).collect::<Result<_>>()?;
 
     let col = |f: fn(&Row) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
     let (g, t, est, pz, hm, sq) = (
@@ -898,6 +1372,7 @@ fn main() -> Result<()> {
     }
     let _ = writeln!(md, "\n![rigid body: errors against spacing](approximation-order-rigid-body.png)");
     write_noisy(&mut md, &truth, &noisy_rows);
+    write_hand(&mut md, &hand, redrawn, &hand_rows);
     print!("{md}");
 
     let pts = |h: &[f64], v: &[f64]| h.iter().zip(v).map(|(&h, &e)| (h, e)).collect::<Vec<_>>();
@@ -950,4 +1425,63 @@ fn main() -> Result<()> {
     std::fs::write(&out, md).with_context(|| format!("{}", out.display()))?;
     eprintln!("wrote {}, {} and {}", out.display(), png.display(), png_body.display());
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The hand-typed cases are as documented: 3 to 9 keyframes at increasing times with steps in
+    /// [0.5, 2), one step about one axis (z only in family (a)) or a pause between keyframes, at
+    /// least one turn, centres on the grid, and the same cases on every run.
+    #[test]
+    fn hand_typed_cases_are_as_documented() {
+        let (cases, _) = hand_cases();
+        assert_eq!(cases.len(), 3 * HAND_CASES);
+        for c in &cases {
+            let n = c.t.len();
+            assert!((3..=9).contains(&n), "{n} keyframes");
+            assert_eq!(c.t[0], 0.0);
+            assert_eq!(c.q[0], DVec4::new(1.0, 0.0, 0.0, 0.0));
+            assert!(c.t.windows(2).all(|w| (0.5..2.0).contains(&(w[1] - w[0]))));
+            assert!(c.c.iter().all(|p| p.z == 0.0 && [p.x, p.y].iter().all(|v| [-1.0, 0.0, 1.0].contains(v))));
+            assert!(c.q.windows(2).any(|w| w[0] != w[1]), "no turn");
+            for w in c.q.windows(2) {
+                let a = rotation_angle(w[1], w[0]).to_degrees();
+                let ok = a < 1e-9 || c.family.steps().iter().any(|s| (s.abs() - a).abs() < 1e-9);
+                assert!(ok, "{:?}: a step of {a} degrees", c.family);
+                if c.family == Family::AboutZ {
+                    let r = mul(g3motion_solver::quat::conj(w[0]), w[1]);
+                    assert!(r.y.abs() < 1e-12 && r.z.abs() < 1e-12, "{:?}: not about z", c.family);
+                }
+            }
+        }
+        let (again, _) = hand_cases();
+        assert!(cases.iter().zip(&again).all(|(a, b)| a.t == b.t && a.q == b.q && a.c == b.c));
+    }
+
+    #[test]
+    fn peaks_and_excess_turns_of_a_known_motion() {
+        // Keyframes 0, 90 degrees about z at t = 0, 1, 2; the samples turn 270 degrees in the first
+        // interval (-270 degrees, the long way to +90, at a constant rate) and then rest.
+        let rz = |deg: f64| {
+            let h = deg.to_radians() / 2.0;
+            DVec4::new(h.cos(), 0.0, 0.0, h.sin())
+        };
+        let case = Hand {
+            family: Family::AboutZ,
+            index: 0,
+            t: vec![0.0, 1.0, 2.0],
+            q: vec![rz(0.0), rz(90.0), rz(90.0)],
+            c: vec![DVec3::ZERO; 3],
+        };
+        let times: Vec<f64> = (0..=200).map(|k| k as f64 / 100.0).collect();
+        let q: Vec<DVec4> = times.iter().map(|&t| rz(-270.0 * t.min(1.0))).collect();
+        let (speed, at, end) = peak_speed(&q, &times);
+        assert!((speed - 270f64.to_radians()).abs() < 1e-9 && at < 1.0 && !end);
+        assert!((excess_turn(&case, &q, &times).to_degrees() - 180.0).abs() < 1e-9);
+        assert_eq!(place(&case, 1.5), "2 of 2 (last)");
+        assert!(at_an_end(&case, 0.5));
+        assert_eq!(median(vec![3.0, 1.0, 2.0, 10.0]), 2.5);
+    }
 }
