@@ -43,6 +43,12 @@ const SPLIT_EVERY_REST_INTERVAL: bool = false;
 /// the angle, in radians) beyond which [`clamped_runs`] tries more knots per interval.
 const WILD_DISTANCE: f64 = 0.05;
 
+/// The largest `|p'|` of a clamped run's spline, over the pace its data set (the largest chord
+/// rate between its nodes, or the speed of its end jets), beyond which [`clamped_runs`] tries
+/// more knots per interval: a run keyed at 0.5 rad/s that starts at 2.7 rad/s whips round to
+/// meet the jet at its other end.
+const WHIP: f64 = 3.0;
+
 /// A parameter the fit of [`clamped_runs`] interpolates: its keyframe (`None` for a point `X`
 /// inside an interval from a rest), its value and, at an end next to a rest, its planar jet.
 type Node = (f64, Option<usize>, DVec4, Option<[DVec4; 3]>);
@@ -164,6 +170,13 @@ pub fn clamped_runs(
         // between keyframes, where interpolation and the jets leave the spline few free
         // coefficients, and it whips around): the first fit that does neither, or the best
         // (near the origin counts first, then the distance).
+        // The pace the run's data set: the largest chord rate between its nodes, or of the
+        // planar jets at its ends.
+        let pace = nodes
+            .windows(2)
+            .map(|w| (w[1].2 - w[0].2).length() / (w[1].0 - w[0].0))
+            .chain([first.3, last.3].iter().flatten().map(|j| j[0].length()))
+            .fold(0.0, f64::max);
         let mut best: Option<(f64, usize, Vec<f64>, QuarticSpline<4>)> = None;
         for per in fewest..=fewest.max(4) {
             let Some((fine, spline)) = fit_with(per) else { continue };
@@ -173,12 +186,14 @@ pub fn clamped_runs(
                 let (x0, x1) = (fine[f - 1], fine[f]);
                 reference(interval(0.5 * (x0 + x1)) - a, nodes)
             });
-            // The distance is at most 2 (unit quaternions): coming near the origin ranks first.
-            let rank = distance + if dips { 4.0 } else { 0.0 };
+            let whips = largest_speed(&spline) > WHIP * pace;
+            // The distance is at most 2 (unit quaternions): coming near the origin ranks first,
+            // whipping round next.
+            let rank = distance + if dips { 8.0 } else { 0.0 } + if whips { 4.0 } else { 0.0 };
             if best.as_ref().is_none_or(|b| rank < b.0) {
                 best = Some((rank, per, fine, spline));
             }
-            if !dips && distance <= WILD_DISTANCE {
+            if !dips && !whips && distance <= WILD_DISTANCE {
                 break;
             }
         }
@@ -216,6 +231,19 @@ pub fn clamped_runs(
         ranges.push(((k0, m0), intervals));
     }
     ClampedRuns { data: out, inner, runs: ranges }
+}
+
+/// The largest `|p'|` of `spline` at 9 points of each of its segments.
+fn largest_speed(spline: &QuarticSpline<4>) -> f64 {
+    let mut worst: f64 = 0.0;
+    for f in 1..=spline.segments() {
+        let (x0, x1) = spline.segment_span(f);
+        for i in 0..=8 {
+            let v = DVec4::from_array(spline.jet_on(f, x0 + (x1 - x0) * i as f64 / 8.0)[1]).length();
+            worst = if v.is_nan() { f64::INFINITY } else { worst.max(v) };
+        }
+    }
+    worst
 }
 
 /// The largest `|p / |p| - r|` over the Gauss nodes of every segment `f` of `spline` (breakpoints
