@@ -187,43 +187,56 @@ fn lagrange_apply<P: crate::bezier::Point>(
 }
 
 /// The natural cubic spline through `(t_j, x_j)`, `j` in `lo..=hi` (second derivative zero at
-/// both ends), at the five `at`, all inside `[t_lo, t_hi]`: the tridiagonal system for the second
-/// derivatives `M_j` solved by Thomas' algorithm (diagonally dominant, no pivoting needed), then
-/// `S(y) = M_j (t_{j+1} - y)^3 / 6h + M_{j+1} (y - t_j)^3 / 6h + (x_j / h - M_j h / 6)(t_{j+1} - y)
-/// + (x_{j+1} / h - M_{j+1} h / 6)(y - t_j)` on `[t_j, t_{j+1}]`, `h = t_{j+1} - t_j`.
-fn natural_spline5(t: &[f64], (lo, hi): (usize, usize), x: impl Fn(usize) -> DVec3, at: [f64; 5]) -> [DVec3; 5] {
-    let n = hi - lo + 1;
-    let xs: [DVec3; WINDOW] = core::array::from_fn(|j| x(lo + j.min(n - 1)));
-    let ts: [f64; WINDOW] = core::array::from_fn(|j| t[lo + j.min(n - 1)]);
-    let mut m = [DVec3::ZERO; WINDOW];
-    if n >= 3 {
-        // Rows 1..n-2: h_{j-1} M_{j-1} + 2 (h_{j-1} + h_j) M_j + h_j M_{j+1} = 6 (slope_j - slope_{j-1}).
-        let mut diag = [0.0; WINDOW];
-        let mut rhs = [DVec3::ZERO; WINDOW];
-        for j in 1..n - 1 {
-            let (h0, h1) = (ts[j] - ts[j - 1], ts[j + 1] - ts[j]);
-            diag[j] = 2.0 * (h0 + h1);
-            rhs[j] = ((xs[j + 1] - xs[j]) / h1 - (xs[j] - xs[j - 1]) / h0) * 6.0;
+/// both ends): its second derivatives `M_j` from the tridiagonal system
+/// `h_(j-1) M_(j-1) + 2 (h_(j-1) + h_j) M_j + h_j M_(j+1) = 6 (slope_j - slope_(j-1))`, solved by
+/// Thomas' algorithm (diagonally dominant, no pivoting needed); [`NaturalSpline::at`] evaluates it.
+struct NaturalSpline {
+    n: usize,
+    ts: [f64; WINDOW],
+    xs: [DVec3; WINDOW],
+    m: [DVec3; WINDOW],
+}
+
+impl NaturalSpline {
+    fn new(t: &[f64], (lo, hi): (usize, usize), x: impl Fn(usize) -> DVec3) -> Self {
+        let n = hi - lo + 1;
+        let xs: [DVec3; WINDOW] = core::array::from_fn(|j| x(lo + j.min(n - 1)));
+        let ts: [f64; WINDOW] = core::array::from_fn(|j| t[lo + j.min(n - 1)]);
+        let mut m = [DVec3::ZERO; WINDOW];
+        if n >= 3 {
+            let mut diag = [0.0; WINDOW];
+            let mut rhs = [DVec3::ZERO; WINDOW];
+            for j in 1..n - 1 {
+                let (h0, h1) = (ts[j] - ts[j - 1], ts[j + 1] - ts[j]);
+                diag[j] = 2.0 * (h0 + h1);
+                rhs[j] = ((xs[j + 1] - xs[j]) / h1 - (xs[j] - xs[j - 1]) / h0) * 6.0;
+            }
+            for j in 2..n - 1 {
+                let w = (ts[j] - ts[j - 1]) / diag[j - 1];
+                diag[j] -= w * (ts[j] - ts[j - 1]);
+                rhs[j] -= rhs[j - 1] * w;
+            }
+            for j in (1..n - 1).rev() {
+                let upper = if j + 1 < n - 1 { m[j + 1] * (ts[j + 1] - ts[j]) } else { DVec3::ZERO };
+                m[j] = (rhs[j] - upper) / diag[j];
+            }
         }
-        for j in 2..n - 1 {
-            let w = (ts[j] - ts[j - 1]) / diag[j - 1];
-            diag[j] -= w * (ts[j] - ts[j - 1]);
-            rhs[j] -= rhs[j - 1] * w;
-        }
-        for j in (1..n - 1).rev() {
-            let upper = if j + 1 < n - 1 { m[j + 1] * (ts[j + 1] - ts[j]) } else { DVec3::ZERO };
-            m[j] = (rhs[j] - upper) / diag[j];
-        }
+        NaturalSpline { n, ts, xs, m }
     }
-    at.map(|y| {
-        let j = (1..n).find(|&j| y <= ts[j]).unwrap_or(n - 1) - 1;
+
+    /// `S(y) = M_j a^3 / 6h + M_(j+1) b^3 / 6h + (x_j / h - M_j h / 6) a + (x_(j+1) / h - M_(j+1) h / 6) b`
+    /// on `[t_j, t_(j+1)]` (`h = t_(j+1) - t_j`, `a = t_(j+1) - y`, `b = y - t_j`), for `y` in
+    /// `[t_lo, t_hi]`.
+    fn at(&self, y: f64) -> DVec3 {
+        let (ts, xs, m) = (&self.ts, &self.xs, &self.m);
+        let j = (1..self.n).find(|&j| y <= ts[j]).unwrap_or(self.n - 1) - 1;
         let h = ts[j + 1] - ts[j];
         let (a, b) = (ts[j + 1] - y, y - ts[j]);
         m[j] * (a * a * a / (6.0 * h))
             + m[j + 1] * (b * b * b / (6.0 * h))
             + (xs[j] / h - m[j] * (h / 6.0)) * a
             + (xs[j + 1] / h - m[j + 1] * (h / 6.0)) * b
-    })
+    }
 }
 
 /// The five local parameters of `GAUSS_NODES` on segment `l` as values of `t`.
@@ -323,8 +336,8 @@ impl RotationWindow {
     /// The window of the run's segment `k` for the reference at `nodes` (at most `width`
     /// keyframes), its Lagrange coefficients there and the reference's values: the polynomial
     /// through the window's keyframes (in the chart's logarithms), or, where it and the natural
-    /// cubic spline through the same keyframes ([`natural_spline5`]) disagree at one of the
-    /// nodes by more than [`UNRESOLVED`] of the segment's own turn `|Q_l - Q_(l-1)|` (about the
+    /// cubic spline through the same keyframes ([`NaturalSpline`]) disagree at the middle node
+    /// (`nodes[2]`) by more than [`UNRESOLVED`] of the segment's own turn `|Q_l - Q_(l-1)|` (about the
     /// half-angle between its keyframes), the natural spline. Sparse hand-typed keyframes
     /// (steps of 20° to 90° in changing directions, irregular times) are not samples of a smooth
     /// motion that a polynomial through six of them resolves: it swings between them, most where
@@ -346,11 +359,12 @@ impl RotationWindow {
         let coef = lagrange_coefficients(t, wide.window, nodes);
         let mut v = lagrange_apply(&coef, wide.window, |j| wide.logs[j - lo]);
         if hi > lo + 1 {
-            let natural = natural_spline5(t, wide.window, |j| wide.logs[j - lo], nodes);
+            // Compared at the middle node; the spline at all five where it is taken.
+            let natural = NaturalSpline::new(t, wide.window, |j| wide.logs[j - lo]);
             let l = run.0 + k;
             let turn = (q[l] - q[l - 1]).length();
-            if !(0..5).all(|g| (v[g] - natural[g]).length() <= UNRESOLVED * turn) {
-                v = natural;
+            if !((v[2] - natural.at(nodes[2])).length() <= UNRESOLVED * turn) {
+                v = nodes.map(|y| natural.at(y));
             }
         }
         let values = series_exp5(v).map(|e| to4(mul(wide.chart, e)));
@@ -771,7 +785,7 @@ pub fn data_with_inner_knots(
             QuarticSpline::fit_clamped(breaks, &pts, |k| refs[k - 1], clamp).map(|s| {
                 let stray: Vec<bool> = if alternation(&s, &refs, extent) < ALTERNATING {
                     (1..=n).map(|k| strays(&s, k, &refs[k - 1], extent) && general(&s, k)).collect()
-                } else if (1..=n).any(|k| wild(&s, k)) {
+                } else if (1..=n).any(|k| wild(&s, &pts, k)) {
                     (1..=n).map(|k| general(&s, k)).collect()
                 } else {
                     vec![false; n]
@@ -945,19 +959,47 @@ fn general(s: &QuarticSpline<7>, k: usize) -> bool {
 /// lower; at 0.5 only 2 of them split. Smooth dense data stay far above it (`|p|^2 >= 0.999`).
 pub const WILD_NORM: f64 = 0.8;
 
-/// Whether segment `k` of the spline comes near the origin: `|p|^2 <` [`WILD_NORM`] at one of 17
-/// points.
-fn wild(s: &QuarticSpline<7>, k: usize) -> bool {
-    !(smallest_norm(s, k) >= WILD_NORM)
+/// Whether segment `k` of the spline through the run's points `pts` (it interpolates them at
+/// its breakpoints) comes near the origin: `|p|^2 <` [`WILD_NORM`] at one of 17 points. The
+/// segment's derivatives at its left breakpoint by [`QuarticSpline::derivatives_at_break`] (a
+/// tenth of a general evaluation), its values the points.
+fn wild(s: &QuarticSpline<7>, pts: &[[f64; 7]], k: usize) -> bool {
+    let (a, b) = s.segment_span(k);
+    let d = s.derivatives_at_break(k - 1);
+    let four = |v: &[f64; 7]| [v[0], v[1], v[2], v[3]];
+    !(norm_on_quartic(four(&pts[k - 1]), [four(&d[0]), four(&d[1]), four(&d[2])], four(&pts[k]), b - a) >= WILD_NORM)
 }
 
 /// The smallest `|p|^2` of the orientation part (the first four components) of segment `k` of
-/// the spline, at 17 equally spaced points (NaN where the spline is not finite).
+/// the spline, at 17 equally spaced points (NaN where the spline is not finite)
+/// ([`norm_on_quartic`] from its jet at the left breakpoint and its value at the right one).
 pub(crate) fn smallest_norm<const D: usize>(s: &QuarticSpline<D>, k: usize) -> f64 {
     let (a, b) = s.segment_span(k);
+    let [p0, p1, p2, p3] = s.jet_on(k, a);
+    let end = s.jet_on(k, b)[0];
+    let four = |v: &[f64; D]| [v[0], v[1], v[2], v[3]];
+    norm_on_quartic(four(&p0), [four(&p1), four(&p2), four(&p3)], four(&end), b - a)
+}
+
+/// The smallest `|p|^2` at 17 equally spaced points of the quartic on `[a, a + h]` with
+/// `p(a) = p0`, `[p', p'', p''']` there `d`, and `p(a + h) = end`: its coefficients in powers of
+/// `x - a` (`p0, p', p''/2, p'''/6` and the fifth from `end`), by Horner's rule. NaN where the
+/// data are not finite.
+fn norm_on_quartic(p0: [f64; 4], d: [[f64; 4]; 3], end: [f64; 4], h: f64) -> f64 {
+    let c: [[f64; 4]; 5] = core::array::from_fn(|i| {
+        core::array::from_fn(|k| match i {
+            0 => p0[k],
+            1 => d[0][k],
+            2 => d[1][k] / 2.0,
+            3 => d[2][k] / 6.0,
+            _ => (end[k] - (p0[k] + h * (d[0][k] + h * (d[1][k] / 2.0 + h * d[2][k] / 6.0)))) / (h * h * h * h),
+        })
+    });
     (0..=16)
         .map(|i| {
-            let p = s.jet_on(k, a + (b - a) * i as f64 / 16.0)[0];
+            let x = h * i as f64 / 16.0;
+            let p: [f64; 4] =
+                core::array::from_fn(|k| c[0][k] + x * (c[1][k] + x * (c[2][k] + x * (c[3][k] + x * c[4][k]))));
             p[0] * p[0] + p[1] * p[1] + p[2] * p[2] + p[3] * p[3]
         })
         .fold(f64::INFINITY, |m, x| if x < m || x.is_nan() { x } else { m })
@@ -989,16 +1031,16 @@ mod tests {
         let x = [0.3, -0.2, 0.9, 0.4, 1.3, 0.1];
         let want =
             [0.17766812726811873, 0.05891475497107893, 0.8172504994730805, 0.38981632051285675, 0.40358088276586335];
-        let got =
-            natural_spline5(&t, (0, 5), |j| DVec3::new(x[j], -2.0 * x[j], 0.5 * x[j]), [0.1, 1.0, 2.0, 2.45, 4.0]);
+        let spline = NaturalSpline::new(&t, (0, 5), |j| DVec3::new(x[j], -2.0 * x[j], 0.5 * x[j]));
+        let got = [0.1, 1.0, 2.0, 2.45, 4.0].map(|y| spline.at(y));
         for (g, w) in got.iter().zip(want) {
             for (c, f) in [(g.x, 1.0), (g.y, -2.0), (g.z, 0.5)] {
                 assert!((c - f * w).abs() <= 1e-14, "{c} against {}", f * w);
             }
         }
         // Three points: the middle second derivative -3 for (0, 0), (1, 1), (2, 0).
-        let s =
-            natural_spline5(&[0.0, 1.0, 2.0], (0, 2), |j| DVec3::splat([0.0, 1.0, 0.0][j]), [0.5, 1.0, 1.5, 0.0, 2.0]);
+        let three = NaturalSpline::new(&[0.0, 1.0, 2.0], (0, 2), |j| DVec3::splat([0.0, 1.0, 0.0][j]));
+        let s = [0.5, 1.0, 1.5, 0.0, 2.0].map(|y| three.at(y));
         assert!((s[0].x - 0.6875).abs() < 1e-15 && (s[1].x - 1.0).abs() < 1e-15 && (s[2].x - 0.6875).abs() < 1e-15);
         assert!(s[3].x.abs() < 1e-15 && s[4].x.abs() < 1e-15);
     }
