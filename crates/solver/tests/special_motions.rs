@@ -481,8 +481,9 @@ fn body_point_trajectories_are_g3_at_every_interior_knot() {
 /// The G^3 measure can fail: at every interior knot of the special motions (and a general
 /// motion from poses), the right-hand jet of each body point's trajectory is changed by
 /// `1e-7 |p'''|` in its third derivative, along the binormal (a torsion jump) and along the
-/// principal normal (a jump of kappa'); `knot_jumps` must report more than `1e-8` for each,
-/// and at most `1e-8` for the jets as they are.
+/// principal normal (a jump of kappa'), and by `1e-7 |p''|` in its second along the normal (a
+/// curvature jump); `knot_jumps` must report more than `1e-8` for each, and at most `1e-8` for
+/// the jets as they are.
 #[test]
 fn g3_measure_detects_a_jump_in_the_third_derivative() {
     let mut motions: Vec<(&str, Project)> = special_motions().into_iter().map(|(n, p, _)| (n, p)).collect();
@@ -516,9 +517,10 @@ fn g3_measure_detects_a_jump_in_the_third_derivative() {
                 let t = dr[1].normalize();
                 let n = (dr[2] - t * dr[2].dot(t)).try_normalize().unwrap_or_else(|| t.any_orthonormal_vector());
                 let b = t.cross(n);
-                for (what, dir) in [("binormal", b), ("normal", n)] {
+                for (what, order, dir) in [("binormal", 3, b), ("normal", 3, n), ("normal, p''", 2, n)] {
                     let mut changed = dr;
-                    changed[3] += dir * (1e-7 * dr[3].length().max(dr[1].length().powi(3) / size.powi(2)));
+                    let scale = dr[order].length().max(dr[1].length().powi(order as i32) / size.powi(order as i32 - 1));
+                    changed[order] += dir * (1e-7 * scale);
                     let e = knot_jumps(&dl, &changed, &el, &er, size);
                     if !e.iter().any(|x| *x > 1e-8) {
                         missed.push(format!("{name}, p^ {ph}, knot {l}, {what}: {e:?}"));
@@ -527,7 +529,7 @@ fn g3_measure_detects_a_jump_in_the_third_derivative() {
             }
         }
     }
-    println!("G^3 measure: {knots} knots, a change of 1e-7 in p''' missed at {} of {}", missed.len(), 2 * knots);
+    println!("G^3 measure: {knots} knots, a change of 1e-7 in p'' or p''' missed at {} of {}", missed.len(), 3 * knots);
     assert!(knots >= 40, "{knots}");
     assert!(missed.is_empty(), "{missed:#?}");
 }

@@ -446,6 +446,17 @@ pub fn jet_with_errors(c: &RationalBezier8, end: usize) -> ([DVec3; 4], [f64; 4]
 /// products of three quaternions and the degree-elevated translation): 64.
 pub const COEFFICIENT_ULPS: f64 = 64.0;
 
+/// First-order bound of the error of the curvature `kappa = |p' x p''| / v^3` (`v = |p'|`)
+/// from a jet with absolute errors `e` ([`jet_with_errors`]): `|db| <= e_1 |p''| + |p'| e_2`,
+/// `dkappa <= |db| / v^3 + 3 kappa e_1 / v`.
+pub fn curvature_rounding(d: &[DVec3; 4], e: &[f64; 4]) -> f64 {
+    let v = d[1].length();
+    let kappa = d[1].cross(d[2]).length() / (v * v * v);
+    let db = e[1] * d[2].length() + v * e[2];
+    let err = db / (v * v * v) + 3.0 * kappa * e[1] / v;
+    if err.is_nan() { f64::INFINITY } else { err }
+}
+
 /// First-order bound of the error of the torsion `tau = (p' x p'') . p''' / |b|^2`
 /// (`b = p' x p''`) from a jet with absolute errors `e` ([`jet_with_errors`]):
 /// `|db| <= e_1 |p''| + |p'| e_2`, `dtau <= (|db| |p'''| + |b| e_3) / |b|^2 + 2 |tau| |db| / |b|`.
@@ -563,8 +574,9 @@ pub fn g3_jumps(m: &Motion, points: &[DVec3], name: &str) -> ([f64; 4], usize, u
 ///
 /// Where the Frenet quantities are ill-conditioned, G^3 is measured by its definition
 /// ([`reparameterisation_residual`]): at a nearly straight point (`kappa L < 1e-6`) for all of
-/// curvature, torsion and `kappa'`; and where a torsion or `kappa'` jump is within the rounding
-/// error of the two values ([`torsion_rounding`], [`dkappa_rounding`]: large where `p'` and `p''`
+/// curvature, torsion and `kappa'`; and where a curvature, torsion or `kappa'` jump is within the
+/// rounding error of the two values ([`curvature_rounding`], [`torsion_rounding`],
+/// [`dkappa_rounding`]: large where `p'` and `p''`
 /// are nearly parallel, e.g. beside a stretched reparameterisation or on a planar path, where
 /// `tau` is rounding alone, and at slow points, where `kappa'` divides by `v^4` and `v^6`), for
 /// that quantity: the Frenet values cannot tell there, the jets can.
@@ -579,7 +591,11 @@ pub fn knot_jumps(dl: &[DVec3; 4], dr: &[DVec3; 4], el: &[f64; 4], er: &[f64; 4]
     let dkappa_noise = dkappa_rounding(dl, el) + dkappa_rounding(dr, er);
     [
         (a.tangent - b.tangent).length(),
-        if straight { by_definition_2 } else { (a.curvature - b.curvature).abs() / kappa.max(1.0 / size) },
+        if straight || (a.curvature - b.curvature).abs() <= curvature_rounding(dl, el) + curvature_rounding(dr, er) {
+            by_definition_2
+        } else {
+            (a.curvature - b.curvature).abs() / kappa.max(1.0 / size)
+        },
         if straight || torsion_jump <= torsion_noise {
             by_definition_3
         } else {
