@@ -79,6 +79,29 @@ pub fn to_power<P: Point, const N: usize>(p: &[P; N]) -> [P; N] {
     a
 }
 
+/// `sum_k a_k x^k` by Horner's rule (the evaluation of [`TwoSidedPower::eval`] on one side).
+#[inline(always)]
+pub fn horner<P: Point, const N: usize>(a: &[P; N], x: f64) -> P {
+    let mut acc = a[N - 1];
+    for k in (0..N - 1).rev() {
+        acc = acc * x + a[k];
+    }
+    acc
+}
+
+/// `sum_k a_k x^k` and its derivative in `x` by Horner's rule (the evaluation of
+/// [`TwoSidedPower::eval_d1`] on one side, before the sign of the side).
+#[inline(always)]
+pub fn horner_d1<P: Point, const N: usize>(a: &[P; N], x: f64) -> (P, P) {
+    let mut p = a[N - 1];
+    let mut d = a[N - 1] * 0.0;
+    for k in (0..N - 1).rev() {
+        d = d * x + p;
+        p = p * x + a[k];
+    }
+    (p, d)
+}
+
 /// The `k`-th derivative at `t` of a polynomial given by power-basis coefficients.
 pub fn power_derivative<P: Point>(a: &[P], k: usize, t: f64) -> P {
     let n = a.len();
@@ -174,23 +197,14 @@ impl<P: Point, const N: usize> TwoSidedPower<P, N> {
     #[inline(always)]
     pub fn eval(&self, t: f64) -> P {
         let (a, x) = if t < 0.5 { (&self.at0, t) } else { (&self.at1, 1.0 - t) };
-        let mut acc = a[N - 1];
-        for k in (0..N - 1).rev() {
-            acc = acc * x + a[k];
-        }
-        acc
+        horner(a, x)
     }
 
     /// The value and first derivative at `t`.
     #[inline(always)]
     pub fn eval_d1(&self, t: f64) -> (P, P) {
         let (a, x, sign) = if t < 0.5 { (&self.at0, t, 1.0) } else { (&self.at1, 1.0 - t, -1.0) };
-        let mut p = a[N - 1];
-        let mut d = a[N - 1] * 0.0;
-        for k in (0..N - 1).rev() {
-            d = d * x + p;
-            p = p * x + a[k];
-        }
+        let (p, d) = horner_d1(a, x);
         (p, d * sign)
     }
 

@@ -141,13 +141,12 @@ pub struct PoseVelocity {
 #[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum SegmentCurve {
-    /// The G^3 interpolant: `q` quartic, `w` of degree 7 (power coefficients).
-    Exact {
-        /// `q`.
-        q: TwoSidedPower<DVec4, 5>,
-        /// `w`.
-        w: TwoSidedPower<DVec3, 8>,
-    },
+    /// The G^3 interpolant: `q` quartic and `w` of degree 7, their power coefficients from either
+    /// end in the SIMD layout of the pose kernel — the one copy of them, evaluated by
+    /// [`PoseKernel::pose_fma_half`] on CPUs with AVX2 and FMA and by [`PoseKernel::eval_q`] and
+    /// [`PoseKernel::eval_w`] elsewhere; [`PoseKernel::q`] and [`PoseKernel::w`] give them as
+    /// [`TwoSidedPower`].
+    Exact(PoseKernel),
     /// The display fallback of a failing segment: cubic `q` (renormalised) and cubic `c`.
     Fallback {
         /// The cubic quaternion.
@@ -184,15 +183,15 @@ impl MotionSegment {
     #[inline]
     pub fn pose(&self, t: f64) -> Pose {
         match &self.curve {
-            SegmentCurve::Exact { q, w } => {
+            SegmentCurve::Exact(k) => {
                 // One division and one square root: the centre is w / r and the unit quaternion
                 // q / sqrt(r), with r = |q|^2.
-                let qv = q.eval(t);
+                let qv = k.eval_q(t);
                 let inv = 1.0 / qv.length_squared();
                 let s = inv.sqrt();
                 Pose {
                     rotation: DQuat::from_xyzw(qv.y * s, qv.z * s, qv.w * s, qv.x * s),
-                    translation: w.eval(t) * inv,
+                    translation: k.eval_w(t) * inv,
                 }
             }
             SegmentCurve::Fallback { q, c } => Pose { rotation: to_dquat(q.eval(t)), translation: c.eval(t) },
@@ -202,11 +201,11 @@ impl MotionSegment {
     /// Pose and velocities with respect to `t`.
     pub fn pose_velocity(&self, t: f64) -> PoseVelocity {
         match &self.curve {
-            SegmentCurve::Exact { q, w } => {
-                let (qv, dq) = q.eval_d1(t);
+            SegmentCurve::Exact(k) => {
+                let (qv, dq) = k.eval_q_d1(t);
                 let r = qv.length_squared();
                 let dr = 2.0 * qv.dot(dq);
-                let (wv, dw) = w.eval_d1(t);
+                let (wv, dw) = k.eval_w_d1(t);
                 let c = wv / r;
                 PoseVelocity {
                     pose: Pose { rotation: to_dquat(qv), translation: c },
@@ -237,8 +236,8 @@ impl MotionSegment {
     /// the two intervals beside it to `1e-9` in `t` (a dip narrower than the sample spacing
     /// can be missed: this is a diagnostic, not a certificate).
     pub fn norm_minimum(&self) -> Option<(f64, f64)> {
-        let SegmentCurve::Exact { q, .. } = &self.curve else { return None };
-        Some(norm_minimum(q))
+        let SegmentCurve::Exact(k) = &self.curve else { return None };
+        Some(norm_minimum(&k.q()))
     }
 
     /// The exact trajectory of body point `p_hat` over this segment (solved segments only).
@@ -254,16 +253,12 @@ pub struct Motion {
     data: Prepared,
     /// The spherical solve, segment by segment ([`Motion::spherical`]).
     spherical: SphericalSpline,
-    /// The segments' curves (read through [`Motion::segments`]: the SIMD layout `kernels` is
-    /// derived from them).
+    /// The segments' curves (read through [`Motion::segments`]).
     segments: Vec<MotionSegment>,
     /// Playback time `= time_scale * s_data + time_offset`.
     time_scale: f64,
     /// See `time_scale`.
     time_offset: f64,
-    /// `segments[l - 1]`'s curves in the SIMD layout, for solved segments (derived from
-    /// `segments` in [`Motion::from_parts`]).
-    kernels: Vec<Option<PoseKernel>>,
 }
 
 impl Motion {
@@ -306,10 +301,7 @@ impl Motion {
                     let w = translation_control_points(cand, &ends);
                     MotionSegment {
                         segment: l,
-                        curve: SegmentCurve::Exact {
-                            q: TwoSidedPower::from_bezier(&cand.control_points),
-                            w: TwoSidedPower::from_bezier(&w),
-                        },
+                        curve: SegmentCurve::Exact(PoseKernel::from_bezier(&cand.control_points, &w)),
                         q_bezier: cand.control_points,
                         w_bezier: Some(w),
                         failure: None,
@@ -319,31 +311,16 @@ impl Motion {
                 None => fallback(&data, l, seg.status().err()),
             }
         };
-        // The SIMD layout of a segment's curves, made with the segment (not in a second pass
-        // over them all, which would read them back from memory).
-        let with_kernel = |seg: &crate::spline::SphericalSegment| -> (MotionSegment, Option<PoseKernel>) {
-            let m = one(seg);
-            let k = match &m.curve {
-                SegmentCurve::Exact { q, w } => Some(PoseKernel::new(q, w)),
-                SegmentCurve::Fallback { .. } => None,
-            };
-            (m, k)
-        };
         // Independent per segment: on all cores for long motions (see spline::PARALLEL_FROM).
-        let (segments, kernels): (Vec<MotionSegment>, Vec<Option<PoseKernel>>) = if crate::spline::parallel(n) {
+        let segments: Vec<MotionSegment> = if crate::spline::parallel(n) {
             use rayon::prelude::*;
-            spherical.segments.par_iter().map(with_kernel).unzip()
+            spherical.segments.par_iter().map(one).collect()
         } else {
             let mut segments = Vec::with_capacity(n);
-            let mut kernels = Vec::with_capacity(n);
-            for seg in &spherical.segments {
-                let (m, k) = with_kernel(seg);
-                segments.push(m);
-                kernels.push(k);
-            }
-            (segments, kernels)
+            segments.extend(spherical.segments.iter().map(one));
+            segments
         };
-        Motion { data, spherical, segments, time_scale, time_offset, kernels }
+        Motion { data, spherical, segments, time_scale, time_offset }
     }
 
     /// The data interpolated: keyframes normalised and sign-aligned, with every derivative
@@ -411,9 +388,10 @@ impl Motion {
     #[inline]
     fn pose_fma(&self, s: f64) -> Pose {
         let (i, side, x) = locate_half(s, self.segments.len());
-        match &self.kernels[i] {
-            Some(k) => k.pose_fma_half(side, x),
-            None => self.segments[i].pose(if side == 0 { x } else { 1.0 - x }),
+        let seg = &self.segments[i];
+        match &seg.curve {
+            SegmentCurve::Exact(k) => k.pose_fma_half(side, x),
+            SegmentCurve::Fallback { .. } => seg.pose(if side == 0 { x } else { 1.0 - x }),
         }
     }
 
@@ -424,9 +402,10 @@ impl Motion {
     #[inline]
     fn write_pose_fma(&self, s: f64, out: &mut Pose) {
         let (i, side, x) = locate_half(s, self.segments.len());
-        match &self.kernels[i] {
-            Some(k) => *out = k.pose_fma_half(side, x),
-            None => *out = self.segments[i].pose(if side == 0 { x } else { 1.0 - x }),
+        let seg = &self.segments[i];
+        match &seg.curve {
+            SegmentCurve::Exact(k) => *out = k.pose_fma_half(side, x),
+            SegmentCurve::Fallback { .. } => *out = seg.pose(if side == 0 { x } else { 1.0 - x }),
         }
     }
 
@@ -509,9 +488,10 @@ impl Motion {
     #[target_feature(enable = "avx2,fma")]
     #[inline]
     fn write_at_inversion_fma(&self, i: usize, inv: Inversion, out: &mut Pose) {
-        match &self.kernels[i] {
-            Some(k) => *out = k.pose_fma_half(inv.side, inv.x),
-            None => *out = self.segments[i].pose(inv.t()),
+        let seg = &self.segments[i];
+        match &seg.curve {
+            SegmentCurve::Exact(k) => *out = k.pose_fma_half(inv.side, inv.x),
+            SegmentCurve::Fallback { .. } => *out = seg.pose(inv.t()),
         }
     }
 

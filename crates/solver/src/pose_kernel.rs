@@ -22,8 +22,14 @@
 //!
 //! The quaternion coefficients are stored in `glam`'s `xyzw` order (`q1, q2, q3, q0`), so the
 //! normalised result is a [`DQuat`] as it is; `|q|^2` does not depend on the order.
+//!
+//! The kernel is the only copy of a solved segment's power coefficients
+//! ([`crate::motion::SegmentCurve::Exact`]): [`PoseKernel::q`] and [`PoseKernel::w`] give them
+//! back as [`TwoSidedPower`] (the lanes moved, no arithmetic), and the portable evaluations
+//! [`PoseKernel::eval_q`], [`PoseKernel::eval_w`] and their first derivatives are
+//! [`TwoSidedPower::eval`] and [`TwoSidedPower::eval_d1`] of those, bit for bit.
 
-use crate::bezier::TwoSidedPower;
+use crate::bezier::{TwoSidedPower, horner, horner_d1, to_power};
 use crate::motion::Pose;
 use glam::{DQuat, DVec3, DVec4};
 
@@ -46,9 +52,77 @@ const _: () = assert!(
 impl PoseKernel {
     /// From the two-sided power forms of `q` (scalar first, as everywhere in the solver) and `w`.
     pub fn new(q: &TwoSidedPower<DVec4, 5>, w: &TwoSidedPower<DVec3, 8>) -> Self {
-        let qs = |c: &[DVec4; 5]| c.map(|v| [v.y, v.z, v.w, v.x]);
-        let ws = |c: &[DVec3; 8]| c.map(|v| [v.x, v.y, v.z, 0.0]);
-        PoseKernel { q: [qs(&q.at0), qs(&q.at1)], w: [ws(&w.at0), ws(&w.at1)] }
+        PoseKernel { q: [q_lanes(&q.at0), q_lanes(&q.at1)], w: [w_lanes(&w.at0), w_lanes(&w.at1)] }
+    }
+
+    /// From the Bézier control points of `q` and `w`: the same as [`PoseKernel::new`] of their
+    /// [`TwoSidedPower::from_bezier`], without the intermediate forms.
+    #[inline]
+    pub fn from_bezier(q: &[DVec4; 5], w: &[DVec3; 8]) -> Self {
+        let rev = |mut b: [DVec4; 5]| {
+            b.reverse();
+            b
+        };
+        let rev_w = |mut b: [DVec3; 8]| {
+            b.reverse();
+            b
+        };
+        PoseKernel {
+            q: [q_lanes(&to_power(q)), q_lanes(&to_power(&rev(*q)))],
+            w: [w_lanes(&to_power(w)), w_lanes(&to_power(&rev_w(*w)))],
+        }
+    }
+
+    /// `q`'s power coefficients on `side` (0: powers of `t`, 1: of `1 - t`), scalar first.
+    #[inline(always)]
+    fn q_side(&self, side: usize) -> [DVec4; 5] {
+        self.q[side].map(|r| DVec4::new(r[3], r[0], r[1], r[2]))
+    }
+
+    /// `w`'s power coefficients on `side`.
+    #[inline(always)]
+    fn w_side(&self, side: usize) -> [DVec3; 8] {
+        self.w[side].map(|r| DVec3::new(r[0], r[1], r[2]))
+    }
+
+    /// `q` as the two-sided power form it was made from (scalar first).
+    pub fn q(&self) -> TwoSidedPower<DVec4, 5> {
+        TwoSidedPower { at0: self.q_side(0), at1: self.q_side(1) }
+    }
+
+    /// `w` as the two-sided power form it was made from.
+    pub fn w(&self) -> TwoSidedPower<DVec3, 8> {
+        TwoSidedPower { at0: self.w_side(0), at1: self.w_side(1) }
+    }
+
+    /// `q(t)` without SIMD (any CPU): [`TwoSidedPower::eval`] of [`PoseKernel::q`], bit for bit.
+    #[inline(always)]
+    pub fn eval_q(&self, t: f64) -> DVec4 {
+        let (side, x) = if t < 0.5 { (0, t) } else { (1, 1.0 - t) };
+        horner(&self.q_side(side), x)
+    }
+
+    /// `w(t)` without SIMD: [`TwoSidedPower::eval`] of [`PoseKernel::w`], bit for bit.
+    #[inline(always)]
+    pub fn eval_w(&self, t: f64) -> DVec3 {
+        let (side, x) = if t < 0.5 { (0, t) } else { (1, 1.0 - t) };
+        horner(&self.w_side(side), x)
+    }
+
+    /// `(q(t), q'(t))` without SIMD: [`TwoSidedPower::eval_d1`] of [`PoseKernel::q`], bit for bit.
+    #[inline]
+    pub fn eval_q_d1(&self, t: f64) -> (DVec4, DVec4) {
+        let (side, x, sign) = if t < 0.5 { (0, t, 1.0) } else { (1, 1.0 - t, -1.0) };
+        let (p, d) = horner_d1(&self.q_side(side), x);
+        (p, d * sign)
+    }
+
+    /// `(w(t), w'(t))` without SIMD: [`TwoSidedPower::eval_d1`] of [`PoseKernel::w`], bit for bit.
+    #[inline]
+    pub fn eval_w_d1(&self, t: f64) -> (DVec3, DVec3) {
+        let (side, x, sign) = if t < 0.5 { (0, t, 1.0) } else { (1, 1.0 - t, -1.0) };
+        let (p, d) = horner_d1(&self.w_side(side), x);
+        (p, d * sign)
     }
 
     /// The pose at local parameter `t` in `[0, 1]` with AVX2 and FMA.
@@ -111,6 +185,18 @@ impl PoseKernel {
     }
 }
 
+/// The lanes of `q`'s coefficients: `q1, q2, q3, q0` (glam's `xyzw`).
+#[inline(always)]
+fn q_lanes(c: &[DVec4; 5]) -> [[f64; 4]; 5] {
+    c.map(|v| [v.y, v.z, v.w, v.x])
+}
+
+/// The lanes of `w`'s coefficients: `x, y, z, 0`.
+#[inline(always)]
+fn w_lanes(c: &[DVec3; 8]) -> [[f64; 4]; 8] {
+    c.map(|v| [v.x, v.y, v.z, 0.0])
+}
+
 /// `(i, side, x)` of a global parameter `s` in `[0, n]` (clamped, NaN taken as 0; `n >= 1`):
 /// segment `i + 1`, and its local parameter `t = x` (`side = 0`) or `t = 1 - x` (`side = 1`),
 /// `x` in `[0, 1/2]` — one conversion of `2 s` (exact) gives both the segment and the half, so
@@ -166,6 +252,35 @@ mod tests {
     fn reference(q: &[DVec4; 5], w: &[DVec3; 8], t: f64) -> Pose {
         let qv = crate::bezier::eval(q, t);
         Pose { rotation: crate::quat::to_dquat(qv), translation: crate::bezier::eval(w, t) / qv.length_squared() }
+    }
+
+    /// The kernel is the only copy of a segment's power forms: made from the control points it
+    /// equals the one made from the forms, gives them back exactly, and its portable evaluations
+    /// are the forms' own, bit for bit.
+    #[test]
+    fn kernel_keeps_the_power_forms_exactly() {
+        for seed in 0..50 {
+            let (k, q, w) = kernel(seed);
+            let (pq, pw) = (TwoSidedPower::from_bezier(&q), TwoSidedPower::from_bezier(&w));
+            assert_eq!(PoseKernel::from_bezier(&q, &w), k, "seed {seed}");
+            assert_eq!(k.q(), pq, "seed {seed}");
+            assert_eq!(k.w(), pw, "seed {seed}");
+            for i in 0..=64 {
+                let t = i as f64 / 64.0;
+                assert_eq!(k.eval_q(t).to_array().map(f64::to_bits), pq.eval(t).to_array().map(f64::to_bits));
+                assert_eq!(k.eval_w(t).to_array().map(f64::to_bits), pw.eval(t).to_array().map(f64::to_bits));
+                let ((a, da), (b, db)) = (k.eval_q_d1(t), pq.eval_d1(t));
+                assert_eq!(
+                    [a, da].map(|v| v.to_array().map(f64::to_bits)),
+                    [b, db].map(|v| v.to_array().map(f64::to_bits))
+                );
+                let ((a, da), (b, db)) = (k.eval_w_d1(t), pw.eval_d1(t));
+                assert_eq!(
+                    [a, da].map(|v| v.to_array().map(f64::to_bits)),
+                    [b, db].map(|v| v.to_array().map(f64::to_bits))
+                );
+            }
+        }
     }
 
     #[test]

@@ -170,6 +170,14 @@ pub enum RootChoice {
     NearestU(f64),
 }
 
+/// The most candidates a segment can have: the roots of the quartic (21).
+pub const MAX_CANDIDATES: usize = 4;
+
+/// The admissible candidates of a segment ([`SegmentAnalysis::candidates`]): a vector that holds
+/// one candidate inline and spills to the heap beyond (nearly every segment has exactly one, and
+/// a motion stores a [`SegmentAnalysis`] per segment). It dereferences to `[Candidate]`.
+pub type Candidates = smallvec::SmallVec<[Candidate; 1]>;
+
 /// What the construction found on a segment, solvable or not.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SegmentAnalysis {
@@ -183,13 +191,15 @@ pub struct SegmentAnalysis {
     pub roots: ArrayVec<f64, 4>,
     /// `V(u)` (20) at each root (same order).
     pub root_v: ArrayVec<f64, 4>,
-    /// The admissible candidates, increasing in `u`.
-    pub candidates: ArrayVec<Candidate, 4>,
+    /// The admissible candidates, increasing in `u` (at most [`MAX_CANDIDATES`]; one is stored
+    /// inline, more on the heap: see [`Candidates`]).
+    pub candidates: Candidates,
     /// Admissible roots whose control points could not be computed reliably: the two ends
     /// disagree by more than [`MAX_RESIDUAL`] even in double-double (extreme reparameterisations,
     /// `phi` ratios beyond `1e4`), or whose control points rounded to `f64` no longer satisfy (3)
-    /// to [`MAX_CONDITIONS_RESIDUAL`]. They are not offered as candidates: `(u, v, residual)`.
-    pub unreliable: ArrayVec<(f64, f64, f64), 4>,
+    /// to [`MAX_CONDITIONS_RESIDUAL`]. They are not offered as candidates: `(u, v, residual)`
+    /// (at most [`MAX_CANDIDATES`]; rare, so empty without an allocation).
+    pub unreliable: Vec<(f64, f64, f64)>,
     /// The arithmetic of the accepted result.
     pub precision: Precision,
     /// Whether the accepted result passed every check listed in the module documentation.
@@ -621,7 +631,7 @@ struct Evaluation<T> {
     quartic: [T; 5],
     roots: ArrayVec<f64, 4>,
     root_v: ArrayVec<f64, 4>,
-    candidates: ArrayVec<Candidate, 4>,
+    candidates: Candidates,
     /// The first check that failed, if any.
     uncertain: Option<Uncertainty>,
     frame_condition: f64,
@@ -685,7 +695,7 @@ fn evaluate<T: Real>(data: &SegmentData) -> Result<Evaluation<T>, SegmentFailure
 
     let mut roots = ArrayVec::new();
     let mut root_v = ArrayVec::new();
-    let mut candidates = ArrayVec::new();
+    let mut candidates = Candidates::new();
     for root in &found.roots {
         let u = root.x;
         let uf = u.to_f64();
@@ -764,7 +774,7 @@ fn evaluate<T: Real>(data: &SegmentData) -> Result<Evaluation<T>, SegmentFailure
 fn convert<T: Real>(e: Evaluation<T>, precision: Precision) -> SegmentAnalysis {
     let f = |m: &[[T; 4]; 2]| m.map(|r| r.map(|x| x.to_f64()));
     let mut candidates = e.candidates;
-    let mut unreliable = ArrayVec::new();
+    let mut unreliable = Vec::new();
     candidates.retain(|c| {
         let extent = c.control_points.iter().map(|b| b.length()).fold(0.0, f64::max);
         let ok = c.residual <= MAX_RESIDUAL && c.conditions_residual <= MAX_CONDITIONS_RESIDUAL && extent <= MAX_EXTENT;

@@ -129,7 +129,7 @@ impl SphericalSegment {
 /// `1e-6` of its `u` (the same root, as (21) found it).
 fn insert_candidate(a: &mut SegmentAnalysis, c: Candidate) {
     a.candidates.retain(|x| (x.u - c.u).abs() > 1e-6 * c.u);
-    if a.candidates.is_full() {
+    if a.candidates.len() >= crate::segment::MAX_CANDIDATES {
         // Four candidates and none equal to c: c replaces the farthest in u (cannot happen for
         // four distinct roots of (21) of which c is one; kept total for rounding).
         if let Some(k) = (0..a.candidates.len())
@@ -145,16 +145,14 @@ fn insert_candidate(a: &mut SegmentAnalysis, c: Candidate) {
 /// The analysis of a planar or constant segment (or of one solved by the linear construction):
 /// its one candidate.
 fn single(c: Candidate) -> SegmentAnalysis {
-    let mut candidates = arrayvec::ArrayVec::new();
-    candidates.push(c);
     SegmentAnalysis {
         alpha: [[0.0; 4]; 2],
         beta: [[0.0; 4]; 2],
         quartic: [0.0; 5],
         roots: core::iter::once(c.u).collect(),
         root_v: core::iter::once(c.v).collect(),
-        candidates,
-        unreliable: arrayvec::ArrayVec::new(),
+        candidates: crate::segment::Candidates::from_buf([c]),
+        unreliable: Vec::new(),
         precision: Precision::F64,
         certified: true,
         uncertain: None,

@@ -103,7 +103,10 @@ pub enum TimeMapKind {
 }
 
 /// `sigma : [0, 1] -> [s0, s1]` of one segment, increasing.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+///
+/// An affine map (every segment of the spline estimator) stores its Bernstein coefficients and
+/// three numbers; a curved one also its two halves' inversion data (640 bytes), on the heap.
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TimeMap {
     /// Bernstein coefficients (degree 7; lower degrees elevated).
     pub bezier: [f64; 8],
@@ -117,6 +120,9 @@ pub struct TimeMap {
 /// The bound the inversion certifies: `|t - sigma^-1(s)| <= 1e-13` (`t` in `[0, 1]`, so relative
 /// to the segment), for the stored map and the given `s`.
 pub const INVERSE_BOUND: f64 = 1e-13;
+
+/// The bytes of a curved map's inversion data, held on the heap ([`TimeMap::heap_bytes`]).
+pub const CURVED_INVERSE_BYTES: usize = core::mem::size_of::<[Half; 2]>();
 
 /// The unit roundoff `u = 2^-53`.
 const U: f64 = f64::EPSILON / 2.0;
@@ -169,14 +175,12 @@ struct Half {
 }
 
 /// The inversion data of a map (module documentation).
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[derive(Clone, Debug, PartialEq, Default)]
 struct Inverse {
-    /// `P_0` and `P_1`.
-    half: [Half; 2],
+    /// `P_0` and `P_1`; `None` for an affine map (then `x = y * inv_len`), which needs neither.
+    half: Option<Box<[Half; 2]>>,
     /// `y = s - sigma(0) >= split` selects half 1 (`split = P_0(1/2)`).
     split: f64,
-    /// Whether the map is affine (then `x = y * inv_len`).
-    linear: bool,
     /// `1 / (s1 - s0)` for an affine map (`0` for a degenerate one).
     inv_len: f64,
 }
@@ -566,7 +570,7 @@ impl Inverse {
         // certificate would not hold: it is then inverted as the line through its ends.
         if affine || !increasing(b) || !(len > 0.0) || !len.is_finite() {
             let inv_len = if len > 0.0 && len.is_finite() { 1.0 / len } else { 0.0 };
-            return Inverse { linear: true, inv_len, split: 0.5 * len, ..Default::default() };
+            return Inverse { half: None, inv_len, split: 0.5 * len };
         }
         // Power coefficients of `sigma(x) - s0` (lane 0) and of `sigma(1 - x) - s1` (lane 1: the
         // Bernstein coefficients reversed) at x = 0, by forward differences (the first exact:
@@ -598,9 +602,9 @@ impl Inverse {
         }
         let full = Pair::diff([s1, s1], [s0, s0]);
         let (y0, y1) = (mid.value(0), full.add(mid.neg()).value(0));
-        let mut half = [Half::new(&c0, y0, mag), Half::new(&c1, y1, mag)];
+        let mut half = Box::new([Half::new(&c0, y0, mag), Half::new(&c1, y1, mag)]);
         guesses(&mut half, [y0, y1]);
-        Inverse { half, split: y0, linear: false, inv_len: 0.0 }
+        Inverse { half: Some(half), split: y0, inv_len: 0.0 }
     }
 }
 
@@ -739,9 +743,15 @@ impl TimeMap {
         (r.t(), r.steps)
     }
 
+    /// The bytes this map holds on the heap: [`CURVED_INVERSE_BYTES`] for a curved map (its
+    /// halves' inversion data), none for an affine one.
+    pub fn heap_bytes(&self) -> usize {
+        if self.inverse.half.is_some() { CURVED_INVERSE_BYTES } else { 0 }
+    }
+
     /// Whether the map is affine, inverted by one multiplication (module documentation).
     pub fn is_affine(&self) -> bool {
-        self.inverse.linear
+        self.inverse.half.is_none()
     }
 
     #[inline(always)]
@@ -758,14 +768,14 @@ impl TimeMap {
         let y0 = s - s0;
         let side = usize::from(y0 >= inv.split);
         let y = if side == 0 { y0 } else { s1 - s };
-        if inv.linear {
+        let Some(halves) = &inv.half else {
             return Inversion { side, x: (y * inv.inv_len).min(X_MAX), steps: 0, certified: true };
-        }
+        };
         if y == 0.0 {
             // `s` is the end itself: `P(0) = 0` exactly, so `x = 0` is the root, exactly.
             return Inversion { side, x: 0.0, steps: 0, certified: true };
         }
-        let h = &inv.half[side];
+        let h = &halves[side];
         let a0 = h.c[0] - y;
         let q = usize::from(y >= h.c[0]);
         let w = mad::<FMA>(y, h.local[q][0], h.local[q][1]);
@@ -876,11 +886,11 @@ macro_rules! four_lanes {
                 let upper = _mm256_cmp_pd::<_CMP_GE_OQ>(y0, _mm256_set1_pd(inv.split));
                 let y = _mm256_blendv_pd(y0, _mm256_sub_pd(_mm256_set1_pd(map.bezier[7]), sv), upper);
                 let sides = _mm256_movemask_pd(upper) as u32;
-                if inv.linear {
+                let Some(halves) = &inv.half else {
                     let x = _mm256_min_pd(_mm256_mul_pd(y, _mm256_set1_pd(inv.inv_len)), _mm256_set1_pd(X_MAX));
                     return (sides, x, 0b1111);
-                }
-                let [h0, h1] = &inv.half;
+                };
+                let [h0, h1] = &**halves;
                 let quarter = _mm256_blendv_pd(_mm256_set1_pd(h0.c[0]), _mm256_set1_pd(h1.c[0]), upper);
                 let second = _mm256_cmp_pd::<_CMP_GE_OQ>(y, quarter);
                 let quarters = _mm256_movemask_pd(second) as u32;
@@ -888,7 +898,7 @@ macro_rules! four_lanes {
                     // Every lane in one half and one quarter (almost every group of times in order): the
                     // coefficients are broadcast from memory where they are used.
                     (0 | 0b1111, 0 | 0b1111) => {
-                        let h = &inv.half[(sides & 1) as usize];
+                        let h = &halves[(sides & 1) as usize];
                         let q = (quarters & 1) as usize;
                         // Each constant read where it is used (`j` is a constant at every use).
                         let k = |j: usize| match j {

@@ -145,7 +145,7 @@ fn certified_inversions_are_within_the_bound() {
     let mut maps: Vec<(String, TimeMap)> = Vec::new();
     for (name, m) in motions() {
         for seg in m.segments() {
-            maps.push((format!("{name}, segment {}", seg.segment), seg.time_map));
+            maps.push((format!("{name}, segment {}", seg.segment), seg.time_map.clone()));
         }
     }
     for (i, tm) in random_maps(&mut rng, 400).into_iter().enumerate() {
@@ -181,7 +181,8 @@ fn four_lanes_agree_with_the_scalar_path() {
     }
     let avx512 = std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl");
     let mut rng = Rng::new(7);
-    let mut maps: Vec<TimeMap> = motions().iter().flat_map(|(_, m)| m.segments().iter().map(|s| s.time_map)).collect();
+    let mut maps: Vec<TimeMap> =
+        motions().iter().flat_map(|(_, m)| m.segments().iter().map(|s| s.time_map.clone())).collect();
     maps.extend(random_maps(&mut rng, 200));
     let (mut lanes, mut certified) = (0usize, 0usize);
     for tm in &maps {

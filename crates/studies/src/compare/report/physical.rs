@@ -58,7 +58,7 @@ pub(super) fn physical(md: &mut String, run: &Run) {
     // The operations of one pose, read from the compiled batch evaluation (NaN without objdump).
     let flops = run.mix.as_ref().map_or(f64::NAN, |d| d.flops() as f64);
     let pose_bytes = (8 + std::mem::size_of::<Pose>()) as f64;
-    let seg_bytes = std::mem::size_of::<MotionSegment>() + std::mem::size_of::<Option<PoseKernel>>();
+    let seg_bytes = std::mem::size_of::<MotionSegment>();
     // Half of each two-sided power form: one side's rows.
     let coeff_bytes = std::mem::size_of::<PoseKernel>() / 2;
     md.push_str(
@@ -82,8 +82,9 @@ pub(super) fn physical(md: &mut String, run: &Run) {
         " Bytes: the parameter read and the `Pose` written, {pose_bytes:.0} B streamed; and \
          {coeff_bytes} B of coefficients (half of each two-sided form) from the segment, from cache when \
          consecutive parameters fall in one segment, from memory when they are random over a large motion (a \
-         segment is {seg_bytes} B: the `MotionSegment` and its `PoseKernel`). Without AVX2 and FMA, \
-         `MotionSegment::pose` evaluates the same power forms by Horner's rule in `glam`'s scalar types.\n"
+         segment is {seg_bytes} B: the `MotionSegment`, its `PoseKernel` the one copy of the coefficients). \
+         Without AVX2 and FMA, `MotionSegment::pose` evaluates the same power forms by Horner's rule in \
+         `glam`'s scalar types.\n"
     );
     if let Some(mix) = &run.mix {
         let _ = writeln!(
@@ -156,12 +157,14 @@ pub(super) fn physical(md: &mut String, run: &Run) {
 
     push_line(md, "### Solve, per segment\n");
     let (kb, pb, sb, mb) = segment_bytes();
-    let bytes = (kb + pb + sb + mb) as f64;
+    let tb = g3motion_solver::timing::CURVED_INVERSE_BYTES;
+    let bytes = (kb + pb + sb + mb + tb) as f64;
     let _ = writeln!(
         md,
         "Bytes per segment: the input keyframe ({kb} B, read), the prepared data of a keyframe ({pb} B, \
          written and read), the spherical segment with its analysis and candidates (`SphericalSegment`, {sb} \
-         B) and the motion segment (`MotionSegment`, {mb} B), written: about **{bytes:.0} B**.\n"
+         B), the motion segment (`MotionSegment`, {mb} B) and its curved time map's inversion data (on the \
+         heap, {tb} B; none for an affine map), written: about **{bytes:.0} B**.\n"
     );
     let Some(s) = at(TARGET_SIZE).or(run.sizes.last()) else { return };
     let ts = s.solve.median / s.segments as f64 * 1e9;

@@ -7,7 +7,6 @@ use crate::compare::format::*;
 use crate::compare::results::{Round, eval_median};
 use crate::compare::settings::*;
 use g3motion_solver::motion::MotionSegment;
-use g3motion_solver::pose_kernel::PoseKernel;
 use std::fmt::Write as _;
 
 pub(super) fn targets(md: &mut String, run: &Run) {
@@ -187,11 +186,11 @@ pub(super) fn targets(md: &mut String, run: &Run) {
             },
             duration(s.by_time_uniform.median / run.evals as f64),
         );
-        let seg_bytes = s.segments * (std::mem::size_of::<MotionSegment>() + std::mem::size_of::<Option<PoseKernel>>());
+        let seg_bytes = s.segments * std::mem::size_of::<MotionSegment>();
         if let Some(l2) = run.id.l2_bytes().filter(|&l2| seg_bytes > l2) {
             let _ = writeln!(
                 md,
-                "With random parameters the {} segments ({} MiB of `MotionSegment`s and kernels) no longer fit the L2 cache \
+                "With random parameters the {} segments ({} MiB of `MotionSegment`s) no longer fit the L2 cache \
                  ({}): each pose then waits for its segment's coefficients from farther away, {} per pose.\n",
                 thousands(s.segments),
                 seg_bytes >> 20,
