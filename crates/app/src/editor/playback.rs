@@ -101,39 +101,43 @@ impl Playback {
                 changed = true;
             }
             ui.separator();
-            let slider_width = (ui.available_width() - 470.0).max(120.0);
-            ui.spacing_mut().slider_width = slider_width;
-            let mut t = self.time;
-            let r = ui.add(
-                egui::Slider::new(&mut t, range.0..=range.1)
-                    .text("Time")
-                    .suffix(" s")
-                    .fixed_decimals(3)
-                    .clamping(egui::SliderClamping::Always),
-            );
-            if r.changed() && t.is_finite() {
-                self.time = t.clamp(range.0, range.1);
-                changed = true;
-            }
-            ui.label(egui::RichText::new(format!("s = {param:.4} ({segment})")).monospace()).on_hover_text(
-                "The spline parameter s in [0, N] at the playhead (N segments, the halves of an \
-                 interval with an inner knot counted apart), and the segment it is on",
-            );
-            ui.separator();
-            ui.spacing_mut().slider_width = 90.0;
-            let mut sp = self.speed;
-            let r = ui.add(
-                egui::Slider::new(&mut sp, SPEED_RANGE.0..=SPEED_RANGE.1)
-                    .logarithmic(true)
-                    .text("Speed")
-                    .suffix("×")
-                    .fixed_decimals(2),
-            );
-            if r.changed() && sp.is_finite() {
-                self.speed = sp.clamp(SPEED_RANGE.0, SPEED_RANGE.1);
-                changed = true;
-            }
-            changed |= ui.checkbox(&mut self.looping, "Loop").changed();
+            // The rest from the right, so that Loop and Speed are never clipped: the Time slider
+            // takes what is left between them and the buttons.
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                changed |= ui.checkbox(&mut self.looping, "Loop").changed();
+                ui.spacing_mut().slider_width = 90.0;
+                let mut sp = self.speed;
+                let r = ui.add(
+                    egui::Slider::new(&mut sp, SPEED_RANGE.0..=SPEED_RANGE.1)
+                        .logarithmic(true)
+                        .text("Speed")
+                        .suffix("×")
+                        .fixed_decimals(2),
+                );
+                if r.changed() && sp.is_finite() {
+                    self.speed = sp.clamp(SPEED_RANGE.0, SPEED_RANGE.1);
+                    changed = true;
+                }
+                ui.separator();
+                ui.label(egui::RichText::new(format!("s = {param:.4} ({segment})")).monospace()).on_hover_text(
+                    "The spline parameter s in [0, N] at the playhead (N segments, the halves of an \
+                     interval with an inner knot counted apart), and the segment it is on",
+                );
+                // The slider's value box and label take about 110 points.
+                ui.spacing_mut().slider_width = (ui.available_width() - 110.0).max(60.0);
+                let mut t = self.time;
+                let r = ui.add(
+                    egui::Slider::new(&mut t, range.0..=range.1)
+                        .text("Time")
+                        .suffix(" s")
+                        .fixed_decimals(3)
+                        .clamping(egui::SliderClamping::Always),
+                );
+                if r.changed() && t.is_finite() {
+                    self.time = t.clamp(range.0, range.1);
+                    changed = true;
+                }
+            });
         });
         changed
     }
