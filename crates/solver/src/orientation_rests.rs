@@ -23,8 +23,10 @@
 //! data in two planes), the run starts instead at a point `X` inside the interval from the rest
 //! (its middle; a third where a single interval joins the two rests), `X` the unit value of
 //! the run's spline there: `R'–X` is the planar segment, `X` an inner knot with the planar jet.
-//! Measured on `hand_typed_turns_with_pauses_measured`: 157 of the 245 cases with a pause of
-//! the orientation alone had a failing segment or `|q|^2 < 0.25`, now 3.
+//! Where that fit comes near the origin, whips round or strays from its reference, the run
+//! takes more knots per interval (up to 4). Measured on `hand_typed_turns_with_pauses_measured`:
+//! 157 of the 245 cases with a pause of the orientation alone had a failing segment or
+//! `|q|^2 < 0.25`, 3 with the fewest knots, now none.
 
 use crate::quartic_spline::QuarticSpline;
 use crate::special::{plane_basis, project};
@@ -165,13 +167,13 @@ pub fn clamped_runs(
             .ok()?;
             Some((fine, spline))
         };
-        // More knots where the fit with the fewest comes near the origin (|p|^2 < WILD_NORM) or
-        // strays from its reference by more than WILD_DISTANCE (a reversal or a half turn
-        // between keyframes, where interpolation and the jets leave the spline few free
-        // coefficients, and it whips around): the first fit that does neither, or the best
-        // (near the origin counts first, then the distance).
-        // The pace the run's data set: the largest chord rate between its nodes, or of the
-        // planar jets at its ends.
+        // More knots where the fit with the fewest comes near the origin (|p|^2 < WILD_NORM),
+        // whips round (|p'| above WHIP times the pace the run's data set: the largest chord rate
+        // between its nodes, or the speed of the planar jets at its ends) or strays from its
+        // reference by more than WILD_DISTANCE (a reversal or a half turn between keyframes,
+        // where interpolation and the jets leave the spline few free coefficients): the first
+        // fit that does none of these, or the best (near the origin counts first, whipping
+        // next, then the distance).
         let pace = nodes
             .windows(2)
             .map(|w| (w[1].2 - w[0].2).length() / (w[1].0 - w[0].0))

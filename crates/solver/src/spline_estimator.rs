@@ -483,17 +483,7 @@ pub(crate) fn centre_jets(t: &[f64], c: &[DVec3], body_rest: &[bool]) -> impl Fn
     let (_, runs, corner) = centre_structure(c);
     let fits = centre_splines(t, c, &runs, &corner, body_rest);
     let c = c.to_vec();
-    move |l, x| {
-        for (run, fit) in &fits {
-            if run.0 < l
-                && l <= run.1
-                && let Some(s) = fit
-            {
-                return s.jet_on(l - run.0, x).map(DVec3::from_array);
-            }
-        }
-        [c[l], DVec3::ZERO, DVec3::ZERO, DVec3::ZERO]
-    }
+    move |l, x| centre_jet_of(&fits, &c, l, x)
 }
 
 /// The rests of the orientations and their runs.
@@ -625,25 +615,39 @@ pub fn rotation_data(t: &[f64], q: &[DVec4], body_rest: &[bool]) -> Vec<Option<[
 /// Clamped at rests of the whole body as [`rotation_data`].
 pub fn centre_data(t: &[f64], c: &[DVec3], body_rest: &[bool]) -> Vec<Option<[DVec3; 3]>> {
     let (rest, runs, corner) = centre_structure(c);
-    let mut out = vec![None; c.len()];
-    for (run, fit) in centre_splines(t, c, &runs, &corner, body_rest) {
+    centre_data_of(&centre_splines(t, c, &runs, &corner, body_rest), &rest, c.len(), body_rest)
+}
+
+/// [`centre_data`] from the runs' splines (`rest` of [`centre_structure`], `n` keyframes).
+fn centre_data_of(fits: &CentreFits, rest: &[bool], n: usize, body_rest: &[bool]) -> Vec<Option<[DVec3; 3]>> {
+    let mut out = vec![None; n];
+    for (run, fit) in fits {
         if let Some(spline) = fit {
-            store(&spline, run, &rest, clamps(run, c.len(), body_rest), &mut out, |v| DVec3::from_array(*v));
+            store(spline, *run, rest, clamps(*run, n, body_rest), &mut out, |v| DVec3::from_array(*v));
         }
     }
     out
 }
 
-/// The spline of [`centre_data`] on each of the centres' `runs` (`None` where its parameters do
-/// not increase).
-#[allow(clippy::type_complexity)]
-fn centre_splines(
-    t: &[f64],
-    c: &[DVec3],
-    runs: &[(usize, usize)],
-    corner: &[bool],
-    body_rest: &[bool],
-) -> Vec<((usize, usize), Option<QuarticSpline<3>>)> {
+/// `[c, c', c'', c''']` of the runs' splines `fits` at a parameter `x` inside the interval
+/// ending at keyframe `l` (`[c_l, 0, 0, 0]` where the centre rests there).
+fn centre_jet_of(fits: &CentreFits, c: &[DVec3], l: usize, x: f64) -> [DVec3; 4] {
+    for (run, fit) in fits {
+        if run.0 < l
+            && l <= run.1
+            && let Some(s) = fit
+        {
+            return s.jet_on(l - run.0, x).map(DVec3::from_array);
+        }
+    }
+    [c[l], DVec3::ZERO, DVec3::ZERO, DVec3::ZERO]
+}
+
+/// Each run of the centres with its spline (`None` where its parameters do not increase).
+type CentreFits = Vec<((usize, usize), Option<QuarticSpline<3>>)>;
+
+/// The spline of [`centre_data`] on each of the centres' `runs`.
+fn centre_splines(t: &[f64], c: &[DVec3], runs: &[(usize, usize)], corner: &[bool], body_rest: &[bool]) -> CentreFits {
     runs.iter()
         .map(|&run| {
             let pts: Vec<[f64; 3]> = c[run.0..=run.1].iter().map(|p| p.to_array()).collect();
@@ -853,11 +857,12 @@ pub fn data_with_inner_knots(
         );
     }
     if mixed {
-        let jets = centre_jets(t, c, body_rest);
+        // One fit of the centres for both their data and the inner knots' jets.
+        let fits = centre_splines(t, c, &runs_c, &corner, body_rest);
         for k in &mut inner {
-            k.c = jets(k.interval, k.param);
+            k.c = centre_jet_of(&fits, c, k.interval, k.param);
         }
-        cen = centre_data(t, c, body_rest);
+        cen = centre_data_of(&fits, &rest_c, c.len(), body_rest);
     }
     (rot, cen, inner)
 }

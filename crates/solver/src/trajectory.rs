@@ -124,11 +124,6 @@ pub struct CurveGeometry {
     /// `d kappa / dt = (b . b') / (|b| |p'|^3) - 3 |b| (p' . p'') / |p'|^5`, `b = p' x p''`,
     /// `b' = p' x p'''`.
     pub dkappa_ds: f64,
-    /// `d^3 p / d s^3 = -kappa^2 T + kappa' N + kappa tau B`, the third derivative in arc length
-    /// (well conditioned where `kappa` vanishes and `N`, `tau`, `kappa'` are not), from
-    /// `p''' = v'' T + 3 v v' p_ss + v^3 p_sss` with `v = |p'|`, `v' = p'' . T`,
-    /// `p_ss = (p'' - v' T) / v^2` and `v'' = (|p''|^2 + p' . p''') / v - (p' . p'')^2 / v^3`.
-    pub third_in_arc_length: DVec3,
 }
 
 impl CurveGeometry {
@@ -142,11 +137,6 @@ impl CurveGeometry {
         let torsion = if bl > 0.0 { b.dot(p3) / (bl * bl) } else { 0.0 };
         let db = p1.cross(p3);
         let dk_dt = if bl > 0.0 { b.dot(db) / (bl * v * v * v) } else { 0.0 } - 3.0 * bl * p1.dot(p2) / v.powi(5);
-        let tangent = p1 / v;
-        let dv = p2.dot(tangent);
-        let pss = (p2 - tangent * dv) / (v * v);
-        let ddv = (p2.length_squared() + p1.dot(p3)) / v - p1.dot(p2).powi(2) / (v * v * v);
-        let third_in_arc_length = (p3 - tangent * ddv - pss * (3.0 * v * dv)) / (v * v * v);
-        CurveGeometry { speed: v, tangent, curvature, torsion, dkappa_ds: dk_dt / v, third_in_arc_length }
+        CurveGeometry { speed: v, tangent: p1 / v, curvature, torsion, dkappa_ds: dk_dt / v }
     }
 }

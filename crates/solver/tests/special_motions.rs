@@ -16,7 +16,7 @@ use g3motion_solver::{Candidate, Keyframe, Motion, Project, SegmentData};
 use glam::{DQuat, DVec3, DVec4};
 use std::f64::consts::PI;
 use verify_common::{
-    derivative_noise, end_derivatives, g3_jumps, jet_with_errors, knot_jumps, lstsq, verify_candidate,
+    derivative_noise, end_derivatives, g3_jumps, jet_with_errors, knot_jumps, lstsq, trajectory_size, verify_candidate,
 };
 
 /// An exact motion: orientation (scalar-first, unit) and centre as functions of time.
@@ -501,11 +501,7 @@ fn g3_measure_detects_a_jump_in_the_third_derivative() {
         let m = Motion::new(&p).unwrap();
         for ph in body_points() {
             let curves: Vec<_> = m.segments().iter().map(|s| s.trajectory(ph).unwrap()).collect();
-            let size = (0..curves.len())
-                .flat_map(|l| (0..=20).map(move |i| (l, i as f64 / 20.0)))
-                .map(|(l, t)| curves[l].eval(t))
-                .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| (lo.min(p), hi.max(p)));
-            let size = (size.1 - size.0).length();
+            let size = trajectory_size(&curves);
             for l in 1..curves.len() {
                 let ((dl, el), (dr, er)) = (jet_with_errors(&curves[l - 1], 1), jet_with_errors(&curves[l], 0));
                 if dl[1].length().min(dr[1].length()) < 1e-9 * size {

@@ -535,15 +535,7 @@ pub fn g3_jumps(m: &Motion, points: &[DVec3], name: &str) -> ([f64; 4], usize, u
     let (mut compared, mut resting) = (0, 0);
     for &ph in points {
         let curves: Vec<_> = m.segments().iter().map(|s| s.trajectory(ph).expect("solved")).collect();
-        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-        for c in &curves {
-            for i in 0..=50 {
-                let p = c.eval(i as f64 / 50.0);
-                lo = lo.min(p);
-                hi = hi.max(p);
-            }
-        }
-        let size = (hi - lo).length().max(1e-300);
+        let size = trajectory_size(&curves);
         for l in 1..curves.len() {
             let ((dl, el), (dr, er)) = (jet_with_errors(&curves[l - 1], 1), jet_with_errors(&curves[l], 0));
             if dl[1].length().min(dr[1].length()) < 1e-9 * size {
@@ -565,6 +557,20 @@ pub fn g3_jumps(m: &Motion, points: &[DVec3], name: &str) -> ([f64; 4], usize, u
         }
     }
     (worst, compared, resting)
+}
+
+/// The size `L` of a trajectory given by its segments' curves: the diagonal of the bounding box
+/// of 51 points of each (at least `1e-300`).
+pub fn trajectory_size(curves: &[RationalBezier8]) -> f64 {
+    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    for c in curves {
+        for i in 0..=50 {
+            let p = c.eval(i as f64 / 50.0);
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+    }
+    (hi - lo).length().max(1e-300)
 }
 
 /// The jumps of [`g3_jumps`] at one knot, from the left and right jets `[p, p', p'', p''']` of a
