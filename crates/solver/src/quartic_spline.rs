@@ -474,6 +474,28 @@ impl<const D: usize> QuarticSpline<D> {
         })
     }
 
+    /// `p(x)` on segment `l` (1-based; `x` may lie a little outside it): [`QuarticSpline::jet_on`]'s
+    /// value bit for bit (The NURBS Book's A2.2 performs the same operations as the value part
+    /// of A2.3, and the sum runs in the same order), at a quarter of its cost.
+    pub fn value_on(&self, l: usize, x: f64) -> [f64; D] {
+        let s = l + P - 1;
+        let b = basis_values(&self.knots, s, x);
+        let mut v = [0.0; D];
+        for (a, &w) in b.iter().enumerate() {
+            for (d, vd) in v.iter_mut().enumerate() {
+                *vd += w * self.coef[s - P + a][d];
+            }
+        }
+        v
+    }
+
+    /// The five B-spline coefficients `c_(l-1) ..= c_(l+3)` that segment `l` (1-based) depends
+    /// on: the segment is a convex combination of them (the basis functions are non-negative
+    /// and sum to one on the span), so it lies in their convex hull.
+    pub fn span_coefficients(&self, l: usize) -> &[[f64; D]] {
+        &self.coef[l - 1..l + P]
+    }
+
     /// `[p, p', p'', p''']` at breakpoint `i` (the spline is C^3 there).
     pub fn jet_at_break(&self, i: usize) -> [[f64; D]; 4] {
         let l = (i + 1).min(self.segments());
@@ -599,6 +621,39 @@ mod tests {
                             (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
                             "{clamp:?} break {i} order {}: {a} vs {b}",
                             k + 1
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// `value_on` is the value of `jet_on` bit for bit, and each segment lies in the convex hull
+    /// of its `span_coefficients` (checked by a separating direction: the smallest component of
+    /// the coefficients bounds the segment's from below), on uneven and clamped breakpoints.
+    #[test]
+    fn values_are_the_jets_and_segments_lie_in_the_hull_of_their_coefficients() {
+        let breaks = [0.0, 0.3, 1.1, 1.4, 2.6, 3.0, 3.2, 3.25, 4.0];
+        let f = |x: f64| [x.sin() + 0.1 * x * x, (1.7 * x).cos(), x.exp() * 0.01];
+        let pts: Vec<[f64; 3]> = breaks.iter().map(|&x| f(x)).collect();
+        let on = |l: usize, g: f64| breaks[l - 1] + (breaks[l] - breaks[l - 1]) * g;
+        for clamp in [[0, 0], [2, 0], [1, 1], [0, 2]] {
+            let s =
+                QuarticSpline::<3>::fit_clamped(&breaks, &pts, |l| GAUSS_NODES.map(|g| f(on(l, g))), clamp).unwrap();
+            for l in 1..breaks.len() {
+                let c = s.span_coefficients(l);
+                assert_eq!(c.len(), 5);
+                for i in 0..=32 {
+                    let x = on(l, i as f64 / 32.0);
+                    let (v, j) = (s.value_on(l, x), s.jet_on(l, x)[0]);
+                    assert_eq!(v.map(f64::to_bits), j.map(f64::to_bits), "{clamp:?} segment {l} at {x}");
+                    for d in 0..3 {
+                        let lo = c.iter().map(|c| c[d]).fold(f64::INFINITY, f64::min);
+                        let hi = c.iter().map(|c| c[d]).fold(f64::NEG_INFINITY, f64::max);
+                        assert!(
+                            v[d] >= lo - 1e-14 && v[d] <= hi + 1e-14,
+                            "{clamp:?} segment {l}: {} not in [{lo}, {hi}]",
+                            v[d]
                         );
                     }
                 }

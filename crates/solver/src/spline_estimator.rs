@@ -789,7 +789,7 @@ pub fn data_with_inner_knots(
             QuarticSpline::fit_clamped(breaks, &pts, |k| refs[k - 1], clamp).map(|s| {
                 let stray: Vec<bool> = if alternation(&s, &refs, extent) < ALTERNATING {
                     (1..=n).map(|k| strays(&s, k, &refs[k - 1], extent) && general(&s, k)).collect()
-                } else if (1..=n).any(|k| wild(&s, &pts, k)) {
+                } else if any_wild(&s, &pts) {
                     (1..=n).map(|k| general(&s, k)).collect()
                 } else {
                     vec![false; n]
@@ -929,7 +929,7 @@ fn alternation(s: &QuarticSpline<7>, refs: &[[[f64; 7]; 5]], extent: f64) -> f64
     let d: Vec<[f64; 7]> = (1..=s.segments())
         .map(|k| {
             let (a, b) = s.segment_span(k);
-            let (p, r) = (s.jet_on(k, 0.5 * (a + b))[0], refs[k - 1][2]);
+            let (p, r) = (s.value_on(k, 0.5 * (a + b)), refs[k - 1][2]);
             core::array::from_fn(|i| (p[i] - r[i]) / if i < 4 { 1.0 } else { extent })
         })
         .collect();
@@ -968,11 +968,72 @@ pub const WILD_NORM: f64 = 0.8;
 /// its breakpoints) comes near the origin: `|p|^2 <` [`WILD_NORM`] at one of 17 points. The
 /// segment's derivatives at its left breakpoint by [`QuarticSpline::derivatives_at_break`] (a
 /// tenth of a general evaluation), its values the points.
-fn wild(s: &QuarticSpline<7>, pts: &[[f64; 7]], k: usize) -> bool {
+///
+/// First a test that needs no evaluation ([`far_from_origin`]): where the segment's B-spline
+/// coefficients all lie beyond `sqrt(WILD_NORM)` along one direction, so does the whole segment,
+/// and the 17 points cannot fall below the bound (the verdict is the same; on smooth data the
+/// test decides nearly every segment).
+///
+/// The quartic of `norm_on_quartic` differs from the segment by at most `2 r_(k-1) + r_k` (its
+/// value at the left breakpoint and its quartic coefficient come from the points), `r_i = |P_i -
+/// p(t_i)|` the interpolation residuals (below `1e-13` in practice, but measured: `residuals`,
+/// `r_i` from segment `i + 1`, the last from segment `N`; the two sides agree to rounding,
+/// which [`HULL_MARGIN`] covers).
+fn wild(s: &QuarticSpline<7>, pts: &[[f64; 7]], k: usize, residuals: [f64; 2]) -> bool {
     let (a, b) = s.segment_span(k);
+    let slack = 2.0 * residuals[0] + residuals[1];
+    if far_from_origin(s.span_coefficients(k), &pts[k - 1], &pts[k], slack) {
+        return false;
+    }
     let d = s.derivatives_at_break(k - 1);
     let four = |v: &[f64; 7]| [v[0], v[1], v[2], v[3]];
     !(norm_on_quartic(four(&pts[k - 1]), [four(&d[0]), four(&d[1]), four(&d[2])], four(&pts[k]), b - a) >= WILD_NORM)
+}
+
+/// Whether any segment of the spline through the run's points `pts` is [`wild`]: each
+/// interpolation residual `r_i` computed once, for the two segments that share it.
+fn any_wild(s: &QuarticSpline<7>, pts: &[[f64; 7]]) -> bool {
+    let n = s.segments();
+    let residual = |i: usize| {
+        let (l, x) = if i < n { (i + 1, s.segment_span(i + 1).0) } else { (n, s.segment_span(n).1) };
+        let v = s.value_on(l, x);
+        (0..4).map(|d| (v[d] - pts[i][d]) * (v[d] - pts[i][d])).sum::<f64>().sqrt()
+    };
+    let mut left = residual(0);
+    for k in 1..=n {
+        let right = residual(k);
+        if wild(s, pts, k, [left, right]) {
+            return true;
+        }
+        left = right;
+    }
+    false
+}
+
+/// The margin by which [`far_from_origin`]'s bound must clear [`WILD_NORM`]: the 17 points of
+/// [`norm_on_quartic`] are computed from the segment's derivatives, not from its coefficients, and
+/// differ from the segment by their rounding (a few units of `1e-16` at the magnitudes of unit
+/// quaternions) and by the interpolation residual at the right breakpoint (below `1e-13`).
+const HULL_MARGIN: f64 = 1e-9;
+
+/// Whether the orientation part of a segment, and every curve within `slack` of it, provably
+/// stays outside the ball `|p|^2 <` [`WILD_NORM`] (with [`HULL_MARGIN`]): with `n` the unit
+/// direction of `p_0 + p_1` (the segment's end points), every coefficient `c` has `n . c >= d`
+/// with `(d - slack)^2 >= WILD_NORM + HULL_MARGIN`, `d > slack`. The segment is a convex
+/// combination of its coefficients, so `n . p >= d` on it and `|p| >= d`. False (undecided)
+/// where the data are not finite.
+fn far_from_origin(coef: &[[f64; 7]], p0: &[f64; 7], p1: &[f64; 7], slack: f64) -> bool {
+    let m: [f64; 4] = core::array::from_fn(|i| p0[i] + p1[i]);
+    let len = (m[0] * m[0] + m[1] * m[1] + m[2] * m[2] + m[3] * m[3]).sqrt();
+    if !(len > 0.0) {
+        return false;
+    }
+    let d = coef
+        .iter()
+        .map(|c| (c[0] * m[0] + c[1] * m[1] + c[2] * m[2] + c[3] * m[3]) / len)
+        .fold(f64::INFINITY, |a, x| if x < a || x.is_nan() { x } else { a });
+    let d = d - slack;
+    d > 0.0 && d * d >= WILD_NORM + HULL_MARGIN
 }
 
 /// The smallest `|p|^2` of the orientation part (the first four components) of segment `k` of
@@ -1015,7 +1076,7 @@ fn norm_on_quartic(p0: [f64; 4], d: [[f64; 4]; 3], end: [f64; 4], h: f64) -> f64
 fn strays(s: &QuarticSpline<7>, k: usize, r: &[[f64; 7]; 5], extent: f64) -> bool {
     let (a, b) = s.segment_span(k);
     GAUSS_NODES.iter().zip(r).any(|(&g, r)| {
-        let p = s.jet_on(k, a + (b - a) * g)[0];
+        let p = s.value_on(k, a + (b - a) * g);
         let pq = DVec4::new(p[0], p[1], p[2], p[3]);
         let rq = DVec4::new(r[0], r[1], r[2], r[3]);
         let dq = (pq / pq.length() - rq).length();
