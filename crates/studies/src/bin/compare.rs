@@ -34,6 +34,13 @@ use std::time::Instant;
 const USAGE: &str = "compare [OUT_DIR] [--quick] [--venv DIR] [--no-valgrind] [--keep]";
 
 fn main() -> Result<()> {
+    // One thread for every g3motion figure (the solver goes to rayon's pool for long motions when
+    // it has more than one thread), the counting runs under valgrind included; the all-core
+    // figures use a pool of their own (`measure_size`).
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build_global()
+        .context("limiting rayon's global pool to one thread")?;
     let argv: Vec<String> = std::env::args().collect();
     if argv.get(1).map(String::as_str) == Some("count") {
         let what = argv.get(2).ok_or_else(|| anyhow!("count WHAT N"))?;
