@@ -10,7 +10,7 @@ use super::scipy::{self, Case};
 use super::settings::*;
 use super::timing::{Routine, Timing, interleaved, routine, routine_batched, time};
 use crate::rotation_angle;
-use anyhow::{Result, anyhow};
+use anyhow::{Context, Result, anyhow};
 use g3motion_solver::prepare::Prepared;
 use g3motion_solver::quat::from_dquat;
 use g3motion_solver::spline::{SphericalSpline, locate};
@@ -118,6 +118,13 @@ pub fn measure_size(
     let by_time = |times: &[f64], out: &mut [Pose]| m.poses_at_times(times, out);
     let (er, tr) = (q3(REP_POSES), q3(if big { REP_SLOW_BIG } else { REP_SLOW }));
     let n_rounds = rounds(quick);
+    // The all-core figures: the same two solves in a pool of all the machine's cores (every other
+    // g3motion figure is on rayon's global pool, limited to one thread by the program).
+    let threads = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .with_context(|| format!("a rayon pool of {threads} threads"))?;
     let mut rounds = Vec::new();
     for round in 1..=n_rounds {
         eprintln!("[{k} keyframes] round {round} of {n_rounds}: scipy");
@@ -130,6 +137,8 @@ pub fn measure_size(
             scipy,
             solve: time(r, || Motion::new(black_box(p))),
             solve_poses: time(r, || Motion::new(black_box(&pp))),
+            solve_all: pool.install(|| time(r, || Motion::new(black_box(p)))),
+            solve_poses_all: pool.install(|| time(r, || Motion::new(black_box(&pp)))),
             poses_uniform: time(er, || m.poses(black_box(&s_uni), &mut out)),
             poses_random: time(er, || m.poses(black_box(&s_rnd), &mut out)),
             by_time_uniform: time(tr, || by_time(black_box(&t_uni), &mut out)),
@@ -210,6 +219,9 @@ pub fn measure_size(
         segments: n,
         solve: c(|r| r.solve),
         solve_poses: c(|r| r.solve_poses),
+        threads,
+        solve_all: c(|r| r.solve_all),
+        solve_poses_all: c(|r| r.solve_poses_all),
         poses_uniform: c(|r| r.poses_uniform),
         poses_random: c(|r| r.poses_random),
         by_time_uniform: c(|r| r.by_time_uniform),

@@ -65,6 +65,10 @@ pub struct Round {
     pub solve: Timing,
     /// `Motion::new` of `Variant::Poses` (poses alone, the default pipeline).
     pub solve_poses: Timing,
+    /// [`Round::solve`] in a rayon pool of all the machine's cores ([`SizeResult::threads`]).
+    pub solve_all: Timing,
+    /// [`Round::solve_poses`] in that pool.
+    pub solve_poses_all: Timing,
     /// `poses` at equally spaced parameters.
     pub poses_uniform: Timing,
     /// `poses` at random parameters.
@@ -90,6 +94,12 @@ pub struct SizeResult {
     pub solve: Timing,
     /// As [`Round::solve_poses`], combined.
     pub solve_poses: Timing,
+    /// The threads of the all-core pool (`std::thread::available_parallelism`).
+    pub threads: usize,
+    /// As [`Round::solve_all`], combined.
+    pub solve_all: Timing,
+    /// As [`Round::solve_poses_all`], combined.
+    pub solve_poses_all: Timing,
     /// As [`Round::poses_uniform`], combined.
     pub poses_uniform: Timing,
     /// As [`Round::poses_random`], combined.
@@ -118,13 +128,21 @@ pub struct SizeResult {
     pub err_splines: Vec<f64>,
 }
 
-/// The cross-tool ratios of one size, each the median over the rounds of the round's ratio of
+/// The cross-tool ratios of one size (and g3motion's all-core speed-ups over itself), each the median over the rounds of the round's ratio of
 /// medians (other tool / g3motion).
 pub struct Ratios {
     /// RotationSpline's build over the full solve.
     pub rs_build: f64,
     /// RotationSpline's build over `Motion::new` from poses alone.
     pub rs_build_poses: f64,
+    /// RotationSpline's build over the full solve on all cores.
+    pub rs_build_all: f64,
+    /// RotationSpline's build over `Motion::new` from poses alone on all cores.
+    pub rs_build_poses_all: f64,
+    /// The full solve on one thread over the same on all cores (g3motion against itself).
+    pub all_core_speedup: f64,
+    /// Likewise, `Motion::new` from poses alone.
+    pub all_core_speedup_poses: f64,
     /// Slerp's build over the full solve.
     pub slerp_build: f64,
     /// RotationSpline's evaluation over `poses`, indexed by `random as usize`.
@@ -162,6 +180,11 @@ impl SizeResult {
         Ratios {
             rs_build: self.ratio(|r| rs(r).map_or(f64::NAN, |x| x.build.median), |r| r.solve.median),
             rs_build_poses: self.ratio(|r| rs(r).map_or(f64::NAN, |x| x.build.median), |r| r.solve_poses.median),
+            rs_build_all: self.ratio(|r| rs(r).map_or(f64::NAN, |x| x.build.median), |r| r.solve_all.median),
+            rs_build_poses_all: self
+                .ratio(|r| rs(r).map_or(f64::NAN, |x| x.build.median), |r| r.solve_poses_all.median),
+            all_core_speedup: self.ratio(|r| r.solve.median, |r| r.solve_all.median),
+            all_core_speedup_poses: self.ratio(|r| r.solve_poses.median, |r| r.solve_poses_all.median),
             slerp_build: self.ratio(|r| sl(r).map_or(f64::NAN, |x| x.build.median), |r| r.solve.median),
             rs_poses: both(&|b| self.ratio(|r| ev(rs(r), b), |r| pick([&r.poses_uniform, &r.poses_random], b))),
             rs_by_time: both(&|b| self.ratio(|r| ev(rs(r), b), |r| pick([&r.by_time_uniform, &r.by_time_random], b))),

@@ -3,6 +3,7 @@
 
 use super::Run;
 use crate::compare::format::*;
+use g3motion_solver::spline::PARALLEL_FROM;
 use std::fmt::Write as _;
 
 pub(super) fn build(md: &mut String, run: &Run) {
@@ -58,6 +59,7 @@ pub(super) fn build(md: &mut String, run: &Run) {
         );
     }
     push_line(md, "![build time against keyframes](benchmarks-build.png)\n");
+    all_cores(md, run);
     push_line(md, "### Where g3motion's solve goes\n");
     push_line(
         md,
@@ -120,6 +122,43 @@ pub(super) fn build(md: &mut String, run: &Run) {
             thousands(s.g3[3].dd),
             thousands(s.g3[3].admissible),
             thousands(s.segments),
+        );
+    }
+    push_line(md, "");
+}
+
+/// The two solves of the build table again, on all cores: the only g3motion figures of the report
+/// that are not on one thread.
+fn all_cores(md: &mut String, run: &Run) {
+    push_line(md, "### The same solves on all cores\n");
+    let _ = writeln!(
+        md,
+        "Not part of the targets, which are single-thread: `Motion::new` of the timed data and of the poses alone, \
+         timed in every round beside the one-thread figures above, inside a rayon pool of all the machine's cores \
+         (`std::thread::available_parallelism()`; the solver hands its per-segment work to the pool from {} \
+         segments on). Every other g3motion figure in this document is on one thread. The speed-up is the \
+         one-thread time over the all-core time, and like the ratios to RotationSpline's build (which stays on \
+         one thread) the median of the rounds' ratios.\n",
+        thousands(PARALLEL_FROM),
+    );
+    push_line(
+        md,
+        "| keyframes | threads | `Motion::new` (timed data), all cores | speed-up over one thread | ratio to RotationSpline build | `Motion::new`, poses alone, all cores | speed-up over one thread | ratio to RotationSpline build |",
+    );
+    push_line(md, "|---:|---:|---:|---:|---:|---:|---:|---:|");
+    for s in run.sizes {
+        let q = s.ratios();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            thousands(s.keyframes),
+            s.threads,
+            duration(s.solve_all.median),
+            ratio(q.all_core_speedup),
+            ratio(q.rs_build_all),
+            duration(s.solve_poses_all.median),
+            ratio(q.all_core_speedup_poses),
+            ratio(q.rs_build_poses_all),
         );
     }
     push_line(md, "");

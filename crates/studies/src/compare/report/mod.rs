@@ -68,7 +68,8 @@ pub fn report(run: &Run) -> String {
          rustc: {}. \
          Python {}, numpy {}, \
          scipy {} in a virtual environment the harness makes (`tests/bench-compare/requirements.txt`). \
-         Everything runs on one thread (`OPENBLAS_NUM_THREADS=1` for Python). The machine is shared with \
+         Everything runs on one thread (rayon's global pool limited to one thread; `OPENBLAS_NUM_THREADS=1` for \
+         Python) except the one table of all-core solves, reported apart. The machine is shared with \
          other builds: every figure is the **median** of repeated samples, and comparisons are **ratios** of \
          medians taken in the same run, minutes apart at most.\n",
         command_output("git", &["-C", env!("CARGO_MANIFEST_DIR"), "describe", "--always", "--dirty"]),
