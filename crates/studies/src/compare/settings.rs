@@ -1,5 +1,5 @@
 //! What the comparison measures and how often: the data's spacing, the sizes, the evaluation
-//! counts, the repeats of every timing, and the targets the report checks.
+//! counts, the repeats of every timing, and the targets (bars) the report checks.
 
 /// Keyframe spacing (seconds) of the timed data.
 pub const H: f64 = 0.5;
@@ -19,14 +19,21 @@ pub const FIXED_N: [usize; 7] = [5, 10, 20, 40, 80, 160, 320];
 pub const FIXED_PER_SEGMENT: usize = 32;
 /// Seed of the random evaluation parameters.
 pub const SEED: u64 = 0x6733_6d6f_7469_6f6e;
-/// The targets are checked at this many keyframes.
+/// The targets (its bars: one thread, at [`TARGET_SIZE`] keyframes) are checked at this
+/// many keyframes.
 pub const TARGET_SIZE: usize = 10_000;
-/// The full solve at least this many times faster than `RotationSpline`'s build.
-pub const TARGET_SOLVE: f64 = 30.0;
-/// `Motion::new` from poses alone (the default pipeline) no slower than `RotationSpline`'s build.
-pub const TARGET_POSES: f64 = 1.0;
-/// Evaluation at least this many times faster than `RotationSpline`'s.
-pub const TARGET_EVAL: f64 = 70.0;
+/// The full solve in paper mode (the timed data, `U^[3]` by Algorithm 1) at least this many times
+/// faster than `RotationSpline`'s build.
+pub const TARGET_SOLVE: f64 = 10.0;
+/// `Motion::new` from poses alone (the default mode) at least this many times faster than
+/// `RotationSpline`'s build.
+pub const TARGET_POSES: f64 = 3.0;
+/// The batch evaluation by time (`poses_at_times`, equally spaced times) at least this many times
+/// faster than `RotationSpline`'s evaluation at the same times.
+pub const TARGET_BY_TIME: f64 = 40.0;
+/// The batch evaluation by parameter (`poses`, equally spaced parameters) at most this many
+/// nanoseconds per pose.
+pub const TARGET_POSE_NS: f64 = 10.0;
 /// Each size is measured in [`ROUNDS`] rounds, scipy then Rust, so that a drift of the machine's
 /// speed affects both sides of a ratio alike. Samples per round: Rust builds ([`REP`]; [`REP_BIG`]
 /// at 100,000 keyframes) and `poses` batches ([`REP_POSES`]), Rust evaluations by time and of

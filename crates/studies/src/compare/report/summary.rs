@@ -3,6 +3,7 @@
 
 use super::Run;
 use super::physical::eval_bounds;
+use super::targets::{bars, met_clause};
 use crate::compare::format::*;
 use crate::compare::results::eval_median;
 use crate::compare::settings::*;
@@ -14,42 +15,48 @@ pub(super) fn summary(md: &mut String, run: &Run) {
     let rse = eval_median(s.rotation_spline(), false);
     let q = s.ratios();
     let e = |i: usize| s.g3[i];
+    let bars = bars(s, run.evals);
+    let bar = |i: usize| {
+        let b = &bars[i];
+        format!("{}: {}", b.target, if b.met { "**met**" } else { "**missed**" })
+    };
     push_line(md, &format!("## Summary at {} keyframes\n", thousands(TARGET_SIZE)));
     push_line(md, "| | g3motion | scipy RotationSpline | RotationSpline / g3motion | target |");
     push_line(md, "|---|---:|---:|---:|---|");
     let _ = writeln!(
         md,
-        "| build (g3motion: full solve) | {} | {} | {} | ≥ {TARGET_SOLVE:.0}×: {} |",
+        "| build (g3motion: full solve, paper mode: the timed data, `U^[3]` by Algorithm 1) | {} | {} | {} | {} |",
         duration(s.solve.median),
         duration(rsb),
         ratio(q.rs_build),
-        verdict_bold(q.rs_build, TARGET_SOLVE)
+        bar(0)
     );
     let _ = writeln!(
         md,
-        "| build from poses alone (g3motion: `Motion::new`, default pipeline, the spline estimator) | {} | {} | {} | ≥ {TARGET_POSES:.0}× (no slower): {} |",
+        "| build from poses alone (g3motion: `Motion::new`, default mode, the spline estimator) | {} | {} | {} | {} |",
         duration(s.solve_poses.median),
         duration(rsb),
         ratio(q.rs_build_poses),
-        verdict_bold(q.rs_build_poses, TARGET_POSES)
+        bar(1)
     );
     let _ = writeln!(
         md,
-        "| {} evaluations, equally spaced (g3motion: `poses` at spline parameters) | {} | {} | {} | ≥ {TARGET_EVAL:.0}×: {} |",
+        "| {} evaluations, equally spaced (g3motion: `poses` at spline parameters; {}) | {} | {} | {} | {} |",
         thousands(run.evals),
+        bars[3].measured,
         duration(s.poses_uniform.median),
         duration(rse),
         ratio(q.rs_poses[0]),
-        verdict_bold(q.rs_poses[0], TARGET_EVAL)
+        bar(3)
     );
     let _ = writeln!(
         md,
-        "| {} evaluations at the same times (g3motion: `poses_at_times`) | {} | {} | {} | ≥ {TARGET_EVAL:.0}×: {} |",
+        "| {} evaluations at the same times (g3motion: `poses_at_times`) | {} | {} | {} | {} |",
         thousands(run.evals),
         duration(s.by_time_uniform.median),
         duration(rse),
         ratio(q.rs_by_time[0]),
-        verdict_bold(q.rs_by_time[0], TARGET_EVAL)
+        bar(2)
     );
     let _ = writeln!(
         md,
@@ -67,12 +74,23 @@ pub(super) fn summary(md: &mut String, run: &Run) {
          of the two medians shown.",
         run.rounds
     );
-    let met = [q.rs_build >= TARGET_SOLVE, q.rs_poses[0] >= TARGET_EVAL];
-    let targets = match met {
-        [true, true] => "both issue targets are met",
-        [false, false] => "neither issue target is met",
-        [true, false] => "the solve target is met, the evaluation target is not",
-        [false, true] => "the evaluation target is met, the solve target is not",
+    let targets = met_clause(&bars);
+    let all_cores = if s.threads < 2 {
+        "This machine offers one thread: the all-core figures ([below](#the-same-solves-on-all-cores)) repeat \
+         the one-thread ones."
+            .to_string()
+    } else {
+        format!(
+            "On all {} threads of this machine (reported [apart](#the-same-solves-on-all-cores): the bars are \
+         single-thread) the paper-mode solve takes {} ({}; {}) and the one from poses alone {} ({}; {}).",
+            s.threads,
+            duration(s.solve_all.median),
+            speed_against(q.all_core_speedup, "on one thread"),
+            speed_against(q.rs_build_all, "RotationSpline's build"),
+            duration(s.solve_poses_all.median),
+            speed_against(q.all_core_speedup_poses, "on one thread"),
+            speed_against(q.rs_build_poses_all, "RotationSpline's build"),
+        )
     };
     let exact_orders: Vec<String> = observed_orders(&run.fixed.iter().map(|r| r.g3[2].rot_adm).collect::<Vec<_>>(), 1)
         .into_iter()
@@ -80,15 +98,20 @@ pub(super) fn summary(md: &mut String, run: &Run) {
         .collect();
     let _ = writeln!(
         md,
-        "\nIn short: g3motion's batch evaluation is {} (equally spaced) and {} (random) faster than \
-         RotationSpline's; evaluated by time it is {}; its full solve is {}: {targets} (the [targets](#the-targets) section gives the breakdown and the reasons). Its accuracy \
+        "\nIn short: g3motion's batch evaluation by parameter takes {} (equally spaced) and is {} (equally \
+         spaced) and {} (random) faster than RotationSpline's evaluation; evaluated by time it is {}; its full \
+         solve is {} in paper mode and {} from poses alone (default mode). On one thread, as the bars ask, {targets} (the \
+         [targets](#the-targets) section gives the breakdown and the reasons). {} Its accuracy \
          depends on where `U^[3]` comes from: with exact third-order data its error on admissible segments is \
          {} against RotationSpline's {} (observed orders on the fixed interval below: {}); with `U^[3]` from \
          Algorithm 1's bisector rule — the data timed here — it is {}, against Slerp's {}.\n",
+        bars[3].measured,
         ratio(q.rs_poses[0]),
         ratio(q.rs_poses[1]),
         speed_against(q.rs_by_time[0], "RotationSpline"),
         speed_against(q.rs_build, "RotationSpline's build"),
+        speed_against(q.rs_build_poses, "it"),
+        all_cores,
         scientific(e(2).rot_adm),
         scientific(s.err_rs),
         exact_orders.join(", "),
@@ -102,13 +125,14 @@ pub(super) fn summary(md: &mut String, run: &Run) {
         "From the poses and times alone — the same data RotationSpline gets — the default pipeline (the \
          spline estimator) is {} from the motion against RotationSpline's {} at h = {H}, with {} of {} \
          segments admissible (observed orders on the fixed interval below: {}); its `Motion::new` is {}: \
-         the issue's cost target (no slower) is {}.\n",
+         the issue's bar ({}) is {}.\n",
         scientific(e(3).rot),
         scientific(s.err_rs),
         thousands(e(3).admissible),
         thousands(s.segments),
         poses_orders.join(", "),
         speed_against(q.rs_build_poses, "RotationSpline's build"),
+        bars[1].target,
         verdict(q.rs_build_poses, TARGET_POSES),
     );
     let bound = eval_bounds(run.lim, run.mix.as_ref()).iter().map(|b| b.2).fold(0.0, f64::max);
@@ -173,6 +197,16 @@ pub(super) fn method(md: &mut String, run: &Run) {
     );
     let _ = writeln!(
         md,
+        "- **Threads**: every g3motion figure in this document is on one rayon thread (the program limits \
+         rayon's global pool to one thread before anything else, the counting runs under valgrind included), \
+         except the table *The same solves on all cores*: there `Motion::new` of the timed data and of the \
+         poses alone runs in every round inside a rayon pool of all the machine's {} threads \
+         (`std::thread::available_parallelism()`). scipy runs with `OPENBLAS_NUM_THREADS=1` and \
+         `OMP_NUM_THREADS=1`; the `splines` crate on the calling thread. The issue's bars are single-thread.",
+        run.sizes.first().map_or(1, |s| s.threads),
+    );
+    let _ = writeln!(
+        md,
         "- **scipy** (`tests/bench-compare/scipy_bench.py`): *build* = `RotationSpline(times, rotations)` \
          and `Slerp(times, rotations)` from a `Rotation` made beforehand (`Rotation.from_quat` is timed \
          apart); *evaluation* = `spline(times)` on the array of {} times, which returns a `Rotation` \
@@ -197,7 +231,8 @@ pub(super) fn method(md: &mut String, run: &Run) {
          within a sample), results freed after the clock stops. Each size is measured in {rounds} round{}, \
          each running scipy and then the Rust side, so that a drift of the machine's speed reaches both \
          sides of a ratio alike. Samples per round: Rust builds (`Motion::new` of the timed data and of the \
-         poses alone, the `splines` builds) {REP} ({REP_BIG} at 100,000 keyframes), \
+         poses alone, each on one thread and on all cores; the `splines` builds) {REP} ({REP_BIG} at 100,000 \
+         keyframes), \
          `poses` {REP_POSES}, `poses_at_times` and `splines` evaluations {REP_SLOW} ({REP_SLOW_BIG}); Python \
          builds {PY_BUILD} ({PY_BUILD_BIG}), evaluations {PY_EVAL} ({PY_EVAL_BIG}). A time quoted is the median of the rounds' \
          medians; **a ratio is the median of the rounds' ratios, the other tool's time over g3motion's** \
