@@ -82,14 +82,15 @@ pub(super) fn summary(md: &mut String, run: &Run) {
     } else {
         format!(
             "On all {} threads of this machine (reported [apart](#the-same-solves-on-all-cores): the bars are \
-         single-thread) the paper-mode solve takes {} ({}; {}) and the one from poses alone {} ({}; {}).",
+             single-thread) the paper-mode solve takes {} and the one from poses alone {}, speed-ups of {} and {} \
+             over one thread and ratios of {} and {} to RotationSpline's build.",
             s.threads,
             duration(s.solve_all.median),
-            speed_against(q.all_core_speedup, "on one thread"),
-            speed_against(q.rs_build_all, "RotationSpline's build"),
             duration(s.solve_poses_all.median),
-            speed_against(q.all_core_speedup_poses, "on one thread"),
-            speed_against(q.rs_build_poses_all, "RotationSpline's build"),
+            ratio(q.all_core_speedup),
+            ratio(q.all_core_speedup_poses),
+            ratio(q.rs_build_all),
+            ratio(q.rs_build_poses_all),
         )
     };
     let exact_orders: Vec<String> = observed_orders(&run.fixed.iter().map(|r| r.g3[2].rot_adm).collect::<Vec<_>>(), 1)

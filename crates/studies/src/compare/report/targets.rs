@@ -111,7 +111,7 @@ pub(super) fn targets(md: &mut String, run: &Run) {
     if solve_ratio < TARGET_SOLVE {
         let _ = writeln!(
             md,
-            "Why. The target allows {} per segment; g3motion spends {}. Of `Motion::new` ({} when timed \
+            "Why. The bar allows {} per segment; g3motion spends {}. Of `Motion::new` ({} when timed \
              alongside its parts): `Prepared::new` \
              {} ({:.0}%; Algorithm 1 alone {}, validation {}), the spherical solve {} ({:.0}%: the {} \
              `f64`-certified segments {}, the {} double-double segments {}), translation and time maps {} \
@@ -287,15 +287,22 @@ pub(super) fn targets(md: &mut String, run: &Run) {
              `poses_at_times` takes {} per pose, against {} per pose by parameter: it first inverts the \
              segment's time map (a degree-7 polynomial: a table of 8 panels gives a bracket and a Hermite first \
              guess, then one to three safeguarded Newton steps) — the spline-parameter path is the fast one; a \
-             player that asks by time pays the inversion. The quotient of the medians is {}; the verdict uses the \
-             median of the rounds' ratios, {}, as everywhere in this document (on this shared machine the two \
-             differ by the noise between rounds).\n",
+             player that asks by time pays the inversion.{}\n",
             duration(per),
             duration(per / TARGET_BY_TIME),
             duration(g2 / run.evals as f64),
             duration(s.poses_uniform.median / run.evals as f64),
-            ratio(r2 / g2),
-            ratio(q.rs_by_time[0]),
+            if run.rounds > 1 {
+                format!(
+                    " The quotient of the medians is {}; the verdict uses the median of the rounds' ratios, {}, as \
+                     everywhere in this document (on this shared machine the two differ by the noise between \
+                     rounds).",
+                    ratio(r2 / g2),
+                    ratio(q.rs_by_time[0])
+                )
+            } else {
+                String::new()
+            },
         );
     }
     let seg_bytes = s.segments * std::mem::size_of::<MotionSegment>();
