@@ -118,6 +118,46 @@ fn basis_values_on(knots: &[f64], s: usize, inv: &[[f64; P]; P + 1], x: f64) -> 
     basis_by(knots, s, x, |n, j, r, _| n * inv[j][r])
 }
 
+/// The knots that the basis on span `s` reads, `u_(s-3) ..= u_(s+4)`, relative to its left end
+/// `u_s`: the span's own coordinates, in which its basis at a local parameter depends on the
+/// knot differences alone (index `P - 1` is the span's left end, `0`, and `P` its right end).
+fn local_knots(knots: &[f64], s: usize) -> [f64; 2 * P] {
+    core::array::from_fn(|j| knots[s + 1 - P + j] - knots[s])
+}
+
+/// One span's basis at the five Gauss nodes in its own coordinates ([`local_knots`]), the
+/// weighted values `w_k b_a` and the span's block of the Gram matrix,
+/// `G_ac = sum_k w_k N_a(x_k) N_c(x_k)` (summed over the nodes in their order): the same for every
+/// span with the same knot differences.
+struct SpanNodes {
+    /// The span's [`local_knots`].
+    knots: [f64; 2 * P],
+    /// `wb[k][a] = w_k N_a(x_k)`.
+    wb: [[f64; P + 1]; 5],
+    /// `gram[a][c]`.
+    gram: [[f64; P + 1]; P + 1],
+}
+
+impl SpanNodes {
+    fn new(knots: [f64; 2 * P]) -> Self {
+        let s = P - 1;
+        let h = knots[P];
+        let inv = span_reciprocals(&knots, s);
+        let b: [[f64; P + 1]; 5] = GAUSS.map(|(g, _)| basis_values_on(&knots, s, &inv, h * g));
+        let wb: [[f64; P + 1]; 5] = core::array::from_fn(|k| b[k].map(|v| GAUSS[k].1 * v));
+        let gram = core::array::from_fn(|a| {
+            core::array::from_fn(|c| {
+                let mut e = 0.0;
+                for k in 0..5 {
+                    e += wb[k][a] * b[k][c];
+                }
+                e
+            })
+        });
+        SpanNodes { knots, wb, gram }
+    }
+}
+
 /// `[N_{s-4}, .., N_s]` and their first three derivatives at `x` in the span `s`
 /// (`knots[s] <= x <= knots[s + 1]`): `ders[k][j]` is the `k`-th derivative of `N_{s-4+j}`.
 fn basis(knots: &[f64], s: usize, x: f64) -> [[f64; P + 1]; 4] {
@@ -297,9 +337,11 @@ impl<const D: usize> QuarticSpline<D> {
         // where they act (c_j at j, y_i at the middle of the coefficients its knot touches).
         let mut keys: Vec<(f64, usize)> = (0..m).map(|j| (j as f64, j)).collect();
         let touch = |i: usize| -> (usize, [f64; P + 1]) {
-            // Segment i + 1's span for i < n, segment n's for the last knot.
+            // Segment i + 1's span for i < n, segment n's for the last knot; in the span's own
+            // coordinates, as the Gram blocks below.
             let s = if i < n { i + P } else { n + P - 1 };
-            (s - P, basis_values(&knots, s, breaks[i]))
+            let u = local_knots(&knots, s);
+            (s - P, basis_values(&u, P - 1, if i < n { 0.0 } else { u[P] }))
         };
         for (k, &(i, _)) in given.iter().enumerate() {
             let (first, _) = touch(i);
@@ -383,30 +425,28 @@ impl<const D: usize> QuarticSpline<D> {
         } else {
             Vec::new()
         };
+        // The span's basis at the nodes and its Gram block, kept while the spans' knot
+        // differences repeat (equally spaced keyframes: every span but the four at each end).
+        let mut nodes: Option<SpanNodes> = None;
         for l in 1..=n {
             let s = l + P - 1;
-            let h = breaks[l] - breaks[l - 1];
             let r_l = if refs.is_empty() { reference(l) } else { refs[l - 1] };
             // The span's five unknowns, their rows' offsets in the band storage.
             let at: [usize; P + 1] = core::array::from_fn(|a| pos[s - P + a]);
             let offsets = at.map(|r| kkt.row_offset(r));
             let values = kkt.values_mut();
-            let inv = span_reciprocals(&knots, s);
-            // The basis at the five nodes, and `w b_a` (products below as (w b_a) b_c, (w b_a) r).
-            let b: [[f64; P + 1]; 5] = GAUSS.map(|(g, _)| basis_values_on(&knots, s, &inv, breaks[l - 1] + h * g));
-            let wb: [[f64; P + 1]; 5] = core::array::from_fn(|k| b[k].map(|v| GAUSS[k].1 * v));
-            // Each entry's sum over the nodes, in their order, in a register (the entries are
-            // distinct: a sum through memory would wait on its own stores).
+            let u = local_knots(&knots, s);
+            let span = match nodes {
+                Some(ref n) if n.knots == u => n,
+                _ => nodes.insert(SpanNodes::new(u)),
+            };
             for a in 0..=P {
                 let row = offsets[a];
                 for c in 0..=P {
                     debug_assert!(at[c] + kl >= at[a] && at[c] <= at[a] + ku);
-                    let mut e = values[row + at[c]];
-                    for k in 0..5 {
-                        e += wb[k][a] * b[k][c];
-                    }
-                    values[row + at[c]] = e;
+                    values[row + at[c]] += span.gram[a][c];
                 }
+                let wb = &span.wb;
                 let mut rr = rhs[at[a]];
                 for d in 0..D {
                     for k in 0..5 {
