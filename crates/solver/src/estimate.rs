@@ -33,64 +33,80 @@ pub fn window(i: usize, n: usize) -> core::ops::Range<usize> {
     start..start + 5
 }
 
-/// Taylor coefficients `[p(t0), p'(t0), p''(t0)/2, p'''(t0)/6]` (up to the degree) of the
-/// polynomial interpolating `values` at the nodes `z` (repeated nodes carry derivatives, given
-/// in `values` as the divided differences' data), in Newton form.
+/// Taylor coefficients `[p(t0), p'(t0), p''(t0)/2, p'''(t0)/6, ..]` (the first `M`; zeros
+/// above the degree) of the polynomial interpolating `values` at the nodes `z` (repeated nodes
+/// carry derivatives, given in `values` as the divided differences' data), in Newton form.
 ///
 /// `z` and the data are already shifted and scaled; `data[k]` is `f(z_k)` for the first
 /// occurrence of a node and `f'(z_k)` for its repetition (Hermite with multiplicity at most 2).
-pub(crate) fn taylor_at_zero<P: Point>(z: &[f64], data: &[P], out_len: usize) -> Vec<P> {
+///
+/// Up to [`TAYLOR_STACK`] nodes (the windows of this module have at most 10) the tables live on
+/// the stack: the estimators call this once or twice per keyframe, and the heap's allocations
+/// were most of its cost. Only the `M` lowest powers of the Newton basis are expanded: the lower
+/// powers do not depend on the higher ones, so the result is the same to the bit.
+pub(crate) fn taylor_at_zero<P: Point, const M: usize>(z: &[f64], data: &[P]) -> [P; M] {
     let n = z.len();
-    // Divided difference table, in place.
-    let mut dd: Vec<P> = data.to_vec();
-    // First column: f[z_k]; for a repeated node the value is the previous entry's value.
-    let mut vals: Vec<P> = Vec::with_capacity(n);
-    for k in 0..n {
-        if k > 0 && z[k] == z[k - 1] {
-            vals.push(vals[k - 1]);
-        } else {
-            vals.push(data[k]);
-        }
+    let zero = data[0] * 0.0;
+    if n <= TAYLOR_STACK {
+        let mut coef = [zero; TAYLOR_STACK];
+        newton_coefficients(z, data, &mut [zero; TAYLOR_STACK][..n], &mut coef[..n]);
+        expand_at_zero(z, &coef[..n], zero)
+    } else {
+        let mut coef = vec![zero; n];
+        newton_coefficients(z, data, &mut vec![zero; n], &mut coef);
+        expand_at_zero(z, &coef, zero)
     }
-    let mut coef: Vec<P> = Vec::with_capacity(n);
-    let mut col = vals.clone();
-    coef.push(col[0]);
+}
+
+/// The node count up to which [`taylor_at_zero`] keeps its tables on the stack.
+const TAYLOR_STACK: usize = 16;
+
+/// The Newton coefficients `f[z_0], f[z_0, z_1], ..` into `coef`, by the divided difference
+/// table computed column by column in `col` (in place: entry `k` of the next column needs
+/// entries `k` and `k + 1` of this one). Both slices have the length of `z`.
+fn newton_coefficients<P: Point>(z: &[f64], data: &[P], col: &mut [P], coef: &mut [P]) {
+    let n = z.len();
+    // First column: f[z_k]; for a repeated node the value is the previous entry's value.
+    for k in 0..n {
+        col[k] = if k > 0 && z[k] == z[k - 1] { col[k - 1] } else { data[k] };
+    }
+    coef[0] = col[0];
     for order in 1..n {
-        let mut next = Vec::with_capacity(n - order);
         for k in 0..n - order {
             let (a, b) = (z[k], z[k + order]);
-            if a == b {
+            col[k] = if a == b {
                 // Only order 1 on a doubled node: the derivative.
-                next.push(dd[k + 1]);
+                data[k + 1]
             } else {
-                next.push((col[k + 1] - col[k]) * (1.0 / (b - a)));
-            }
+                (col[k + 1] - col[k]) * (1.0 / (b - a))
+            };
         }
-        coef.push(next[0]);
-        col = next;
+        coef[order] = col[0];
     }
-    dd.clear();
-    // Newton form p(x) = sum_k coef_k prod_{m<k} (x - z_m): Taylor coefficients at 0 by
-    // expanding the products (n <= 10, exact enough on scaled nodes).
-    let zero = data[0] * 0.0;
-    let mut poly = vec![zero; n]; // power coefficients
-    let mut basis = vec![0.0; n]; // coefficients of prod_{m<k} (x - z_m)
+}
+
+/// The first `M` power coefficients at 0 of the Newton form `p(x) = sum_k coef_k prod_{m<k}
+/// (x - z_m)`, by expanding the products (`n <= 10` in this crate, exact enough on scaled nodes).
+fn expand_at_zero<P: Point, const M: usize>(z: &[f64], coef: &[P], zero: P) -> [P; M] {
+    let n = z.len();
+    let m = M.min(n);
+    let mut poly = [zero; M]; // power coefficients
+    let mut basis = [0.0; M]; // coefficients of prod_{m<k} (x - z_m), the lowest M
+    if m == 0 {
+        return poly;
+    }
     basis[0] = 1.0;
     for k in 0..n {
-        for (j, b) in basis.iter().enumerate().take(k + 1) {
-            poly[j] = poly[j] + coef[k] * *b;
+        for j in 0..=k.min(m - 1) {
+            poly[j] = poly[j] + coef[k] * basis[j];
         }
         if k + 1 < n {
             // basis *= (x - z_k)
-            for j in (0..=k + 1).rev() {
+            for j in (0..=(k + 1).min(m - 1)).rev() {
                 let lower = if j > 0 { basis[j - 1] } else { 0.0 };
                 basis[j] = lower - z[k] * basis[j];
             }
         }
-    }
-    poly.truncate(out_len.min(n));
-    while poly.len() < out_len {
-        poly.push(zero);
     }
     poly
 }
@@ -100,9 +116,15 @@ pub(crate) fn taylor_at_zero<P: Point>(z: &[f64], data: &[P], out_len: usize) ->
 fn lagrange_derivatives<P: Point>(t: &[f64], x: &[P], i: usize) -> [P; 4] {
     let w = window(i, t.len());
     let h = (t[w.end - 1] - t[w.start]).abs().max(f64::MIN_POSITIVE);
-    let z: Vec<f64> = w.clone().map(|j| (t[j] - t[i]) / h).collect();
-    let d: Vec<P> = w.map(|j| x[j]).collect();
-    let c = taylor_at_zero(&z, &d, 4);
+    // At most five nodes (`window`), on the stack.
+    let len = w.len();
+    let mut z = [0.0; 5];
+    let mut d = [x[w.start]; 5];
+    for (k, j) in w.enumerate() {
+        z[k] = (t[j] - t[i]) / h;
+        d[k] = x[j];
+    }
+    let c: [P; 4] = taylor_at_zero(&z[..len], &d[..len]);
     [c[0], c[1] * (1.0 / h), c[2] * (2.0 / (h * h)), c[3] * (6.0 / (h * h * h))]
 }
 
@@ -111,16 +133,18 @@ fn lagrange_derivatives<P: Point>(t: &[f64], x: &[P], i: usize) -> [P; 4] {
 fn hermite_derivatives<P: Point>(t: &[f64], x: &[P], v: &[P], i: usize) -> [P; 4] {
     let w = window(i, t.len());
     let h = (t[w.end - 1] - t[w.start]).abs().max(f64::MIN_POSITIVE);
-    let mut z = Vec::with_capacity(2 * w.len());
-    let mut d = Vec::with_capacity(2 * w.len());
-    for j in w {
+    // At most ten nodes (five doubled, `window`), on the stack.
+    let len = 2 * w.len();
+    let mut z = [0.0; 10];
+    let mut d = [x[w.start]; 10];
+    for (k, j) in w.enumerate() {
         let s = (t[j] - t[i]) / h;
-        z.push(s);
-        d.push(x[j]);
-        z.push(s);
-        d.push(v[j] * h); // derivative with respect to the scaled parameter
+        z[2 * k] = s;
+        d[2 * k] = x[j];
+        z[2 * k + 1] = s;
+        d[2 * k + 1] = v[j] * h; // derivative with respect to the scaled parameter
     }
-    let c = taylor_at_zero(&z, &d, 4);
+    let c: [P; 4] = taylor_at_zero(&z[..len], &d[..len]);
     [c[0], c[1] * (1.0 / h), c[2] * (2.0 / (h * h)), c[3] * (6.0 / (h * h * h))]
 }
 

@@ -148,7 +148,7 @@ fn jet<P: crate::bezier::Point>(
             d.push(v);
         }
     }
-    let c = taylor_at_zero(&z, &d, 4);
+    let c: [P; 4] = taylor_at_zero(&z, &d);
     [c[0], c[1] * (1.0 / h), c[2] * (1.0 / (h * h)), c[3] * (1.0 / (h * h * h))]
 }
 
