@@ -149,12 +149,20 @@ pub enum StepOrder {
     AsListed,
 }
 
-struct Frames {
-    frames: Vec<Frame<f64>>,
+/// The frames (6) of every segment, `frames[l - 1]` for segment `l`, in `f64`: built once per
+/// segment and shared by Algorithm 1, its regions and the spherical solve of the same `Q`, `U`
+/// (Algorithm 1 changes only `U^[2]` and `U^[3]`), which would otherwise build each frame again.
+#[derive(Clone, Debug)]
+pub(crate) struct Frames {
+    pub(crate) frames: Vec<Frame<f64>>,
 }
 
 impl Frames {
-    fn new(q: &[DVec4], u: &[DVec4]) -> Result<Self, Algorithm1Error> {
+    /// The frames of the segments of `q`, `u`.
+    ///
+    /// # Errors
+    /// [`Algorithm1Error::DependentFrame`] for the first segment where (6) fails.
+    pub(crate) fn new(q: &[DVec4], u: &[DVec4]) -> Result<Self, Algorithm1Error> {
         let mut frames = Vec::with_capacity(q.len().saturating_sub(1));
         for l in 1..q.len() {
             let f = Frame::<f64>::new([q[l - 1], q[l], u[l - 1], u[l]].map(|v| v.to_array()))
@@ -241,6 +249,28 @@ pub fn algorithm1_masked(
     opts: &Algorithm1Options,
     order: StepOrder,
 ) -> Result<Algorithm1Result, Algorithm1Error> {
+    algorithm1_cached(&mut None, q, u, u2_in, u3_hint, mask, modify, opts, order)
+}
+
+/// [`algorithm1_masked`] with the segments' frames in `frames`: taken from there when present
+/// (they must be those of `q`, `u`), otherwise built and left there for the caller (the
+/// spherical solve, the repair mode's next round). The same result to the bit: a frame is a
+/// function of its four columns.
+///
+/// # Errors
+/// As [`algorithm1_masked`].
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn algorithm1_cached(
+    frames: &mut Option<Frames>,
+    q: &[DVec4],
+    u: &[DVec4],
+    u2_in: &[DVec4],
+    u3_hint: Option<&[DVec4]>,
+    mask: Option<&[bool]>,
+    modify: Option<&[bool]>,
+    opts: &Algorithm1Options,
+    order: StepOrder,
+) -> Result<Algorithm1Result, Algorithm1Error> {
     let n1 = q.len();
     if n1 < 2 || u.len() != n1 || u2_in.len() != n1 {
         return Err(Algorithm1Error::TooFewKeyframes(n1.min(u.len()).min(u2_in.len())));
@@ -256,10 +286,20 @@ pub fn algorithm1_masked(
     let active = |i: usize| mask.is_none_or(|m| m.get(i).copied().unwrap_or(true));
     let may_modify = |i: usize| active(i) && modify.is_none_or(|m| m.get(i).copied().unwrap_or(true));
     let n = n1 - 1;
-    let frames = Frames::new(q, u)?;
+    let frames: &Frames = match frames {
+        Some(f) => f,
+        None => frames.insert(Frames::new(q, u)?),
+    };
+    // alpha[l - 1]: the alpha (7) of segment l on the current U^[2], updated where Line 7
+    // changes it (each coordinate vector computed once, not again by every step that reads it).
+    let mut alpha: Vec<[[f64; 4]; 2]> = (1..=n).map(|l| frames.alpha(l, u2_in)).collect();
     for l in 1..=n {
-        check28(l, &frames.alpha(l, u2_in))?;
+        check28(l, &alpha[l - 1])?;
     }
+    // The matrices C (29) of the interior knots, transfers[l - 1] for knot l (read by Lines 4–7
+    // and 8–11 alike).
+    let transfers: Vec<KnotTransfer> =
+        (1..n).map(|l| KnotTransfer::new(&frames.frames[l - 1], q[l + 1], u[l + 1])).collect();
     let mut u2 = u2_in.to_vec();
     let mut u3 = hints.map_or_else(|| vec![DVec4::ZERO; n1], <[DVec4]>::to_vec);
     let mut modifications = Vec::new();
@@ -297,22 +337,21 @@ pub fn algorithm1_masked(
         let current_admissible = region.contains(p);
         Ok::<KnotRegion, Algorithm1Error>(KnotRegion { current: p, current_admissible, ..region })
     };
-    let first = |u2: &[DVec4], u3: &mut [DVec4]| {
+    let first = |alpha: &[[[f64; 4]; 2]], u3: &mut [DVec4]| {
         // Lines 1–3 (the bisector rule: beta^1_{0,0} = beta^1_{0,2} = 0).
-        place(regions::first_knot(&frames.alpha(1, u2), [0.0, 0.0]), opts.gamma, u3)
+        place(regions::first_knot(&alpha[0], [0.0, 0.0]), opts.gamma, u3)
     };
     let mut first_region = None;
     if order == StepOrder::AsListed {
-        first_region = Some(first(&u2, &mut u3)?);
+        first_region = Some(first(&alpha, &mut u3)?);
     }
     // Lines 4–7.
     for l in 1..n {
         if !may_modify(l) {
             continue;
         }
-        let al = frames.alpha(l, &u2);
-        let an = frames.alpha(l + 1, &u2);
-        let c = KnotTransfer::new(&frames.frames[l - 1], q[l + 1], u[l + 1]);
+        let (al, an) = (alpha[l - 1], alpha[l]);
+        let c = transfers[l - 1];
         let (s1, s2) = regions::sigmas(&al, &an, &c);
         if s1 != s2 {
             let x3 = -an[0][3];
@@ -325,6 +364,9 @@ pub fn algorithm1_masked(
             let before = u2[l];
             let after = q[l] * x0 + q[l + 1] * x1 + u[l] * x2 + u[l + 1] * x3;
             u2[l] = after;
+            // U_l^[2] enters alpha of segments l (its right end) and l + 1 (its left end).
+            alpha[l - 1][1] = frames.coords(l, after);
+            alpha[l][0] = frames.coords(l + 1, after);
             modifications.push(U2Modification {
                 keyframe: l,
                 before,
@@ -334,21 +376,19 @@ pub fn algorithm1_masked(
         }
     }
     if order == StepOrder::ModifyFirst {
-        first_region = Some(first(&u2, &mut u3)?);
+        first_region = Some(first(&alpha, &mut u3)?);
     }
     let mut result_regions = Vec::with_capacity(n1);
     result_regions.extend(first_region);
     // Lines 8–11 (the bisector rule: beta^{l+1}_{0,0} = beta^{l+1}_{0,2} = 0).
     for l in 1..n {
-        let al = frames.alpha(l, &u2);
-        let an = frames.alpha(l + 1, &u2);
-        check28(l + 1, &an)?;
-        let c = KnotTransfer::new(&frames.frames[l - 1], q[l + 1], u[l + 1]);
-        let region = regions::interior_knot(l, &al, &an, &c, [0.0, 0.0]);
+        let (al, an) = (&alpha[l - 1], &alpha[l]);
+        check28(l + 1, an)?;
+        let region = regions::interior_knot(l, al, an, &transfers[l - 1], [0.0, 0.0]);
         result_regions.push(place(region, opts.gamma, &mut u3)?);
     }
     // Lines 12–14 (the bisector rule: beta^N_{1,1} = beta^N_{1,3} = 0).
-    let region = regions::last_knot(n, &frames.alpha(n, &u2), [0.0, 0.0]);
+    let region = regions::last_knot(n, &alpha[n - 1], [0.0, 0.0]);
     result_regions.push(place(region, opts.last_knot_distance, &mut u3)?);
     Ok(Algorithm1Result { u2, u3, modifications, regions: result_regions })
 }

@@ -269,7 +269,8 @@ impl Motion {
     /// [`Project::validate`]). Segments without an admissible solution are not errors: they are
     /// reported per segment (`MotionSegment::failure`) and shown with a fallback.
     pub fn new(project: &Project) -> Result<Self, InputError> {
-        let mut data = Prepared::new(project)?;
+        // Algorithm 1's frames (6), shared with the solve (the same Q and U).
+        let (mut data, frames) = Prepared::new_sharing(project)?;
         // The project names root choices by keyframe interval; an interval with an inner knot
         // has two segments, each the spline's own ([`crate::inner_knots`]).
         let explicit = |l: usize| {
@@ -278,7 +279,8 @@ impl Motion {
         };
         let choices: Vec<_> = (1..data.len()).map(|l| explicit(l).unwrap_or_else(|| data.root_choice(l))).collect();
         let choice = |l: usize| choices[l - 1];
-        let mut spherical = SphericalSpline::solve(&data, choice);
+        let mut spherical = SphericalSpline::solve_framed(&data, choice, frames.as_ref());
+        drop(frames);
         if project.algorithm1 && project.u3_rule == U3Mode::Repair {
             crate::repair::repair(&mut data, &mut spherical, choice);
         }

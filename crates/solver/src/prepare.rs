@@ -22,7 +22,9 @@
 //! 5. **Algorithm 1** (when on): `U_i^[3]` for every keyframe whose `u3` is not given, and the
 //!    modification of `U_i^[2]` where (37) fails.
 
-use crate::algorithm1::{Algorithm1Error, Algorithm1Options, Algorithm1Result, StepOrder, U3Rule, algorithm1_masked};
+use crate::algorithm1::{
+    Algorithm1Error, Algorithm1Options, Algorithm1Result, Frames, StepOrder, U3Rule, algorithm1_cached,
+};
 use crate::estimate;
 use crate::logmap;
 use crate::project::{Estimator, InputError, Project};
@@ -656,6 +658,16 @@ impl Prepared {
     /// [`InputError`] from [`Project::validate`]: the data cannot be interpolated at all.
     /// (Failures of Algorithm 1 are not errors here: they are recorded in `algorithm1`.)
     pub fn new(project: &Project) -> Result<Self, InputError> {
+        Self::new_sharing(project).map(|(p, _)| p)
+    }
+
+    /// [`Prepared::new`], with the segments' frames (6) that Algorithm 1 built on the final `q`,
+    /// `u` (`None` where it did not run or a frame is singular), for the spherical solve to use
+    /// instead of building each again ([`crate::spline::SphericalSpline::solve_framed`]).
+    ///
+    /// # Errors
+    /// As [`Prepared::new`].
+    pub(crate) fn new_sharing(project: &Project) -> Result<(Self, Option<Frames>), InputError> {
         project.validate()?;
         let kf = &project.keyframes;
         let n1 = kf.len();
@@ -886,10 +898,11 @@ impl Prepared {
         };
         prepared.insert_inner_knots(&inner_knots);
         // Step 5 (for the repair mode, [`crate::motion::Motion::new`] calls it per round).
+        let mut frames = None;
         if project.algorithm1 && project.u3_rule != U3Mode::Repair {
-            prepared.apply_algorithm1(None);
+            prepared.apply_algorithm1_cached(None, true, &mut frames);
         }
-        Ok(prepared)
+        Ok((prepared, frames))
     }
 
     /// Runs Algorithm 1 from the estimated or given data at the knots `mask` selects (all when
@@ -904,6 +917,13 @@ impl Prepared {
     /// [`Prepared::apply_algorithm1`]; with `modify` false, `U^[2]` is never modified (the
     /// repair mode's first rounds, which move only `U^[3]`).
     pub fn apply_algorithm1_with(&mut self, mask: Option<&[bool]>, modify: bool) {
+        self.apply_algorithm1_cached(mask, modify, &mut None);
+    }
+
+    /// [`Prepared::apply_algorithm1_with`] with the segments' frames (6) in `frames`: used when
+    /// present (they must be those of these `q`, `u`), otherwise built by Algorithm 1 and left
+    /// there for the spherical solve or the next round. The same result to the bit.
+    pub(crate) fn apply_algorithm1_cached(&mut self, mask: Option<&[bool]>, modify: bool, frames: &mut Option<Frames>) {
         let Some(opts) = self.options else { return };
         // Algorithm 1 acts only at knots whose U^[3] it computes (not given); the others keep
         // their U^[2] and U^[3] as they are.
@@ -912,7 +932,8 @@ impl Prepared {
         self.u2.clone_from(&self.u2_input);
         self.u3.clone_from(&self.u3_input);
         self.sources.clone_from(&self.sources_input);
-        let r = algorithm1_masked(
+        let r = algorithm1_cached(
+            frames,
             &self.q,
             &self.u,
             &self.u2_input,

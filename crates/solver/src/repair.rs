@@ -47,6 +47,9 @@ pub fn repair(
             frozen[s.segment] = true;
         }
     }
+    // The segments' frames (6), built by the first round of Algorithm 1 and shared by the
+    // later rounds and the segments solved again (the repair changes only U^[2] and U^[3]).
+    let mut frames = None;
     loop {
         let mut grew = false;
         for s in &spherical.segments {
@@ -64,7 +67,7 @@ pub fn repair(
             return;
         }
         let (u2, u3) = (data.u2.clone(), data.u3.clone());
-        data.apply_algorithm1(Some(&mask));
+        data.apply_algorithm1_cached(Some(&mask), true, &mut frames);
         if matches!(data.algorithm1, Some(Err(_))) {
             return;
         }
@@ -72,7 +75,8 @@ pub fn repair(
         for seg in &mut spherical.segments {
             let l = seg.segment;
             if changed[l - 1] || changed[l] {
-                *seg = crate::spline::SphericalSegment::solve(data, l, choice(l));
+                let frame = frames.as_ref().and_then(|f: &crate::algorithm1::Frames| f.frames.get(l - 1));
+                *seg = crate::spline::SphericalSegment::solve_framed(data, l, choice(l), frame);
             }
         }
     }

@@ -645,11 +645,20 @@ fn to_dvec4<T: Real>(q: &Q<T>) -> DVec4 {
     DVec4::new(q[0].to_f64(), q[1].to_f64(), q[2].to_f64(), q[3].to_f64())
 }
 
-/// Steps 1–5 of the module documentation in precision `T`.
-fn evaluate<T: Real>(data: &SegmentData) -> Result<Evaluation<T>, SegmentFailure> {
+/// Steps 1–5 of the module documentation in precision `T`; `prebuilt` is the frame (6) of the
+/// segment's `Q`, `U` when the caller has it (Algorithm 1 builds the same one: it is not built
+/// twice), otherwise it is built here.
+fn evaluate<T: Real>(data: &SegmentData, prebuilt: Option<&Frame<T>>) -> Result<Evaluation<T>, SegmentFailure> {
     let d: [[Q<T>; 4]; 2] = [0, 1].map(|j| [arr(data.q[j]), arr(data.u[j]), arr(data.u2[j]), arr(data.u3[j])]);
-    let frame = Frame::<T>::new([d[0][0], d[1][0], d[0][1], d[1][1]])
-        .map_err(|s| SegmentFailure::DependentFrame { condition: s.condition })?;
+    let built;
+    let frame = match prebuilt {
+        Some(f) => f,
+        None => {
+            built = Frame::<T>::new([d[0][0], d[1][0], d[0][1], d[1][1]])
+                .map_err(|s| SegmentFailure::DependentFrame { condition: s.condition })?;
+            &built
+        }
+    };
     if frame.condition > MAX_FRAME_CONDITION {
         return Err(SegmentFailure::DependentFrame { condition: frame.condition });
     }
@@ -809,17 +818,30 @@ fn convert<T: Real>(e: Evaluation<T>, precision: Precision) -> SegmentAnalysis {
 /// each decided in double-double precision. A segment whose quartic has no admissible root is
 /// not an error here: its analysis has no candidates, and `choose` says why.
 pub fn solve_segment(data: &SegmentData) -> Result<SegmentAnalysis, SegmentFailure> {
-    if let Ok(e) = evaluate::<f64>(data)
+    solve_segment_framed(data, None)
+}
+
+/// [`solve_segment`] with the `f64` frame (6) of the segment's `Q_{l-1}, Q_l, U_{l-1}, U_l`
+/// when the caller has built it ([`crate::algorithm1`]'s frames): the same result to the bit
+/// (the frame is a function of those four quaternions); the double-double pass builds its own.
+///
+/// # Errors
+/// As [`solve_segment`].
+pub(crate) fn solve_segment_framed(
+    data: &SegmentData,
+    frame: Option<&Frame<f64>>,
+) -> Result<SegmentAnalysis, SegmentFailure> {
+    if let Ok(e) = evaluate::<f64>(data, frame)
         && e.uncertain.is_none()
     {
         return Ok(convert(e, Precision::F64));
     }
-    evaluate::<DoubleDouble>(data).map(|e| convert(e, Precision::DoubleDouble))
+    evaluate::<DoubleDouble>(data, None).map(|e| convert(e, Precision::DoubleDouble))
 }
 
 /// Solves one segment in the given precision only, without the certification logic: for tests
 /// and for measuring what the naive evaluation would report.
 #[doc(hidden)]
 pub fn solve_segment_in<T: Real>(data: &SegmentData) -> Result<SegmentAnalysis, SegmentFailure> {
-    evaluate::<T>(data).map(|e| convert(e, T::PRECISION))
+    evaluate::<T>(data, None).map(|e| convert(e, T::PRECISION))
 }

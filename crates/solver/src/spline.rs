@@ -1,8 +1,10 @@
 //! The spherical spline: every segment solved, a candidate chosen, and the quaternion curve
 //! `q : [0, N] -> H` evaluated with its derivatives.
 
+use crate::algorithm1::Frames;
+use crate::frame::Frame;
 use crate::prepare::Prepared;
-use crate::segment::{Candidate, Precision, RootChoice, SegmentAnalysis, SegmentFailure, solve_segment};
+use crate::segment::{Candidate, Precision, RootChoice, SegmentAnalysis, SegmentFailure, solve_segment_framed};
 use crate::special::{SegmentKind, classify, solve_special};
 
 /// One solved (or failed) segment `l`.
@@ -32,6 +34,12 @@ pub struct SphericalSegment {
 impl SphericalSegment {
     /// Solves segment `l` of `data` with `choice`.
     pub fn solve(data: &Prepared, l: usize, choice: RootChoice) -> Self {
+        Self::solve_framed(data, l, choice, None)
+    }
+
+    /// [`SphericalSegment::solve`] with the segment's `f64` frame (6) when the caller has it
+    /// (Algorithm 1's, [`crate::algorithm1::Frames`]): the same result, without building it again.
+    pub(crate) fn solve_framed(data: &Prepared, l: usize, choice: RootChoice, frame: Option<&Frame<f64>>) -> Self {
         let d = data.segment_data(l);
         let (kind, out_of_plane) = classify(&d);
         let h = data.param[l] - data.param[l - 1];
@@ -53,7 +61,7 @@ impl SphericalSegment {
             // The quartic's other roots are only reported, computed on demand
             // ([`SphericalSegment::reported`]).
             (SegmentKind::General, Some(c)) => Ok(single(c)),
-            (SegmentKind::General, None) => solve_segment(&d),
+            (SegmentKind::General, None) => solve_segment_framed(&d, frame),
             _ => solve_special(&d, kind, h).map(single),
         };
         let mut chosen = match &analysis {
@@ -186,9 +194,20 @@ impl SphericalSpline {
     /// given), so long splines are solved on all cores ([`PARALLEL_FROM`] segments and more);
     /// the result does not depend on the number of threads.
     pub fn solve(data: &Prepared, choice: impl Fn(usize) -> RootChoice + Sync) -> Self {
+        Self::solve_framed(data, choice, None)
+    }
+
+    /// [`SphericalSpline::solve`] with the segments' `f64` frames (6) when Algorithm 1 has built
+    /// them on the same `Q`, `U` ([`crate::prepare::Prepared::new_sharing`]): the same result.
+    pub(crate) fn solve_framed(
+        data: &Prepared,
+        choice: impl Fn(usize) -> RootChoice + Sync,
+        frames: Option<&Frames>,
+    ) -> Self {
         use rayon::prelude::*;
         let n = data.len() - 1;
-        let one = |l: usize| SphericalSegment::solve(data, l, choice(l));
+        let frame = |l: usize| frames.and_then(|f| f.frames.get(l - 1));
+        let one = |l: usize| SphericalSegment::solve_framed(data, l, choice(l), frame(l));
         let segments =
             if parallel(n) { (1..=n).into_par_iter().map(one).collect() } else { (1..=n).map(one).collect() };
         SphericalSpline { segments }
