@@ -15,6 +15,7 @@
 //! Every region here is a list of half-planes `n . x < offset` with the equation each comes from.
 
 use crate::frame::Frame;
+use arrayvec::ArrayVec;
 use glam::DVec4;
 use serde::Serialize;
 
@@ -97,17 +98,23 @@ impl KnotKind {
     }
 }
 
+/// The bounding inequalities of a region: at most three ((31) and both of (32)), inline (Algorithm
+/// 1 makes one region per knot).
+pub type HalfPlanes = ArrayVec<HalfPlane, 3>;
+
 /// The admissible region of Theorem 2 at one knot (Fig. 1).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+///
+/// Serialised with the names of its axes ([`KnotRegion::axes`]) after `kind`, as the field they
+/// were: `{"knot", "kind", "axes", "half_planes", "vertex", "direction", "sigma", "condition_37",
+/// "current", "current_admissible"}` (docs/file-formats.md).
+#[derive(Clone, Debug, PartialEq)]
 pub struct KnotRegion {
     /// The knot (keyframe index).
     pub knot: usize,
     /// Which plane.
     pub kind: KnotKind,
-    /// Names of the two axes, e.g. `["beta^2_0,1", "beta^2_0,3"]`.
-    pub axes: [String; 2],
     /// Every bounding inequality.
-    pub half_planes: Vec<HalfPlane>,
+    pub half_planes: HalfPlanes,
     /// The corner of the region that Algorithm 1 measures from: the intersection of the two
     /// binding lines (first and interior knots), or the foot point on the ordinate line (last).
     pub vertex: Option<[f64; 2]>,
@@ -124,7 +131,37 @@ pub struct KnotRegion {
     pub current_admissible: bool,
 }
 
+impl Serialize for KnotRegion {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut s = serializer.serialize_struct("KnotRegion", 10)?;
+        s.serialize_field("knot", &self.knot)?;
+        s.serialize_field("kind", &self.kind)?;
+        s.serialize_field("axes", &self.axes())?;
+        s.serialize_field("half_planes", &self.half_planes)?;
+        s.serialize_field("vertex", &self.vertex)?;
+        s.serialize_field("direction", &self.direction)?;
+        s.serialize_field("sigma", &self.sigma)?;
+        s.serialize_field("condition_37", &self.condition_37)?;
+        s.serialize_field("current", &self.current)?;
+        s.serialize_field("current_admissible", &self.current_admissible)?;
+        s.end()
+    }
+}
+
 impl KnotRegion {
+    /// Names of the two axes of the region's plane ([`KnotKind::plane`]), e.g. `["beta^2_0,1",
+    /// "beta^2_0,3"]` at interior knot 1. Made on demand (for plots and files): Algorithm 1 makes
+    /// a region per knot and reads no name.
+    pub fn axes(&self) -> [String; 2] {
+        let k = self.knot;
+        match self.kind {
+            KnotKind::First => ["beta^1_0,1".into(), "beta^1_0,3".into()],
+            KnotKind::Interior => [format!("beta^{}_0,1", k + 1), format!("beta^{}_0,3", k + 1)],
+            KnotKind::Last => [format!("beta^{k}_1,0"), format!("beta^{k}_1,2")],
+        }
+    }
+
     /// Whether `x` satisfies every inequality.
     pub fn contains(&self, x: [f64; 2]) -> bool {
         self.half_planes.iter().all(|h| h.contains(x))
@@ -239,12 +276,11 @@ pub fn first_knot(alpha: &[[f64; 4]; 2], current: [f64; 2]) -> KnotRegion {
     let a = HalfPlane { normal: [s12, -h.a3], offset: 0.0, equation: "(27), first" };
     let b = HalfPlane { normal: [0.0, 1.0], offset: h.a4, equation: "(27), second" };
     let w = wedge(a.normal, a.offset, b.offset);
-    let half_planes = vec![a, b];
+    let half_planes = HalfPlanes::from_iter([a, b]);
     let current_admissible = half_planes.iter().all(|p| p.contains(current));
     KnotRegion {
         knot: 0,
         kind: KnotKind::First,
-        axes: ["beta^1_0,1".into(), "beta^1_0,3".into()],
         half_planes,
         vertex: w.map(|w| w.0),
         direction: w.map(|w| w.1),
@@ -327,12 +363,11 @@ pub fn interior_knot(
         Some(p32a)
     };
     let w = binding.and_then(|b| wedge(b.normal, b.offset, p32b.offset));
-    let half_planes = vec![p31, p32a, p32b];
+    let half_planes = HalfPlanes::from([p31, p32a, p32b]);
     let current_admissible = half_planes.iter().all(|p| p.contains(current));
     KnotRegion {
         knot,
         kind: KnotKind::Interior,
-        axes: [format!("beta^{}_0,1", knot + 1), format!("beta^{}_0,3", knot + 1)],
         half_planes,
         vertex: w.map(|w| w.0),
         direction: w.map(|w| w.1),
@@ -361,8 +396,7 @@ pub fn last_knot(knot: usize, alpha: &[[f64; 4]; 2], current: [f64; 2]) -> KnotR
     KnotRegion {
         knot,
         kind: KnotKind::Last,
-        axes: [format!("beta^{knot}_1,0"), format!("beta^{knot}_1,2")],
-        half_planes: vec![p],
+        half_planes: HalfPlanes::from_iter([p]),
         vertex: foot.filter(|f| f[0].is_finite() && f[1].is_finite()),
         direction,
         sigma: None,

@@ -226,14 +226,15 @@ impl RegionsPlot {
         self.framed = Some(key);
         let fit = fit_bounds(&region, alg_point);
         let inside = region.current_admissible;
+        let axes = region.axes();
         let resp = Plot::new(("fig1", k))
             .height(height)
             .data_aspect(1.0)
             .allow_drag(!dragging)
             .allow_boxed_zoom(false)
             .allow_double_click_reset(false)
-            .x_axis_label(axis_name(&region.axes[0]))
-            .y_axis_label(axis_name(&region.axes[1]))
+            .x_axis_label(axis_name(&axes[0]))
+            .y_axis_label(axis_name(&axes[1]))
             .legend(
                 egui_plot::Legend::default()
                     .position(egui_plot::Corner::LeftBottom)
