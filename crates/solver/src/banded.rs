@@ -65,9 +65,33 @@ impl Banded {
 
     /// Factors the matrix in place (`P A = L U`).
     ///
+    /// On x86_64 CPUs with AVX2 the same code runs compiled for it (four lanes where the
+    /// portable build has two; no fused multiply-add, so the results are the same bit for bit).
+    ///
     /// # Errors
     /// [`Singular`] when a pivot is zero or not finite.
     pub fn factor(&mut self) -> Result<(), Singular> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked on the line above).
+            return unsafe { self.factor_avx2() };
+        }
+        self.factor_portable()
+    }
+
+    /// [`Banded::factor`] compiled for AVX2.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn factor_avx2(&mut self) -> Result<(), Singular> {
+        self.factor_portable()
+    }
+
+    /// [`Banded::factor`] for any CPU (inlined into the AVX2 build).
+    #[inline(always)]
+    fn factor_portable(&mut self) -> Result<(), Singular> {
         let (n, kl, ku) = (self.n, self.kl, self.ku);
         let w = self.width();
         let mut pivots = Vec::with_capacity(n);
@@ -84,13 +108,35 @@ impl Banded {
         Ok(())
     }
 
-    /// Solves `A x = b` in place for `D` right-hand sides at once, after [`Banded::factor`].
+    /// Solves `A x = b` in place for `D` right-hand sides at once, after [`Banded::factor`]
+    /// (compiled for AVX2 where the CPU has it, as [`Banded::factor`]: the same results).
     ///
     /// # Panics
     /// If the matrix is not factored or `b` has not `n` rows.
     pub fn solve<const D: usize>(&self, b: &mut [[f64; D]]) {
+        assert!(self.pivots.len() == self.n && b.len() == self.n, "solve needs a factored matrix and n rows");
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked on the line above).
+            return unsafe { self.solve_avx2(b) };
+        }
+        self.solve_portable(b)
+    }
+
+    /// [`Banded::solve`] compiled for AVX2.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn solve_avx2<const D: usize>(&self, b: &mut [[f64; D]]) {
+        self.solve_portable(b)
+    }
+
+    /// [`Banded::solve`] for any CPU (inlined into the AVX2 build); the sizes checked there.
+    #[inline(always)]
+    fn solve_portable<const D: usize>(&self, b: &mut [[f64; D]]) {
         let (n, kl, ku) = (self.n, self.kl, self.ku);
-        assert!(self.pivots.len() == n && b.len() == n, "solve needs a factored matrix and n rows");
         let w = self.width();
         let rows = &self.rows[..];
         // As in `factor`: at kl = ku = 8, the steps away from the last rows with fixed bounds.
@@ -151,6 +197,7 @@ impl Banded {
 
 /// Step `k` of [`Banded::factor`] on the storage `rows` of a matrix of order `n` (width `w`):
 /// the pivot row chosen.
+#[inline(always)]
 fn step(rows: &mut [f64], k: usize, n: usize, kl: usize, ku: usize, w: usize) -> Result<usize, Singular> {
     // Entry (i, j) is at i w + j + kl - i: column k of row i at i (w - 1) + k + kl.
     let last_row = (k + kl).min(n - 1);
@@ -195,6 +242,7 @@ fn step(rows: &mut [f64], k: usize, n: usize, kl: usize, ku: usize, w: usize) ->
 
 /// [`step`] with `kl = ku = 8` where rows `k ..= k + 8` and columns `k ..= k + 16` lie inside
 /// the matrix.
+#[inline(always)]
 fn step_8_8(rows: &mut [f64], k: usize) -> Result<usize, Singular> {
     const KL: usize = 8;
     const KU: usize = 8;

@@ -309,6 +309,41 @@ impl<const D: usize> QuarticSpline<D> {
         clamp: [usize; 2],
         jets: [Option<[[f64; D]; 3]>; 2],
     ) -> Result<Self, FitError> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked on the line above).
+            return unsafe { Self::fit_with_jets_avx2(breaks, point, reference, clamp, jets) };
+        }
+        Self::fit_with_jets_portable(breaks, point, reference, clamp, jets)
+    }
+
+    /// [`QuarticSpline::fit_with_jets`] compiled for AVX2: the assembly of the system in four
+    /// lanes where the portable build has two (no fused multiply-add: the same results, bit for
+    /// bit).
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn fit_with_jets_avx2(
+        breaks: &[f64],
+        point: impl Fn(usize) -> Option<[f64; D]>,
+        reference: impl Fn(usize) -> [[f64; D]; 5] + Sync,
+        clamp: [usize; 2],
+        jets: [Option<[[f64; D]; 3]>; 2],
+    ) -> Result<Self, FitError> {
+        Self::fit_with_jets_portable(breaks, point, reference, clamp, jets)
+    }
+
+    /// [`QuarticSpline::fit_with_jets`] for any CPU (inlined into the AVX2 build).
+    #[inline(always)]
+    fn fit_with_jets_portable(
+        breaks: &[f64],
+        point: impl Fn(usize) -> Option<[f64; D]>,
+        reference: impl Fn(usize) -> [[f64; D]; 5] + Sync,
+        clamp: [usize; 2],
+        jets: [Option<[[f64; D]; 3]>; 2],
+    ) -> Result<Self, FitError> {
         let n1 = breaks.len();
         if n1 < 2 || clamp[0] > 2 || clamp[1] > 2 || (0..2).any(|j| jets[j].is_some() && clamp[j] > 0) {
             return Err(FitError::TooFew);

@@ -90,6 +90,7 @@ fn window_stopping(
 }
 
 /// [`window_stopping`] of at most `width` keyframes (at most [`WINDOW`]).
+#[inline(always)]
 fn window_of(
     width: usize,
     l: usize,
@@ -125,6 +126,7 @@ fn lagrange5<P: crate::bezier::Point>(t: &[f64], x: impl Fn(usize) -> P, win: (u
 /// The coefficients of [`lagrange5`]: `coef[g][j] = w_j prod_{k != j} (at_g - t_k)` for the
 /// window's `j`-th keyframe (formed as there), shared by every quantity interpolated over the
 /// same window at the same points.
+#[inline(always)]
 fn lagrange_coefficients(t: &[f64], (lo, hi): (usize, usize), at: [f64; 5]) -> [[f64; WINDOW]; 5] {
     // One instance per window length, so that every loop is unrolled (the same operations).
     match hi - lo + 1 {
@@ -138,6 +140,7 @@ fn lagrange_coefficients(t: &[f64], (lo, hi): (usize, usize), at: [f64; 5]) -> [
 }
 
 /// [`lagrange_coefficients`] for a window of `N` keyframes at the parameters `tj`.
+#[inline(always)]
 fn coefficients_n<const N: usize>(tj: &[f64], at: [f64; 5]) -> [[f64; WINDOW]; 5] {
     const { assert!(N >= 1 && N <= WINDOW) };
     let tj: [f64; N] = core::array::from_fn(|j| tj[j]);
@@ -170,6 +173,7 @@ fn coefficients_n<const N: usize>(tj: &[f64], at: [f64; 5]) -> [[f64; WINDOW]; 5
 
 /// The values of [`lagrange5`] from its coefficients: `sum_j x(lo + j) coef[g][j]`, summed from
 /// the last keyframe of the window to the first.
+#[inline(always)]
 fn lagrange_apply<P: crate::bezier::Point>(
     coef: &[[f64; WINDOW]; 5],
     (lo, hi): (usize, usize),
@@ -198,6 +202,7 @@ struct NaturalSpline {
 }
 
 impl NaturalSpline {
+    #[inline(always)]
     fn new(t: &[f64], (lo, hi): (usize, usize), x: impl Fn(usize) -> DVec3) -> Self {
         let n = hi - lo + 1;
         let xs: [DVec3; WINDOW] = core::array::from_fn(|j| x(lo + j.min(n - 1)));
@@ -227,6 +232,7 @@ impl NaturalSpline {
     /// `S(y) = M_j a^3 / 6h + M_(j+1) b^3 / 6h + (x_j / h - M_j h / 6) a + (x_(j+1) / h - M_(j+1) h / 6) b`
     /// on `[t_j, t_(j+1)]` (`h = t_(j+1) - t_j`, `a = t_(j+1) - y`, `b = y - t_j`), for `y` in
     /// `[t_lo, t_hi]`.
+    #[inline(always)]
     fn at(&self, y: f64) -> DVec3 {
         let (ts, xs, m) = (&self.ts, &self.xs, &self.m);
         let j = (1..self.n).find(|&j| y <= ts[j]).unwrap_or(self.n - 1) - 1;
@@ -297,6 +303,7 @@ impl RotationWindow {
     }
 
     /// [`RotationWindow::new`] with at most `width` keyframes.
+    #[inline(always)]
     fn of_width(width: usize, q: &[DVec4], (a, b): (usize, usize), k: usize) -> Self {
         let l = a + k;
         let chart = (q[l - 1] + q[l]).normalize();
@@ -346,6 +353,7 @@ impl RotationWindow {
     /// rotation vectors): calm between such keyframes, but only of order 2 at its ends, so it is
     /// taken only where the polynomial does not resolve the data; on smooth data the two agree
     /// to well within the bound away from a run's ends.
+    #[inline(always)]
     fn resolved(
         t: &[f64],
         q: &[DVec4],
@@ -375,6 +383,7 @@ impl RotationWindow {
 /// [`series_exp`] at the five nodes at once: the same operations node by node, the five
 /// Horner recurrences interleaved (they are independent, and each alone waits on its last
 /// step).
+#[inline(always)]
 fn series_exp5(v: [DVec3; 5]) -> [DVec4; 5] {
     let a2 = v.map(|v| v.length_squared());
     if !a2.iter().all(|&a| a <= 2.25) {
@@ -466,6 +475,7 @@ const TAN_PI_8: f64 = core::f64::consts::SQRT_2 - 1.0;
 /// `atan2` (the test below: at most 2 units of `f64::EPSILON` relative over the whole range,
 /// asserted at 4). A third of `atan2`'s instructions: the reference's logarithms are of
 /// rotations near the chart, nearly all within 45°.
+#[inline(always)]
 fn series_angle(s: f64, w: f64) -> f64 {
     if !(w > 0.0 && s >= 0.0 && s <= w) {
         return s.atan2(w);
@@ -481,6 +491,7 @@ fn series_angle(s: f64, w: f64) -> f64 {
 }
 
 /// [`log`] of a unit quaternion with [`series_angle`] for its angle.
+#[inline(always)]
 fn series_log(q: DVec4) -> DVec3 {
     let v = DVec3::new(q.y, q.z, q.w);
     let s = v.length();
@@ -831,7 +842,7 @@ pub fn data_with_inner_knots(
                 use rayon::prelude::*;
                 (1..=n).into_par_iter().map(whole).collect()
             } else {
-                (1..=n).map(whole).collect()
+                serial_references(n, whole)
             };
             QuarticSpline::fit_clamped(breaks, &pts, |k| refs[k - 1], clamp).map(|s| {
                 let stray: Vec<bool> = if alternation(&s, &refs, extent) < ALTERNATING {
@@ -912,6 +923,22 @@ pub fn data_with_inner_knots(
         cen = centre_data_of(&fits, &rest_c, c.len(), body_rest);
     }
     (rot, cen, inner)
+}
+
+/// `(1..=n).map(reference)` collected, compiled for AVX2 on x86_64 CPUs that have it (the
+/// reference's arithmetic in four lanes where the portable build has two; no fused multiply-add,
+/// so the same results bit for bit).
+fn serial_references<R: Copy>(n: usize, reference: impl Fn(usize) -> R) -> Vec<R> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        #[target_feature(enable = "avx2")]
+        fn avx2<R: Copy>(n: usize, reference: impl Fn(usize) -> R) -> Vec<R> {
+            (1..=n).map(reference).collect()
+        }
+        // SAFETY: the CPU has AVX2 (checked on the line above).
+        return unsafe { avx2(n, reference) };
+    }
+    (1..=n).map(reference).collect()
 }
 
 /// The spline of a run through the keyframes at `breaks` with a knot at the midpoint of each
