@@ -152,47 +152,34 @@ impl<T: Real> Frame<T> {
     /// for the correction, plus the residual's own error. It replaces the a-priori bound when
     /// smaller. (For double-double the a-priori bound is already far below what is needed.)
     pub fn coords(&self, b: &[T; 4]) -> ([T; 4], [f64; 4]) {
-        if T::UNIT_ROUNDOFF < 1e-20 {
-            return self.apply(b);
-        }
-        let u = T::UNIT_ROUNDOFF;
-        let x = self.product(b);
-        let xf = x.map(|v| v.to_f64());
-        let mut r = [T::from_f64(0.0); 4];
-        let mut rho = [0.0; 4];
-        let fma = has_fma();
-        for i in 0..4 {
-            let (res, bound) = if fma {
-                // SAFETY: the CPU supports FMA (checked at run time by `has_fma`).
-                #[allow(unsafe_code)]
-                unsafe {
-                    residual_fma(b[i].to_f64(), &self.m_split[i], &xf)
-                }
-            } else {
-                residual(b[i].to_f64(), &self.m_split[i], &xf)
-            };
-            r[i] = T::from_f64(res);
-            rho[i] = bound;
-        }
-        let (dx, dx_err) = self.apply(&r);
-        let mut out = x;
-        let mut out_err = [0.0; 4];
-        for i in 0..4 {
-            out[i] = x[i] + dx[i];
-            let xr: f64 = (0..4).map(|c| self.abs_inv[i][c] * rho[c]).sum();
-            out_err[i] = dx_err[i] + xr + 2.0 * u * out[i].to_f64().abs();
-        }
-        (out, out_err)
+        let [out] = self.coords_many(&[*b]);
+        out
     }
 
-    /// `X b`.
-    fn product(&self, b: &[T; 4]) -> [T; 4] {
-        let mut x = [T::from_f64(0.0); 4];
-        for (r, xr) in x.iter_mut().enumerate() {
-            let row = &self.inv[r];
-            *xr = row[0] * b[0] + row[1] * b[1] + row[2] * b[2] + row[3] * b[3];
+    /// [`Frame::coords`] of each of `bs`: the same values and bounds to the bit, computed in one
+    /// pass (in `f64`, one dispatch to the fused multiply-add code for all of them).
+    pub fn coords_many<const K: usize>(&self, bs: &[[T; 4]; K]) -> [([T; 4], [f64; 4]); K] {
+        if T::UNIT_ROUNDOFF < 1e-20 {
+            return bs.map(|b| self.apply(&b));
         }
-        x
+        // T is f64 here (the only working precision this coarse): the conversions are the identity.
+        let f = F64View {
+            inv: self.inv.map(|r| r.map(|v| v.to_f64())),
+            m_split: &self.m_split,
+            abs_inv: &self.abs_inv,
+            abs_lu: &self.abs_lu,
+        };
+        let b64 = bs.map(|b| b.map(|v| v.to_f64()));
+        let out = if has_fma() {
+            // SAFETY: the CPU supports FMA (checked at run time by `has_fma`).
+            #[allow(unsafe_code)]
+            unsafe {
+                coords_fma(&f, &b64)
+            }
+        } else {
+            coords_dekker(&f, &b64)
+        };
+        out.map(|(x, e)| (x.map(T::from_f64), e))
     }
 
     /// `X b` with the a-priori bound of the module documentation.
@@ -226,6 +213,97 @@ impl<T: Real> Frame<T> {
     }
 }
 
+/// The parts of an `f64` frame that [`Frame::coords`] reads.
+struct F64View<'a> {
+    inv: [[f64; 4]; 4],
+    m_split: &'a [[(f64, f64); 4]; 4],
+    abs_inv: &'a [[f64; 4]; 4],
+    abs_lu: &'a [[f64; 4]; 4],
+}
+
+/// [`Frame::coords`] in `f64` for one right-hand side, with the residual of row `i` from
+/// `residual(b_i, m_split[i], x)`; the operations of `Frame::product`, `Frame::apply` and the
+/// refinement in their order.
+#[inline(always)]
+fn coords_f64(
+    f: &F64View<'_>,
+    b: &[f64; 4],
+    residual: impl Fn(f64, &[(f64, f64); 4], &[f64; 4]) -> (f64, f64),
+) -> ([f64; 4], [f64; 4]) {
+    let u = f64::UNIT_ROUNDOFF;
+    // X b (`Frame::product`).
+    let mut x = [0.0; 4];
+    for (r, xr) in x.iter_mut().enumerate() {
+        let row = &f.inv[r];
+        *xr = row[0] * b[0] + row[1] * b[1] + row[2] * b[2] + row[3] * b[3];
+    }
+    let mut res = [0.0; 4];
+    let mut rho = [0.0; 4];
+    for i in 0..4 {
+        (res[i], rho[i]) = residual(b[i], &f.m_split[i], &x);
+    }
+    // X r with its a-priori bound (`Frame::apply`).
+    let mut dx = [0.0; 4];
+    let babs = res.map(f64::abs);
+    let mut w = [0.0; 4];
+    for r in 0..4 {
+        let mut s = 0.0;
+        let mut sw = 0.0;
+        for c in 0..4 {
+            s += f.inv[r][c] * res[c];
+            sw += f.abs_inv[r][c] * babs[c];
+        }
+        dx[r] = s;
+        w[r] = sw;
+    }
+    let mut z = [0.0; 4];
+    for (r, zr) in z.iter_mut().enumerate() {
+        *zr = (0..4).map(|c| f.abs_lu[r][c] * w[c]).sum();
+    }
+    let mut dx_err = [0.0; 4];
+    let g = gamma::<f64>(4);
+    let g12 = gamma::<f64>(12);
+    for r in 0..4 {
+        let xz: f64 = (0..4).map(|c| f.abs_inv[r][c] * z[c]).sum();
+        dx_err[r] = g12 * xz + g * w[r];
+    }
+    let mut out = x;
+    let mut out_err = [0.0; 4];
+    for i in 0..4 {
+        out[i] = x[i] + dx[i];
+        let xr: f64 = (0..4).map(|c| f.abs_inv[i][c] * rho[c]).sum();
+        out_err[i] = dx_err[i] + xr + 2.0 * u * out[i].abs();
+    }
+    (out, out_err)
+}
+
+/// [`coords_f64`] of each right-hand side with Dekker's exact products.
+fn coords_dekker<const K: usize>(f: &F64View<'_>, bs: &[[f64; 4]; K]) -> [([f64; 4], [f64; 4]); K] {
+    let mut out = [([0.0; 4], [0.0; 4]); K];
+    for k in 0..K {
+        out[k] = coords_f64(f, &bs[k], residual);
+    }
+    out
+}
+
+/// [`coords_f64`] of each right-hand side with the exact products of fused multiply-adds.
+///
+/// # Safety
+/// The CPU must support FMA (on x86_64): the `target_feature` attribute makes the call
+/// undefined otherwise.
+#[cfg_attr(target_arch = "x86_64", target_feature(enable = "fma"))]
+#[allow(unsafe_code)]
+unsafe fn coords_fma<const K: usize>(f: &F64View<'_>, bs: &[[f64; 4]; K]) -> [([f64; 4], [f64; 4]); K] {
+    let mut out = [([0.0; 4], [0.0; 4]); K];
+    for k in 0..K {
+        // SAFETY: this function runs with FMA enabled, as `residual_fma` requires.
+        #[allow(unsafe_code)]
+        let one = coords_f64(f, &bs[k], |b, m, x| unsafe { residual_fma(b, m, x) });
+        out[k] = one;
+    }
+    out
+}
+
 /// `b - m . x` by Dot2 (compensated: as if computed in twice the precision, then rounded), and a
 /// bound on its error: `u |res| + gamma_5^2 (|b| + |m| |x|)` (Ogita, Rump, Oishi, Prop. 5.5).
 /// `exact_neg_product(k)` returns `(h, e)` with `h + e = -(m_k x_k)` exactly.
@@ -248,6 +326,7 @@ fn dot2_residual(b: f64, exact_neg_product: impl Fn(usize) -> (f64, f64)) -> (f6
 
 /// [`dot2_residual`] with Dekker's exact product: `m` comes split by
 /// [`crate::ddouble::split`], `x` is split here (7 flops a product).
+#[inline]
 fn residual(b: f64, m: &[(f64, f64); 4], x: &[f64; 4]) -> (f64, f64) {
     let xs = x.map(crate::ddouble::split);
     dot2_residual(b, |k| {
@@ -277,6 +356,7 @@ fn has_fma() -> bool {
 /// undefined otherwise.
 #[cfg_attr(target_arch = "x86_64", target_feature(enable = "fma"))]
 #[allow(unsafe_code)]
+#[inline]
 unsafe fn residual_fma(b: f64, m: &[(f64, f64); 4], x: &[f64; 4]) -> (f64, f64) {
     dot2_residual(b, |k| {
         let a = m[k].0 + m[k].1;

@@ -667,9 +667,10 @@ fn evaluate<T: Real>(data: &SegmentData, prebuilt: Option<&Frame<T>>) -> Result<
     let mut beta = alpha;
     let mut alpha_err = [[0.0; 4]; 2];
     let mut beta_err = alpha_err;
+    let all = frame.coords_many(&[d[0][2], d[0][3], d[1][2], d[1][3]]);
     for j in 0..2 {
-        (alpha[j], alpha_err[j]) = frame.coords(&d[j][2]);
-        (beta[j], beta_err[j]) = frame.coords(&d[j][3]);
+        (alpha[j], alpha_err[j]) = all[2 * j];
+        (beta[j], beta_err[j]) = all[2 * j + 1];
     }
     // (28)
     let a03 = alpha[0][3].to_f64();
