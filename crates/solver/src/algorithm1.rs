@@ -155,7 +155,16 @@ pub enum StepOrder {
 #[derive(Clone, Debug)]
 pub(crate) struct Frames {
     pub(crate) frames: Vec<Frame<f64>>,
+    /// `alpha[l - 1]`: the alpha (7) of segment `l` with its error bounds, as the spherical solve
+    /// computes it (`Frame::coords`), on the `U^[2]` that Algorithm 1 left (empty before it
+    /// ran). Each end keeps the `U^[2]` it was computed from: the solve uses it only for that
+    /// same vector, so it cannot go stale.
+    pub(crate) alpha: Vec<[AlphaEnd; 2]>,
 }
+
+/// `(U^[2], alpha, bounds)` at one end of a segment: `Frame::coords` of `U^[2]` in the segment's
+/// frame (6).
+pub(crate) type AlphaEnd = (DVec4, [f64; 4], [f64; 4]);
 
 impl Frames {
     /// The frames of the segments of `q`, `u`.
@@ -169,14 +178,24 @@ impl Frames {
                 .map_err(|s| Algorithm1Error::DependentFrame { segment: l, condition: s.condition })?;
             frames.push(f);
         }
-        Ok(Frames { frames })
+        Ok(Frames { frames, alpha: Vec::new() })
     }
     /// Coordinates of `x` in the frame of segment `l` (1-based).
     fn coords(&self, l: usize, x: DVec4) -> [f64; 4] {
         self.frames[l - 1].coords(&x.to_array()).0
     }
-    fn alpha(&self, l: usize, u2: &[DVec4]) -> [[f64; 4]; 2] {
-        [self.coords(l, u2[l - 1]), self.coords(l, u2[l])]
+    /// Coordinates of `x` in the frame of segment `l` with their error bounds.
+    fn alpha_end(&self, l: usize, x: DVec4) -> AlphaEnd {
+        let (a, e) = self.frames[l - 1].coords(&x.to_array());
+        (x, a, e)
+    }
+    fn alpha(&self, l: usize, u2: &[DVec4]) -> [AlphaEnd; 2] {
+        let [(a0, e0), (a1, e1)] = self.frames[l - 1].coords_many(&[u2[l - 1].to_array(), u2[l].to_array()]);
+        [(u2[l - 1], a0, e0), (u2[l], a1, e1)]
+    }
+    /// The alpha (7) of segment `l` that Algorithm 1 left, if it ran on these frames.
+    pub(crate) fn alpha_of(&self, l: usize) -> Option<&[AlphaEnd; 2]> {
+        self.alpha.get(l - 1)
     }
 }
 
@@ -261,7 +280,7 @@ pub fn algorithm1_masked(
 /// As [`algorithm1_masked`].
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn algorithm1_cached(
-    frames: &mut Option<Frames>,
+    cache: &mut Option<Frames>,
     q: &[DVec4],
     u: &[DVec4],
     u2_in: &[DVec4],
@@ -286,13 +305,15 @@ pub(crate) fn algorithm1_cached(
     let active = |i: usize| mask.is_none_or(|m| m.get(i).copied().unwrap_or(true));
     let may_modify = |i: usize| active(i) && modify.is_none_or(|m| m.get(i).copied().unwrap_or(true));
     let n = n1 - 1;
-    let frames: &Frames = match frames {
+    let frames: &Frames = match cache {
         Some(f) => f,
-        None => frames.insert(Frames::new(q, u)?),
+        None => cache.insert(Frames::new(q, u)?),
     };
     // alpha[l - 1]: the alpha (7) of segment l on the current U^[2], updated where Line 7
-    // changes it (each coordinate vector computed once, not again by every step that reads it).
-    let mut alpha: Vec<[[f64; 4]; 2]> = (1..=n).map(|l| frames.alpha(l, u2_in)).collect();
+    // changes it (each coordinate vector computed once, not again by every step that reads it);
+    // with_err[l - 1] the same with error bounds and U^[2], left in `cache` for the solve.
+    let mut with_err: Vec<[AlphaEnd; 2]> = (1..=n).map(|l| frames.alpha(l, u2_in)).collect();
+    let mut alpha: Vec<[[f64; 4]; 2]> = with_err.iter().map(|e| [e[0].1, e[1].1]).collect();
     for l in 1..=n {
         check28(l, &alpha[l - 1])?;
     }
@@ -365,8 +386,10 @@ pub(crate) fn algorithm1_cached(
             let after = q[l] * x0 + q[l + 1] * x1 + u[l] * x2 + u[l + 1] * x3;
             u2[l] = after;
             // U_l^[2] enters alpha of segments l (its right end) and l + 1 (its left end).
-            alpha[l - 1][1] = frames.coords(l, after);
-            alpha[l][0] = frames.coords(l + 1, after);
+            with_err[l - 1][1] = frames.alpha_end(l, after);
+            with_err[l][0] = frames.alpha_end(l + 1, after);
+            alpha[l - 1][1] = with_err[l - 1][1].1;
+            alpha[l][0] = with_err[l][0].1;
             modifications.push(U2Modification {
                 keyframe: l,
                 before,
@@ -390,5 +413,8 @@ pub(crate) fn algorithm1_cached(
     // Lines 12–14 (the bisector rule: beta^N_{1,1} = beta^N_{1,3} = 0).
     let region = regions::last_knot(n, &alpha[n - 1], [0.0, 0.0]);
     result_regions.push(place(region, opts.last_knot_distance, &mut u3)?);
+    if let Some(f) = cache.as_mut() {
+        f.alpha = with_err;
+    }
     Ok(Algorithm1Result { u2, u3, modifications, regions: result_regions })
 }

@@ -36,6 +36,7 @@
 //! generic code runs again in double-double arithmetic ([`crate::ddouble`], about 32 digits),
 //! whose result is final. On ordinary data the `f64` path is taken; the tests measure how often.
 
+use crate::algorithm1::AlphaEnd;
 use crate::bound::{Abs, Ring};
 use crate::ddouble::DoubleDouble;
 use crate::frame::Frame;
@@ -648,7 +649,15 @@ fn to_dvec4<T: Real>(q: &Q<T>) -> DVec4 {
 /// Steps 1–5 of the module documentation in precision `T`; `prebuilt` is the frame (6) of the
 /// segment's `Q`, `U` when the caller has it (Algorithm 1 builds the same one: it is not built
 /// twice), otherwise it is built here.
-fn evaluate<T: Real>(data: &SegmentData, prebuilt: Option<&Frame<T>>) -> Result<Evaluation<T>, SegmentFailure> {
+///
+/// `alpha_cache`: `(U^[2], alpha, bounds)` of each end as `Frame::coords` of `prebuilt` gave them
+/// ([`crate::algorithm1::Frames::alpha`]); used for an end only when its `U^[2]` is bit for bit
+/// that of `data` (then the values are those computed here, to the bit).
+fn evaluate<T: Real>(
+    data: &SegmentData,
+    prebuilt: Option<&Frame<T>>,
+    alpha_cache: Option<&[AlphaEnd; 2]>,
+) -> Result<Evaluation<T>, SegmentFailure> {
     let d: [[Q<T>; 4]; 2] = [0, 1].map(|j| [arr(data.q[j]), arr(data.u[j]), arr(data.u2[j]), arr(data.u3[j])]);
     let built;
     let frame = match prebuilt {
@@ -667,10 +676,23 @@ fn evaluate<T: Real>(data: &SegmentData, prebuilt: Option<&Frame<T>>) -> Result<
     let mut beta = alpha;
     let mut alpha_err = [[0.0; 4]; 2];
     let mut beta_err = alpha_err;
-    let all = frame.coords_many(&[d[0][2], d[0][3], d[1][2], d[1][3]]);
-    for j in 0..2 {
-        (alpha[j], alpha_err[j]) = all[2 * j];
-        (beta[j], beta_err[j]) = all[2 * j + 1];
+    let bits = |v: DVec4| v.to_array().map(f64::to_bits);
+    let cached = prebuilt
+        .and(alpha_cache)
+        .filter(|c| (0..2).all(|j| bits(c[j].0) == bits(data.u2[j])));
+    if let Some(c) = cached {
+        let betas = frame.coords_many(&[d[0][3], d[1][3]]);
+        for j in 0..2 {
+            alpha[j] = c[j].1.map(T::from_f64);
+            alpha_err[j] = c[j].2;
+            (beta[j], beta_err[j]) = betas[j];
+        }
+    } else {
+        let all = frame.coords_many(&[d[0][2], d[0][3], d[1][2], d[1][3]]);
+        for j in 0..2 {
+            (alpha[j], alpha_err[j]) = all[2 * j];
+            (beta[j], beta_err[j]) = all[2 * j + 1];
+        }
     }
     // (28)
     let a03 = alpha[0][3].to_f64();
@@ -819,7 +841,7 @@ fn convert<T: Real>(e: Evaluation<T>, precision: Precision) -> SegmentAnalysis {
 /// each decided in double-double precision. A segment whose quartic has no admissible root is
 /// not an error here: its analysis has no candidates, and `choose` says why.
 pub fn solve_segment(data: &SegmentData) -> Result<SegmentAnalysis, SegmentFailure> {
-    solve_segment_framed(data, None)
+    solve_segment_framed(data, None, None)
 }
 
 /// [`solve_segment`] with the `f64` frame (6) of the segment's `Q_{l-1}, Q_l, U_{l-1}, U_l`
@@ -828,21 +850,26 @@ pub fn solve_segment(data: &SegmentData) -> Result<SegmentAnalysis, SegmentFailu
 ///
 /// # Errors
 /// As [`solve_segment`].
+///
+/// `alpha`: Algorithm 1's alpha (7) of the segment on that frame, with error bounds
+/// ([`crate::algorithm1::Frames::alpha_of`]); taken for an end only where its `U^[2]` is that of
+/// `data`, so again the same result to the bit.
 pub(crate) fn solve_segment_framed(
     data: &SegmentData,
     frame: Option<&Frame<f64>>,
+    alpha: Option<&[AlphaEnd; 2]>,
 ) -> Result<SegmentAnalysis, SegmentFailure> {
-    if let Ok(e) = evaluate::<f64>(data, frame)
+    if let Ok(e) = evaluate::<f64>(data, frame, alpha)
         && e.uncertain.is_none()
     {
         return Ok(convert(e, Precision::F64));
     }
-    evaluate::<DoubleDouble>(data, None).map(|e| convert(e, Precision::DoubleDouble))
+    evaluate::<DoubleDouble>(data, None, None).map(|e| convert(e, Precision::DoubleDouble))
 }
 
 /// Solves one segment in the given precision only, without the certification logic: for tests
 /// and for measuring what the naive evaluation would report.
 #[doc(hidden)]
 pub fn solve_segment_in<T: Real>(data: &SegmentData) -> Result<SegmentAnalysis, SegmentFailure> {
-    evaluate::<T>(data, None).map(|e| convert(e, T::PRECISION))
+    evaluate::<T>(data, None, None).map(|e| convert(e, T::PRECISION))
 }

@@ -1,7 +1,7 @@
 //! The spherical spline: every segment solved, a candidate chosen, and the quaternion curve
 //! `q : [0, N] -> H` evaluated with its derivatives.
 
-use crate::algorithm1::Frames;
+use crate::algorithm1::{AlphaEnd, Frames};
 use crate::frame::Frame;
 use crate::prepare::Prepared;
 use crate::segment::{Candidate, Precision, RootChoice, SegmentAnalysis, SegmentFailure, solve_segment_framed};
@@ -40,6 +40,19 @@ impl SphericalSegment {
     /// [`SphericalSegment::solve`] with the segment's `f64` frame (6) when the caller has it
     /// (Algorithm 1's, [`crate::algorithm1::Frames`]): the same result, without building it again.
     pub(crate) fn solve_framed(data: &Prepared, l: usize, choice: RootChoice, frame: Option<&Frame<f64>>) -> Self {
+        Self::solve_cached(data, l, choice, frame, None)
+    }
+
+    /// [`SphericalSegment::solve_framed`] with Algorithm 1's alpha (7) of the segment on that frame
+    /// ([`crate::algorithm1::Frames::alpha_of`]): the same result (the solve takes an end's
+    /// alpha only where its `U^[2]` is the one they were computed from).
+    pub(crate) fn solve_cached(
+        data: &Prepared,
+        l: usize,
+        choice: RootChoice,
+        frame: Option<&Frame<f64>>,
+        alpha: Option<&[AlphaEnd; 2]>,
+    ) -> Self {
         let d = data.segment_data(l);
         let (kind, out_of_plane) = classify(&d);
         let h = data.param[l] - data.param[l - 1];
@@ -61,7 +74,7 @@ impl SphericalSegment {
             // The quartic's other roots are only reported, computed on demand
             // ([`SphericalSegment::reported`]).
             (SegmentKind::General, Some(c)) => Ok(single(c)),
-            (SegmentKind::General, None) => solve_segment_framed(&d, frame),
+            (SegmentKind::General, None) => solve_segment_framed(&d, frame, alpha),
             _ => solve_special(&d, kind, h).map(single),
         };
         let mut chosen = match &analysis {
@@ -207,7 +220,8 @@ impl SphericalSpline {
         use rayon::prelude::*;
         let n = data.len() - 1;
         let frame = |l: usize| frames.and_then(|f| f.frames.get(l - 1));
-        let one = |l: usize| SphericalSegment::solve_framed(data, l, choice(l), frame(l));
+        let alpha = |l: usize| frames.and_then(|f| f.alpha_of(l));
+        let one = |l: usize| SphericalSegment::solve_cached(data, l, choice(l), frame(l), alpha(l));
         let segments =
             if parallel(n) { (1..=n).into_par_iter().map(one).collect() } else { (1..=n).map(one).collect() };
         SphericalSpline { segments }
