@@ -677,9 +677,7 @@ fn evaluate<T: Real>(
     let mut alpha_err = [[0.0; 4]; 2];
     let mut beta_err = alpha_err;
     let bits = |v: DVec4| v.to_array().map(f64::to_bits);
-    let cached = prebuilt
-        .and(alpha_cache)
-        .filter(|c| (0..2).all(|j| bits(c[j].0) == bits(data.u2[j])));
+    let cached = prebuilt.and(alpha_cache).filter(|c| (0..2).all(|j| bits(c[j].0) == bits(data.u2[j])));
     if let Some(c) = cached {
         let betas = frame.coords_many(&[d[0][3], d[1][3]]);
         for j in 0..2 {
