@@ -434,40 +434,29 @@ fn within(g: &[f64; 8], vs: [f64; 2]) -> bool {
 /// far out of the quarter between the nodes: it is kept when the nodes' `w` keep every gap at least
 /// a quarter of the Lobatto gap, or else when [`within`] it; otherwise
 /// [`Half::guess_by_bisection`] takes over. The four are computed side by side, each step a loop
-/// over the quarters (which the compiler turns into SIMD: SSE2 pairs on the baseline x86_64).
+/// over the quarters (which the compiler turns into SIMD: one AVX2 register in
+/// [`Inverse::build_avx2`], SSE2 pairs on the baseline x86_64).
 #[inline(always)]
 fn guesses(half: &mut [Half; 2], y_max: [f64; 2]) {
     const Q: usize = 4;
-    let lanes = |f: &dyn Fn(usize) -> f64| -> [f64; Q] { core::array::from_fn(f) };
     let h = |q: usize| q / 2;
-    let vs = [[-CENTRE, 0.0], [0.0, CENTRE], [-CENTRE, 0.0], [0.0, CENTRE]];
-    let ys0 = lanes(&|q| if q % 2 == 0 { 0.0 } else { half[h(q)].c[0] });
-    let ys1 = lanes(&|q| if q % 2 == 0 { half[h(q)].c[0] } else { y_max[h(q)] });
-    let scale = lanes(&|q| 1.0 / (ys1[q] - ys0[q]));
+    let (c00, c10) = (half[0].c[0], half[1].c[0]);
+    let ys0 = [0.0, c00, 0.0, c10];
+    let ys1 = [c00, y_max[0], c10, y_max[1]];
+    let scale: [f64; Q] = core::array::from_fn(|q| 1.0 / (ys1[q] - ys0[q]));
     // Coefficients by lane: `c[j][q]` of the quarter's half.
-    let c: [[f64; Q]; 8] = core::array::from_fn(|j| lanes(&|q| half[h(q)].c[j]));
-    let v: [[f64; Q]; 8] = core::array::from_fn(|i| lanes(&|q| vs[q][0] + (vs[q][1] - vs[q][0]) * LOBATTO[i]));
+    let c: [[f64; Q]; 8] = core::array::from_fn(|j| [half[0].c[j], half[0].c[j], half[1].c[j], half[1].c[j]]);
+    let v = NODES.v;
     let mut w = [[0.0; Q]; 8];
     w[7] = [1.0; Q];
-    for i in 1..7 {
-        let x = v[i];
-        let mut x2 = [0.0; Q];
-        let mut x4 = [0.0; Q];
-        let mut p = [0.0; Q];
-        for q in 0..Q {
-            x2[q] = x[q] * x[q];
-            x4[q] = x2[q] * x2[q];
-        }
-        for q in 0..Q {
-            let m = |a: f64, b: f64, c: f64| a * b + c;
-            let hi = m(m(m(c[7][q], x[q], c[6][q]), x2[q], m(c[5][q], x[q], c[4][q])), x4[q], 0.0);
-            let lo = m(m(c[3][q], x[q], c[2][q]), x2[q], m(c[1][q], x[q], c[0][q]));
-            p[q] = hi + lo;
-        }
-        for q in 0..Q {
-            w[i][q] = (p[q] - ys0[q]) * scale[q];
-        }
-    }
+    // `w` at the inner nodes (written out: as a loop, it is neither unrolled nor its lanes paired).
+    let w_at = |i: usize| -> [f64; Q] {
+        let (x, x2, x4) = (v[i], NODES.v2[i], NODES.v4[i]);
+        let hi = mad4(mad4(mad4(c[7], x, c[6]), x2, mad4(c[5], x, c[4])), x4, [0.0; Q]);
+        let lo = mad4(mad4(c[3], x, c[2]), x2, mad4(c[1], x, c[0]));
+        core::array::from_fn(|q| ((hi[q] + lo[q]) - ys0[q]) * scale[q])
+    };
+    (w[1], w[2], w[3], w[4], w[5], w[6]) = (w_at(1), w_at(2), w_at(3), w_at(4), w_at(5), w_at(6));
     // Newton's divided differences of `v` over `w`, then the Newton form expanded, lane by lane.
     let mut dd = v;
     for j in 1..8 {
@@ -493,25 +482,65 @@ fn guesses(half: &mut [Half; 2], y_max: [f64; 2]) {
     // Lobatto gap, hence none much wider either: they sum to 1 alike) interpolate tamely; only
     // crowded nodes need the test of `within`.
     let mut spaced = [true; Q];
+    let mut increasing = [true; Q];
     for i in 0..7 {
         for q in 0..Q {
             spaced[q] &= (w[i + 1][q] - w[i][q]) * 4.0 >= LOBATTO[i + 1] - LOBATTO[i];
+            increasing[q] &= w[i + 1][q] > w[i][q];
+        }
+    }
+    let mut finite = [true; Q];
+    for gj in &g {
+        for q in 0..Q {
+            finite[q] &= gj[q].is_finite();
         }
     }
     for q in 0..Q {
         let gq: [f64; 8] = core::array::from_fn(|j| g[j][q]);
-        let increasing = (1..8).all(|i| w[i][q] > w[i - 1][q]);
         let ok = scale[q] > 0.0 && scale[q].is_finite();
         let hq = &mut half[h(q)];
         hq.local[q % 2] = if ok { [scale[q], -ys0[q] * scale[q]] } else { [0.0, 0.0] };
-        let tame = spaced[q] || within(&gq, vs[q]);
-        hq.guess[q % 2] = if ok && increasing && gq.iter().all(|x| x.is_finite()) && tame {
+        hq.guess[q % 2] = if ok && increasing[q] && finite[q] && (spaced[q] || within(&gq, VS[q])) {
             gq
         } else {
-            Half::guess_by_bisection(&hq.c, vs[q], [ys0[q], ys1[q]])
+            Half::guess_by_bisection(&hq.c, VS[q], [ys0[q], ys1[q]])
         };
     }
 }
+
+/// `a b + c`, lane by lane (not fused).
+#[inline(always)]
+fn mad4(a: [f64; 4], b: [f64; 4], c: [f64; 4]) -> [f64; 4] {
+    [a[0] * b[0] + c[0], a[1] * b[1] + c[1], a[2] * b[2] + c[2], a[3] * b[3] + c[3]]
+}
+
+/// The quarters of [`guesses`] in `v`: half 0's `x < 1/4`, `x >= 1/4`, then half 1's.
+const VS: [[f64; 2]; 4] = [[-CENTRE, 0.0], [0.0, CENTRE], [-CENTRE, 0.0], [0.0, CENTRE]];
+
+/// The Lobatto nodes of the quarters of [`guesses`] (`v[i][q]`) and their squares and fourth
+/// powers, computed at compile time as they were at run time (the same roundings).
+struct Nodes {
+    v: [[f64; 4]; 8],
+    v2: [[f64; 4]; 8],
+    v4: [[f64; 4]; 8],
+}
+
+const NODES: Nodes = {
+    let mut n = Nodes { v: [[0.0; 4]; 8], v2: [[0.0; 4]; 8], v4: [[0.0; 4]; 8] };
+    let mut i = 0;
+    while i < 8 {
+        let mut q = 0;
+        while q < 4 {
+            let x = VS[q][0] + (VS[q][1] - VS[q][0]) * LOBATTO[i];
+            n.v[i][q] = x;
+            n.v2[i][q] = x * x;
+            n.v4[i][q] = n.v2[i][q] * n.v2[i][q];
+            q += 1;
+        }
+        i += 1;
+    }
+    n
+};
 
 /// The Bernstein coefficients (degree 7, on `[0, 1]`) of `sum a_k w^k`:
 /// `b_i = sum_{k <= i} C(i, k) / C(7, k) a_k`.
@@ -560,8 +589,33 @@ fn interpolate<const N: usize>(w: &[f64; N], v: &[f64; N]) -> Option<[f64; 8]> {
 }
 
 impl Inverse {
-    /// The inversion data of the map with Bernstein coefficients `b` (module documentation).
+    /// The inversion data of the map with Bernstein coefficients `b` (module documentation). On
+    /// x86_64 CPUs with AVX2 this runs a copy of [`Inverse::build`] compiled for them (the same
+    /// operations, bit for bit: Rust never fuses or reorders floating-point operations, so target
+    /// features change only the instructions, here VEX's three operands and the four quarters of
+    /// [`guesses`] in one register).
     fn new(b: &[f64; 8]) -> Self {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked on the line above).
+            return unsafe { Self::build_avx2(b) };
+        }
+        Self::build(b)
+    }
+
+    /// [`Inverse::build`] compiled for AVX2.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn build_avx2(b: &[f64; 8]) -> Self {
+        Self::build(b)
+    }
+
+    /// [`Inverse::new`] for any CPU.
+    #[inline(always)]
+    fn build(b: &[f64; 8]) -> Self {
         let (s0, s1) = (b[0], b[7]);
         let len = s1 - s0;
         let tol = 64.0 * U * (s0.abs().max(s1.abs()) + len.abs());
