@@ -243,6 +243,25 @@ impl SphericalSpline {
     }
 }
 
+/// `(1..=n).map(f)` collected, on x86_64 CPUs with AVX2 compiled for AVX2 (with whatever of `f`
+/// the compiler inlines into it): the arithmetic in four lanes where the portable build has two,
+/// and three-operand instructions. No fused multiply-add is enabled and Rust never contracts or
+/// reorders floating-point operations, so the results are those of the portable build bit for
+/// bit. The serial path of the spline estimator's reference windows (the spherical solve gained
+/// nothing measurable from it: its arithmetic sits in functions not inlined).
+pub(crate) fn map_avx2<R>(n: usize, f: impl Fn(usize) -> R) -> Vec<R> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        #[target_feature(enable = "avx2")]
+        fn avx2<R>(n: usize, f: impl Fn(usize) -> R) -> Vec<R> {
+            (1..=n).map(f).collect()
+        }
+        // SAFETY: the CPU has AVX2 (checked on the line above).
+        return unsafe { avx2(n, f) };
+    }
+    (1..=n).map(f).collect()
+}
+
 /// The segment `l` (1-based) and local parameter in `[0, 1]` of a global parameter in
 /// `[0, n]` (clamped; NaN is taken as 0).
 #[inline]

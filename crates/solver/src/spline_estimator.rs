@@ -842,7 +842,7 @@ pub fn data_with_inner_knots(
                 use rayon::prelude::*;
                 (1..=n).into_par_iter().map(whole).collect()
             } else {
-                serial_references(n, whole)
+                crate::spline::map_avx2(n, whole)
             };
             QuarticSpline::fit_clamped(breaks, &pts, |k| refs[k - 1], clamp).map(|s| {
                 let stray: Vec<bool> = if alternation(&s, &refs, extent) < ALTERNATING {
@@ -923,22 +923,6 @@ pub fn data_with_inner_knots(
         cen = centre_data_of(&fits, &rest_c, c.len(), body_rest);
     }
     (rot, cen, inner)
-}
-
-/// `(1..=n).map(reference)` collected, compiled for AVX2 on x86_64 CPUs that have it (the
-/// reference's arithmetic in four lanes where the portable build has two; no fused multiply-add,
-/// so the same results bit for bit).
-fn serial_references<R: Copy>(n: usize, reference: impl Fn(usize) -> R) -> Vec<R> {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        #[target_feature(enable = "avx2")]
-        fn avx2<R: Copy>(n: usize, reference: impl Fn(usize) -> R) -> Vec<R> {
-            (1..=n).map(reference).collect()
-        }
-        // SAFETY: the CPU has AVX2 (checked on the line above).
-        return unsafe { avx2(n, reference) };
-    }
-    (1..=n).map(reference).collect()
 }
 
 /// The spline of a run through the keyframes at `breaks` with a knot at the midpoint of each
