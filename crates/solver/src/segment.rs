@@ -477,8 +477,19 @@ pub(crate) fn conditions_residual<T: Real>(
     phi: &[[T; 4]; 2],
     d: &[[Q<T>; 4]; 2],
 ) -> f64 {
-    let ends = crate::translation::end_derivatives(b);
-    let noise = derivative_noise(b);
+    conditions_residual_of(&crate::translation::end_derivatives(b), &derivative_noise(b), lam, phi, d)
+}
+
+/// [`conditions_residual`] from the end derivatives `ends` of the control points
+/// ([`crate::translation::end_derivatives`]) and their [`derivative_noise`], which
+/// [`recovered_residual_of`] reads too.
+fn conditions_residual_of<T: Real>(
+    ends: &[[DVec4; 4]; 2],
+    noise: &[[f64; 3]; 2],
+    lam: &[[T; 4]; 2],
+    phi: &[[T; 4]; 2],
+    d: &[[Q<T>; 4]; 2],
+) -> f64 {
     let mut worst: f64 = 0.0;
     for j in 0..2 {
         let l = lam[j].map(|x| x.to_f64());
@@ -512,10 +523,11 @@ fn derivative_noise(b: &[DVec4; 5]) -> [[f64; 3]; 2] {
     let u = f64::EPSILON / 2.0;
     let f = [4.0, 12.0, 24.0];
     let binom = [[1.0, 1.0, 0.0, 0.0], [1.0, 2.0, 1.0, 0.0], [1.0, 3.0, 3.0, 1.0]];
+    let len = b.map(|p| p.length());
     let mut out = [[0.0; 3]; 2];
     for k in 0..3 {
-        let left: f64 = (0..=k + 1).map(|i| binom[k][i] * b[i].length()).sum();
-        let right: f64 = (0..=k + 1).map(|i| binom[k][i] * b[4 - i].length()).sum();
+        let left: f64 = (0..=k + 1).map(|i| binom[k][i] * len[i]).sum();
+        let right: f64 = (0..=k + 1).map(|i| binom[k][i] * len[4 - i]).sum();
         out[0][k] = f[k] * left * 8.0 * u;
         out[1][k] = f[k] * right * 8.0 * u;
     }
@@ -529,9 +541,16 @@ fn derivative_noise(b: &[DVec4; 5]) -> [[f64; 3]; 2] {
 /// relative to the sum of the norms of its terms. Where the data are badly scaled, `phi_{j,1}`
 /// recovered from the rounded points can differ from the solver's, and the higher orders amplify
 /// the difference; a candidate is offered only when this residual is small too.
-fn recovered_residual<T: Real>(b: &[DVec4; 5], lam: &[[T; 4]; 2], phi: &[[T; 4]; 2], d: &[[Q<T>; 4]; 2]) -> f64 {
-    let ends = crate::translation::end_derivatives(b);
-    let noise = derivative_noise(b);
+///
+/// `ends`, `noise`: [`crate::translation::end_derivatives`] and [`derivative_noise`] of the
+/// control points (shared with [`conditions_residual_of`]).
+fn recovered_residual_of<T: Real>(
+    ends: &[[DVec4; 4]; 2],
+    noise: &[[f64; 3]; 2],
+    lam: &[[T; 4]; 2],
+    phi: &[[T; 4]; 2],
+    d: &[[Q<T>; 4]; 2],
+) -> f64 {
     let mut worst: f64 = 0.0;
     for j in 0..2 {
         let [q, u, u2, u3] = d[j].map(|v| to_dvec4(&v));
@@ -774,7 +793,10 @@ fn evaluate<T: Real>(
             }
         }
         let residual = mismatch / scale;
-        let conditions = conditions_residual(&b, &lam, &phi, &d).max(recovered_residual(&b, &lam, &phi, &d));
+        // Both residuals read the control points' end derivatives and their noise: computed once.
+        let (ends, noise) = (crate::translation::end_derivatives(&b), derivative_noise(&b));
+        let conditions = conditions_residual_of(&ends, &noise, &lam, &phi, &d)
+            .max(recovered_residual_of(&ends, &noise, &lam, &phi, &d));
         if !(residual <= MAX_RESIDUAL && conditions <= MAX_CONDITIONS_RESIDUAL) || b.iter().any(|p| !p.is_finite()) {
             flag(Uncertainty::ControlPoints);
         }
