@@ -45,6 +45,12 @@ pub fn window(i: usize, n: usize) -> core::ops::Range<usize> {
 /// were most of its cost. Only the `M` lowest powers of the Newton basis are expanded: the lower
 /// powers do not depend on the higher ones, so the result is the same to the bit.
 pub(crate) fn taylor_at_zero<P: Point, const M: usize>(z: &[f64], data: &[P]) -> [P; M] {
+    taylor_at_zero_inline(z, data)
+}
+
+/// [`taylor_at_zero`], inlined (into [`curvature_quaternions`]'s AVX2 build).
+#[inline(always)]
+fn taylor_at_zero_inline<P: Point, const M: usize>(z: &[f64], data: &[P]) -> [P; M] {
     let n = z.len();
     let zero = data[0] * 0.0;
     if n <= TAYLOR_STACK {
@@ -64,6 +70,7 @@ const TAYLOR_STACK: usize = 16;
 /// The Newton coefficients `f[z_0], f[z_0, z_1], ..` into `coef`, by the divided difference
 /// table computed column by column in `col` (in place: entry `k` of the next column needs
 /// entries `k` and `k + 1` of this one). Both slices have the length of `z`.
+#[inline(always)]
 fn newton_coefficients<P: Point>(z: &[f64], data: &[P], col: &mut [P], coef: &mut [P]) {
     let n = z.len();
     // First column: f[z_k]; for a repeated node the value is the previous entry's value.
@@ -87,6 +94,7 @@ fn newton_coefficients<P: Point>(z: &[f64], data: &[P], col: &mut [P], coef: &mu
 
 /// The first `M` power coefficients at 0 of the Newton form `p(x) = sum_k coef_k prod_{m<k}
 /// (x - z_m)`, by expanding the products (`n <= 10` in this crate, exact enough on scaled nodes).
+#[inline(always)]
 fn expand_at_zero<P: Point, const M: usize>(z: &[f64], coef: &[P], zero: P) -> [P; M] {
     let n = z.len();
     let m = M.min(n);
@@ -130,6 +138,7 @@ fn lagrange_derivatives<P: Point>(t: &[f64], x: &[P], i: usize) -> [P; 4] {
 
 /// Derivatives 0..=3 at `t[i]` of the Hermite polynomial through `(t_j, x_j, v_j)`, `j` in the
 /// window of `i` (degree 9 for five keyframes).
+#[inline(always)]
 fn hermite_derivatives<P: Point>(t: &[f64], x: &[P], v: &[P], i: usize) -> [P; 4] {
     let w = window(i, t.len());
     let h = (t[w.end - 1] - t[w.start]).abs().max(f64::MIN_POSITIVE);
@@ -144,7 +153,7 @@ fn hermite_derivatives<P: Point>(t: &[f64], x: &[P], v: &[P], i: usize) -> [P; 4
         z[2 * k + 1] = s;
         d[2 * k + 1] = v[j] * h; // derivative with respect to the scaled parameter
     }
-    let c: [P; 4] = taylor_at_zero(&z[..len], &d[..len]);
+    let c: [P; 4] = taylor_at_zero_inline(&z[..len], &d[..len]);
     [c[0], c[1] * (1.0 / h), c[2] * (2.0 / (h * h)), c[3] * (6.0 / (h * h * h))]
 }
 
@@ -155,7 +164,26 @@ pub fn velocity_quaternion(t: &[f64], q: &[DVec4], i: usize) -> DVec4 {
 }
 
 /// `U_i^[2]` and `U_i^[3]`: derivatives of the normalised Hermite polynomial of degree 9.
+///
+/// On x86_64 CPUs with AVX2 the same code runs compiled for it (a quaternion's four lanes in one
+/// register where the portable build has two; no fused multiply-add, so the same results bit for
+/// bit).
 pub fn curvature_quaternions(t: &[f64], q: &[DVec4], u: &[DVec4], i: usize) -> (DVec4, DVec4) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        #[target_feature(enable = "avx2")]
+        fn avx2(t: &[f64], q: &[DVec4], u: &[DVec4], i: usize) -> (DVec4, DVec4) {
+            curvature_quaternions_portable(t, q, u, i)
+        }
+        // SAFETY: the CPU has AVX2 (checked on the line above).
+        return unsafe { avx2(t, q, u, i) };
+    }
+    curvature_quaternions_portable(t, q, u, i)
+}
+
+/// [`curvature_quaternions`] for any CPU (inlined into the AVX2 build).
+#[inline(always)]
+fn curvature_quaternions_portable(t: &[f64], q: &[DVec4], u: &[DVec4], i: usize) -> (DVec4, DVec4) {
     let d = normalized_derivatives(hermite_derivatives(t, q, u, i));
     (d[2], d[3])
 }
