@@ -171,10 +171,28 @@ impl Frames {
     ///
     /// # Errors
     /// [`Algorithm1Error::DependentFrame`] for the first segment where (6) fails.
+    ///
+    /// On x86_64 CPUs with AVX2 the same code runs compiled for it (no fused multiply-add, so the
+    /// same frames bit for bit).
     pub(crate) fn new(q: &[DVec4], u: &[DVec4]) -> Result<Self, Algorithm1Error> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            #[target_feature(enable = "avx2")]
+            fn avx2(q: &[DVec4], u: &[DVec4]) -> Result<Frames, Algorithm1Error> {
+                Frames::new_portable(q, u)
+            }
+            // SAFETY: the CPU has AVX2 (checked on the line above).
+            return unsafe { avx2(q, u) };
+        }
+        Self::new_portable(q, u)
+    }
+
+    /// [`Frames::new`] for any CPU (inlined into the AVX2 build, with [`Frame::new`]).
+    #[inline(always)]
+    fn new_portable(q: &[DVec4], u: &[DVec4]) -> Result<Self, Algorithm1Error> {
         let mut frames = Vec::with_capacity(q.len().saturating_sub(1));
         for l in 1..q.len() {
-            let f = Frame::<f64>::new([q[l - 1], q[l], u[l - 1], u[l]].map(|v| v.to_array()))
+            let f = Frame::<f64>::new_inline([q[l - 1], q[l], u[l - 1], u[l]].map(|v| v.to_array()))
                 .map_err(|s| Algorithm1Error::DependentFrame { segment: l, condition: s.condition })?;
             frames.push(f);
         }

@@ -48,6 +48,15 @@ impl<T: Real> Frame<T> {
     /// number exceeds `1 / (16 u)` for the working precision (the coordinates would carry no
     /// correct digit).
     pub fn new(cols: [[T; 4]; 4]) -> Result<Self, Singular> {
+        Self::new_inline(cols)
+    }
+
+    /// [`Frame::new`], inlined (into callers compiled for other CPU features: the same operations).
+    ///
+    /// # Errors
+    /// As [`Frame::new`].
+    #[inline(always)]
+    pub(crate) fn new_inline(cols: [[T; 4]; 4]) -> Result<Self, Singular> {
         let zero = T::from_f64(0.0);
         let one = T::from_f64(1.0);
         // a[r][c]: row r, column c of M; e is the identity, turned into M^-1.
