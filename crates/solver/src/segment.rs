@@ -677,6 +677,39 @@ fn evaluate<T: Real>(
     prebuilt: Option<&Frame<T>>,
     alpha_cache: Option<&[AlphaEnd; 2]>,
 ) -> Result<Evaluation<T>, SegmentFailure> {
+    evaluate_inline(data, prebuilt, alpha_cache)
+}
+
+/// [`evaluate`] in `f64`, compiled for AVX2 where the CPU has it (no fused multiply-add outside
+/// [`Frame::coords_many`], which has its own: bit for bit the portable results).
+fn evaluate_f64(
+    data: &SegmentData,
+    prebuilt: Option<&Frame<f64>>,
+    alpha_cache: Option<&[AlphaEnd; 2]>,
+) -> Result<Evaluation<f64>, SegmentFailure> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        #[target_feature(enable = "avx2")]
+        fn avx2(
+            data: &SegmentData,
+            prebuilt: Option<&Frame<f64>>,
+            alpha_cache: Option<&[AlphaEnd; 2]>,
+        ) -> Result<Evaluation<f64>, SegmentFailure> {
+            evaluate_inline(data, prebuilt, alpha_cache)
+        }
+        // SAFETY: the CPU has AVX2 (checked on the line above).
+        return unsafe { avx2(data, prebuilt, alpha_cache) };
+    }
+    evaluate_inline(data, prebuilt, alpha_cache)
+}
+
+/// The body of [`evaluate`] (inlined into [`evaluate_f64`]'s AVX2 build).
+#[inline(always)]
+fn evaluate_inline<T: Real>(
+    data: &SegmentData,
+    prebuilt: Option<&Frame<T>>,
+    alpha_cache: Option<&[AlphaEnd; 2]>,
+) -> Result<Evaluation<T>, SegmentFailure> {
     let d: [[Q<T>; 4]; 2] = [0, 1].map(|j| [arr(data.q[j]), arr(data.u[j]), arr(data.u2[j]), arr(data.u3[j])]);
     let built;
     let frame = match prebuilt {
@@ -879,7 +912,7 @@ pub(crate) fn solve_segment_framed(
     frame: Option<&Frame<f64>>,
     alpha: Option<&[AlphaEnd; 2]>,
 ) -> Result<SegmentAnalysis, SegmentFailure> {
-    if let Ok(e) = evaluate::<f64>(data, frame, alpha)
+    if let Ok(e) = evaluate_f64(data, frame, alpha)
         && e.uncertain.is_none()
     {
         return Ok(convert(e, Precision::F64));
