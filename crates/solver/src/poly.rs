@@ -75,6 +75,30 @@ pub fn eval_with_derivative<T: Real>(c: &[T], x: T) -> (T, T) {
     (p, dp)
 }
 
+/// [`eval`] inlined where it is called: on coefficients of a length known at compile time (the
+/// quartic (21) and its derivative) the loop unrolls. The same operations in the same order.
+#[inline(always)]
+fn horner<T: Real>(c: &[T], x: T) -> T {
+    let mut acc = T::from_f64(0.0);
+    for &ck in c.iter().rev() {
+        acc = acc * x + ck;
+    }
+    acc
+}
+
+/// [`eval_with_derivative`] inlined where it is called, as [`horner`].
+#[inline(always)]
+fn horner_with_derivative<T: Real>(c: &[T], x: T) -> (T, T) {
+    let zero = T::from_f64(0.0);
+    let mut p = zero;
+    let mut dp = zero;
+    for &ck in c.iter().rev() {
+        dp = dp * x + p;
+        p = p * x + ck;
+    }
+    (p, dp)
+}
+
 fn derivative<T: Real>(c: &[T]) -> ArrayVec<T, 5> {
     c.iter().enumerate().skip(1).map(|(k, &ck)| ck.scale(k as f64)).collect()
 }
@@ -95,7 +119,10 @@ fn cauchy_bound<T: Real>(c: &[T]) -> f64 {
 /// The root of `p` in `[a, b]` where `p(a)`, `p(b)` differ in sign: Newton's method from
 /// `start`, safeguarded by bisection whenever a step would leave the bracket or does not halve
 /// the previous step (the rule of `rtsafe`, Press et al., *Numerical Recipes*, §9.4).
-fn bracketed<T: Real>(c: &[T], (a, fa): (T, T), (b, fb): (T, T), start: T) -> T {
+///
+/// `c` is a slice, or an array whose length the loops then know (see [`real_roots`]).
+fn bracketed<T: Real, C: AsRef<[T]> + ?Sized>(c: &C, (a, fa): (T, T), (b, fb): (T, T), start: T) -> T {
+    let c = c.as_ref();
     if fa.to_f64() == 0.0 {
         return a;
     }
@@ -110,7 +137,7 @@ fn bracketed<T: Real>(c: &[T], (a, fa): (T, T), (b, fb): (T, T), start: T) -> T 
     let mut x = start;
     let mut dx_old = (b - a).abs().to_f64();
     for _ in 0..300 {
-        let (f, df) = eval_with_derivative(c, x);
+        let (f, df) = horner_with_derivative(c, x);
         if f.to_f64() == 0.0 {
             return x;
         }
@@ -142,7 +169,8 @@ fn bracketed<T: Real>(c: &[T], (a, fa): (T, T), (b, fb): (T, T), start: T) -> T 
 }
 
 /// The real roots of `p` (degree exactly `c.len() - 1 >= 1`), without certificates.
-fn simple_roots<T: Real>(c: &[T]) -> ArrayVec<T, 4> {
+fn simple_roots<T: Real, C: AsRef<[T]> + ?Sized>(c: &C) -> ArrayVec<T, 4> {
+    let c = c.as_ref();
     let n = c.len() - 1;
     let mut out = ArrayVec::new();
     match n {
@@ -170,8 +198,8 @@ fn simple_roots<T: Real>(c: &[T]) -> ArrayVec<T, 4> {
             }
         }
         _ => {
-            let crit = simple_roots(&derivative(c));
-            let fcrit: ArrayVec<T, 4> = crit.iter().map(|&x| eval(c, x)).collect();
+            let crit = simple_roots(&derivative(c)[..]);
+            let fcrit: ArrayVec<T, 4> = crit.iter().map(|&x| horner(c, x)).collect();
             isolate(c, &crit, &fcrit, &mut out);
         }
     }
@@ -183,7 +211,8 @@ fn simple_roots<T: Real>(c: &[T]) -> ArrayVec<T, 4> {
 /// Starting points: in an outer interval, beyond the last critical point `x_c`, the root of the
 /// quadratic Taylor model `p(x_c) + p''(x_c) (x - x_c)^2 / 2` (or, without critical points, the
 /// inflection point); between two critical points, the midpoint.
-fn isolate<T: Real>(c: &[T], crit: &[T], fcrit: &[T], out: &mut ArrayVec<T, 4>) {
+fn isolate<T: Real, C: AsRef<[T]> + ?Sized>(c: &C, crit: &[T], fcrit: &[T], out: &mut ArrayVec<T, 4>) {
+    let c = c.as_ref();
     let half = T::from_f64(0.5);
     let z = T::from_f64(0.0);
     let n = c.len() - 1;
@@ -205,7 +234,7 @@ fn isolate<T: Real>(c: &[T], crit: &[T], fcrit: &[T], out: &mut ArrayVec<T, 4>) 
         if (g - xc).to_f64() * (g - toward).to_f64() < 0.0 { g } else { (xc + toward) * half }
     };
     if crit.is_empty() {
-        let (fa, fb) = (eval(c, -r), eval(c, r));
+        let (fa, fb) = (horner(c, -r), horner(c, r));
         if !same_sign(fa, fb) {
             // Inflection point of a monotone cubic (or any odd degree): -c_{n-1} / (n c_n).
             let xi = -(c[n - 1] / c[n].scale(n as f64));
@@ -216,7 +245,7 @@ fn isolate<T: Real>(c: &[T], crit: &[T], fcrit: &[T], out: &mut ArrayVec<T, 4>) 
     }
     let m = crit.len();
     // Left outer interval.
-    let fl = eval(c, -r);
+    let fl = horner(c, -r);
     if !same_sign(fl, fcrit[0]) && fcrit[0].to_f64() != 0.0 {
         let start = quadratic_start(crit[0], fcrit[0], -r);
         out.push(bracketed(c, (-r, fl), (crit[0], fcrit[0]), start));
@@ -232,13 +261,32 @@ fn isolate<T: Real>(c: &[T], crit: &[T], fcrit: &[T], out: &mut ArrayVec<T, 4>) 
                 out.push(bracketed(c, (crit[w], fcrit[w]), (crit[w + 1], fcrit[w + 1]), start));
             }
         } else {
-            let fr = eval(c, r);
+            let fr = horner(c, r);
             if !same_sign(fcrit[w], fr) {
                 let start = quadratic_start(crit[w], fcrit[w], r);
                 out.push(bracketed(c, (crit[w], fcrit[w]), (r, fr), start));
             }
         }
     }
+}
+
+/// The critical points of `p` (coefficients `cs`, degree at least 1) from its derivative `d`,
+/// `p` at each, and the real roots of `p`.
+#[inline(always)]
+#[allow(clippy::type_complexity)]
+fn critical_and_roots<T: Real, C: AsRef<[T]> + ?Sized, D: AsRef<[T]> + ?Sized>(
+    cs: &C,
+    d: &D,
+) -> (ArrayVec<T, 4>, ArrayVec<T, 4>, ArrayVec<T, 4>) {
+    let crit = simple_roots(d);
+    let fcrit: ArrayVec<T, 4> = crit.iter().map(|&x| horner(cs.as_ref(), x)).collect();
+    let mut xs = ArrayVec::<T, 4>::new();
+    if cs.as_ref().len() <= 3 {
+        xs = simple_roots(cs);
+    } else {
+        isolate(cs, &crit, &fcrit, &mut xs);
+    }
+    (crit, fcrit, xs)
 }
 
 /// The real roots of `sum_k c[k] x^k`, each coefficient known within `err[k]`.
@@ -276,15 +324,14 @@ pub fn real_roots<T: Real>(c: &[T; 5], err: &[f64; 5], rel_tol: f64) -> Roots<T>
         }
         e + g * s
     };
-    let d = derivative(cs);
-    let crit = simple_roots(&d);
-    let fcrit: ArrayVec<T, 4> = crit.iter().map(|&x| eval(cs, x)).collect();
-    let mut xs = ArrayVec::<T, 4>::new();
-    if n <= 2 {
-        xs = simple_roots(cs);
+    // The quartic itself (nearly always) as arrays, so that the loops of Horner's rule unroll;
+    // other degrees as slices. The same operations either way (`derivative`'s in particular).
+    let (crit, fcrit, xs) = if n == 4 {
+        let d = [c[1].scale(1.0), c[2].scale(2.0), c[3].scale(3.0), c[4].scale(4.0)];
+        critical_and_roots(c, &d)
     } else {
-        isolate(cs, &crit, &fcrit, &mut xs);
-    }
+        critical_and_roots(cs, &derivative(cs)[..])
+    };
     // Critical points where |p| is within its error: a pair of roots may be born or lost there.
     // The result is then not certain; the computed values decide (no sign change, no root), which
     // in the final precision is the best available verdict.
