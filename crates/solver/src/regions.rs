@@ -304,7 +304,9 @@ pub struct KnotTransfer {
 impl KnotTransfer {
     /// From the frame of segment `l` and the data of keyframe `l + 1`.
     pub fn new(frame_l: &Frame<f64>, q_next: DVec4, u_next: DVec4) -> Self {
-        KnotTransfer { c2: frame_l.coords(&q_next.to_array()).0, c4: frame_l.coords(&u_next.to_array()).0 }
+        // Both in one pass: `coords_many` gives each what `coords` would, to the bit.
+        let [(c2, _), (c4, _)] = frame_l.coords_many(&[q_next.to_array(), u_next.to_array()]);
+        KnotTransfer { c2, c4 }
     }
     /// `c_{1,4} c_{3,2} - c_{1,2} c_{3,4}`, whose sign enters `sigma_1`; non-zero by (6).
     pub fn det(&self) -> f64 {
