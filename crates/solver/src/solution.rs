@@ -213,53 +213,7 @@ impl Solution {
                 sources: d.sources[i],
             })
             .collect();
-        let segments = motion
-            .spherical()
-            .segments
-            .iter()
-            .zip(motion.segments())
-            .map(|(s, m)| {
-                // alpha, beta and (21) exist only for the general construction.
-                let (reported, chosen) = s.reported(d);
-                let a: Option<&SegmentAnalysis> = reported.as_ref().filter(|_| s.kind == SegmentKind::General);
-                let cand = s.candidate();
-                let failure = s.status().err();
-                SegmentOut {
-                    segment: s.segment,
-                    interval: d.interval_of(s.segment),
-                    kind: s.kind,
-                    out_of_plane: s.out_of_plane.min(f64::MAX),
-                    status: if cand.is_some() { Status::Admissible } else { Status::Error },
-                    error: failure.as_ref().map(|f| format!("segment {}: {f}", s.segment)),
-                    failure,
-                    roots: a.map(|a| a.roots.to_vec()).unwrap_or_default(),
-                    root_v: a.map(|a| a.root_v.to_vec()).unwrap_or_default(),
-                    u: cand.map(|c| c.u),
-                    v: cand.map(|c| c.v),
-                    phi: cand.map(|c| c.phi),
-                    lambda: cand.map(|c| c.lambda),
-                    quaternion_control_points: cand.map(|c| c.control_points.map(arr4)),
-                    translation_control_points: m.w_bezier.map(|w| w.map(arr3)),
-                    norm_minimum: m.norm_minimum().map(|(t, value)| NormMinimum { t, value }),
-                    candidates: reported
-                        .as_ref()
-                        .map(|a| {
-                            a.candidates.iter().map(|&c| CandidateReport { length: c.length(), candidate: c }).collect()
-                        })
-                        .unwrap_or_default(),
-                    chosen,
-                    alpha: a.map(|a| a.alpha),
-                    beta: a.map(|a| a.beta),
-                    quartic: a.map(|a| a.quartic),
-                    theorems: a.map(|a| TheoremChecks::new(&a.alpha, &a.beta, cand.is_some())),
-                    precision: a.map(|a| a.precision),
-                    certified: a.map(|a| a.certified),
-                    frame_condition: a.map(|a| a.frame_condition),
-                    linear_construction: s.linear,
-                    time_map: m.time_map.kind,
-                }
-            })
-            .collect();
+        let segments = (1..=motion.segment_count()).map(|l| SegmentOut::new(motion, l)).collect();
         let algorithm1 = d.algorithm1.as_ref().map(|r| match r {
             Ok(Algorithm1Result { modifications, .. }) => {
                 Algorithm1Out { ran: true, error: None, modifications: modifications.clone() }
@@ -279,29 +233,114 @@ impl Solution {
     }
 }
 
-/// The region of Theorem 2 at every knot, with the data's current `U^[3]` as the point
-/// (empty where a frame is singular).
+impl SegmentOut {
+    /// The report of the motion's segment `l` (1-based), as [`Solution::new`] gives it. Its
+    /// rotation part (kind, failure, roots, candidates and their lengths, `alpha`, `beta`,
+    /// theorems, the norm's minimum) is a function of the segment's rotation data alone
+    /// ([`crate::prepare::Prepared::segment_data`], the segment's fixed `phi`, the spline flags of
+    /// its knots, its parameter span) and its root choice; the translation control points also
+    /// depend on the centre data, `interval` on the knots before it. A caller that keeps reports
+    /// (the editor, during a drag) can reuse the rotation part while those are unchanged.
+    ///
+    /// # Panics
+    /// If `l` is not a segment of the motion (`1..=motion.segment_count()`).
+    pub fn new(motion: &Motion, l: usize) -> Self {
+        let d = motion.data();
+        let (s, m) = (&motion.spherical().segments[l - 1], &motion.segments()[l - 1]);
+        // alpha, beta and (21) exist only for the general construction.
+        let (reported, chosen) = s.reported(d);
+        let a: Option<&SegmentAnalysis> = reported.as_ref().filter(|_| s.kind == SegmentKind::General);
+        let cand = s.candidate();
+        let failure = s.status().err();
+        SegmentOut {
+            segment: s.segment,
+            interval: d.interval_of(s.segment),
+            kind: s.kind,
+            out_of_plane: s.out_of_plane.min(f64::MAX),
+            status: if cand.is_some() { Status::Admissible } else { Status::Error },
+            error: failure.as_ref().map(|f| format!("segment {}: {f}", s.segment)),
+            failure,
+            roots: a.map(|a| a.roots.to_vec()).unwrap_or_default(),
+            root_v: a.map(|a| a.root_v.to_vec()).unwrap_or_default(),
+            u: cand.map(|c| c.u),
+            v: cand.map(|c| c.v),
+            phi: cand.map(|c| c.phi),
+            lambda: cand.map(|c| c.lambda),
+            quaternion_control_points: cand.map(|c| c.control_points.map(arr4)),
+            translation_control_points: m.w_bezier.map(|w| w.map(arr3)),
+            norm_minimum: m.norm_minimum().map(|(t, value)| NormMinimum { t, value }),
+            candidates: reported
+                .as_ref()
+                .map(|a| a.candidates.iter().map(|&c| CandidateReport { length: c.length(), candidate: c }).collect())
+                .unwrap_or_default(),
+            chosen,
+            alpha: a.map(|a| a.alpha),
+            beta: a.map(|a| a.beta),
+            quartic: a.map(|a| a.quartic),
+            theorems: a.map(|a| TheoremChecks::new(&a.alpha, &a.beta, cand.is_some())),
+            precision: a.map(|a| a.precision),
+            certified: a.map(|a| a.certified),
+            frame_condition: a.map(|a| a.frame_condition),
+            linear_construction: s.linear,
+            time_map: m.time_map.kind,
+        }
+    }
+}
+
+/// The region of Theorem 2 at every knot where it exists, with the data's current `U^[3]` as the
+/// point, in increasing knot order. A knot's region needs the frames (6) of the segments it
+/// touches (its plane's segment, and for an interior knot the one before): where a segment is
+/// not general ([`SegmentKind::Planar`] or constant: solved without (21), whose `alpha`, `beta`
+/// and regions do not exist) or its frame is singular, the knots that need it have no region.
+/// In a general motion every knot has one. Each frame is built once, for all the knots that
+/// use it (the editor and the solution document read the same list).
 pub fn knot_regions(motion: &Motion) -> Vec<KnotRegion> {
+    knot_regions_where(motion, |_| true).into_iter().flatten().collect()
+}
+
+/// [`knot_regions`] at the knots `wanted` selects only, indexed by knot (`None` where not wanted
+/// or where the region does not exist): the frames (6) of the segments those knots touch are
+/// built, each once. For a caller that keeps the regions of knots whose segments did not change.
+pub fn knot_regions_where(motion: &Motion, wanted: impl Fn(usize) -> bool) -> Vec<Option<KnotRegion>> {
     let d = motion.data();
     let n = d.len() - 1;
-    let frames: Option<Vec<Frame<f64>>> = (1..=n)
-        .map(|l| Frame::<f64>::new([d.q[l - 1], d.q[l], d.u[l - 1], d.u[l]].map(|v| v.to_array())).ok())
+    let want: Vec<bool> = (0..=n).map(&wanted).collect();
+    let general = |l: usize| motion.spherical().segments.get(l - 1).is_some_and(|s| s.kind == SegmentKind::General);
+    // Knot k reads the frames of segments k and k + 1 (those that exist).
+    let frames: Vec<Option<Frame<f64>>> = (1..=n)
+        .map(|l| (want[l - 1] || want[l]) && general(l))
+        .enumerate()
+        .map(|(i, needed)| {
+            let l = i + 1;
+            needed
+                .then(|| Frame::<f64>::new([d.q[l - 1], d.q[l], d.u[l - 1], d.u[l]].map(|v| v.to_array())).ok())
+                .flatten()
+        })
         .collect();
-    let Some(frames) = frames else { return Vec::new() };
-    let coords = |l: usize, x: glam::DVec4| frames[l - 1].coords(&x.to_array()).0;
-    let alpha = |l: usize| [coords(l, d.u2[l - 1]), coords(l, d.u2[l])];
+    let frame = |l: usize| frames.get(l.wrapping_sub(1)).and_then(Option::as_ref);
+    let coords = |f: &Frame<f64>, x: glam::DVec4| f.coords(&x.to_array()).0;
+    let alpha = |l: usize| frame(l).map(|f| [coords(f, d.u2[l - 1]), coords(f, d.u2[l])]);
     // The coordinates of U_k^[3] in knot k's plane.
     let current = |kind: KnotKind, k: usize| {
         let (l, [i, j]) = kind.plane(k);
-        let b = coords(l, d.u3[k]);
-        [b[i], b[j]]
+        frame(l).map(|f| {
+            let b = coords(f, d.u3[k]);
+            [b[i], b[j]]
+        })
     };
-    let mut out = Vec::with_capacity(n + 1);
-    out.push(first_knot(&alpha(1), current(KnotKind::First, 0)));
-    for l in 1..n {
-        let c = KnotTransfer::new(&frames[l - 1], d.q[l + 1], d.u[l + 1]);
-        out.push(interior_knot(l, &alpha(l), &alpha(l + 1), &c, current(KnotKind::Interior, l)));
-    }
-    out.push(last_knot(n, &alpha(n), current(KnotKind::Last, n)));
-    out
+    (0..=n)
+        .map(|k| {
+            if !want[k] {
+                None
+            } else if k == 0 {
+                alpha(1).zip(current(KnotKind::First, 0)).map(|(a, c)| first_knot(&a, c))
+            } else if k == n {
+                alpha(n).zip(current(KnotKind::Last, n)).map(|(a, c)| last_knot(n, &a, c))
+            } else {
+                let (f, a, b, c) = (frame(k)?, alpha(k)?, alpha(k + 1)?, current(KnotKind::Interior, k)?);
+                let t = KnotTransfer::new(f, d.q[k + 1], d.u[k + 1]);
+                Some(interior_knot(k, &a, &b, &t, c))
+            }
+        })
+        .collect()
 }

@@ -4,16 +4,17 @@
 //! Segment kinds ([`SegmentKind`]): a *planar* segment (a turn about one axis) or a *constant*
 //! one (a rest) is solved without the quartic (21); its `alpha`, `beta` and roots do not exist,
 //! and neither do the Fig. 1 regions of the knots it touches. [`Document::knot_notes`] say so
-//! for such a knot, and [`knot_regions_by_knot`] gives the regions of the other knots.
+//! for such a knot, and [`g3motion_solver::solution::knot_regions`] gives the regions of the
+//! other knots.
 //!
 //! The project held here is always one that can be interpolated: [`Document::set_project`]
 //! solves first and refuses (keeping the current state) what [`Motion::new`] rejects.
 
 use crate::scene::{SceneOptions, StaticScene};
-use g3motion_solver::frame::Frame;
+use g3motion_solver::RootChoice;
 use g3motion_solver::prepare::Source;
-use g3motion_solver::regions::{KnotKind, KnotRegion, KnotTransfer, first_knot, interior_knot, last_knot};
-use g3motion_solver::solution::Solution;
+use g3motion_solver::regions::KnotRegion;
+use g3motion_solver::solution::{SegmentOut, knot_regions_where};
 use g3motion_solver::special::SegmentKind;
 use g3motion_solver::{InputError, Motion, Project};
 use std::time::{Duration, Instant};
@@ -87,7 +88,8 @@ pub struct Document {
     pub motion: Motion,
     /// Per segment.
     pub segments: Vec<SegmentStatus>,
-    /// The Theorem 2 region at every knot (empty where a frame is singular).
+    /// The Theorem 2 region of every knot where it exists
+    /// ([`g3motion_solver::solution::knot_regions`]), in knot order.
     pub regions: Vec<KnotRegion>,
     /// What Algorithm 1 reported (error text), if it could not run.
     pub algorithm1_error: Option<String>,
@@ -99,6 +101,80 @@ pub struct Document {
     pub solve_time: Duration,
     /// The scene options used for `scene`.
     pub scene_options: SceneOptions,
+    /// Each segment's report and what it was computed from (see `Document::derive`).
+    reports: Vec<(ReportKey, SegmentReport)>,
+    /// The region of each knot, `None` where it does not exist (`regions` holds the others).
+    knot_regions: Vec<Option<KnotRegion>>,
+    /// How many segment reports the last solve computed again (the others were kept).
+    recomputed: usize,
+}
+
+/// What a segment's report ([`SegmentOut::new`], rotation part) depends on, bit for bit: the
+/// segment's index (its error text names it), its rotation data, fixed `phi`, spline flags,
+/// parameter span and root choice.
+#[derive(Clone, Debug, PartialEq)]
+struct ReportKey {
+    segment: usize,
+    /// The 32 components of the data, the six of `phi` (zeros without), its presence, the two
+    /// spline flags, the two parameters and the choice (tag and value), as bits.
+    bits: [u64; 45],
+}
+
+impl ReportKey {
+    fn of(motion: &Motion, l: usize) -> Self {
+        let d = motion.data();
+        let s = d.segment_data(l);
+        let mut bits = [0u64; 45];
+        for (b, v) in bits.iter_mut().zip([s.q, s.u, s.u2, s.u3].iter().flatten().flat_map(|v| v.to_array())) {
+            *b = v.to_bits();
+        }
+        let phi = d.phi.get(l - 1).copied().flatten();
+        for (b, v) in bits[32..38].iter_mut().zip(phi.into_iter().flatten().flatten()) {
+            *b = v.to_bits();
+        }
+        let choice = motion.spherical().segments.get(l - 1).map(|s| s.choice);
+        let (tag, value) = match choice {
+            Some(RootChoice::MinimalLength) | None => (0, 0),
+            Some(RootChoice::Index(k)) => (1, k as u64),
+            Some(RootChoice::NearestU(u)) => (2, u.to_bits()),
+        };
+        bits[38..].copy_from_slice(&[
+            u64::from(phi.is_some()),
+            u64::from(d.spline[l - 1]),
+            u64::from(d.spline[l]),
+            d.param[l - 1].to_bits(),
+            d.param[l].to_bits(),
+            tag,
+            value,
+        ]);
+        ReportKey { segment: l, bits }
+    }
+}
+
+/// The part of a segment's report the editor shows ([`SegmentStatus`] less its name).
+#[derive(Clone, Debug, PartialEq)]
+struct SegmentReport {
+    kind: SegmentKind,
+    error: Option<String>,
+    condition: Option<&'static str>,
+    norm_minimum: Option<(f64, f64)>,
+    theorem2_violated: Vec<&'static str>,
+    candidates: Vec<(f64, f64)>,
+    chosen: Option<usize>,
+}
+
+impl SegmentReport {
+    fn of(s: &SegmentOut) -> Self {
+        SegmentReport {
+            kind: s.kind,
+            error: s.error.clone(),
+            condition: s.failure.as_ref().map(|f| f.condition()),
+            norm_minimum: s.norm_minimum.map(|m| (m.t, m.value)),
+            theorem2_violated: s.theorems.map(|t| t.violated()).unwrap_or_default(),
+            candidates: s.candidates.iter().map(|c| (c.candidate.u, c.length)).collect(),
+            chosen: s.chosen,
+        }
+    }
 }
 
 impl Document {
@@ -120,6 +196,9 @@ impl Document {
             scene_options: opts,
             project,
             motion,
+            reports: Vec::new(),
+            knot_regions: Vec::new(),
+            recomputed: 0,
         };
         doc.derive();
         doc.solve_time = start.elapsed();
@@ -162,37 +241,79 @@ impl Document {
     }
 
     fn derive(&mut self) {
-        let solution = Solution::new(&self.motion, self.project.gamma);
-        let pieces = |l: usize| self.motion.data().segments_of(l);
-        self.segments = solution
-            .segments
-            .iter()
-            .map(|s| {
-                let violated = s.theorems.map(|t| t.violated()).unwrap_or_default();
-                let iv = pieces(s.interval);
-                // The pieces of an interval with inner knots: a, b, c, ... in order.
-                let label = if iv.start() == iv.end() {
-                    s.interval.to_string()
-                } else {
-                    let piece = s.segment.saturating_sub(*iv.start()).min(25) as u8;
-                    format!("{}{}", s.interval, char::from(b'a' + piece))
-                };
-                SegmentStatus {
-                    segment: s.segment,
-                    interval: s.interval,
-                    label,
-                    kind: s.kind,
-                    error: s.error.clone(),
-                    condition: s.failure.as_ref().map(|f| f.condition()),
-                    norm_minimum: s.norm_minimum.map(|m| (m.t, m.value)),
-                    theorem2_violated: violated,
-                    candidates: s.candidates.iter().map(|c| (c.candidate.u, c.length)).collect(),
-                    chosen: s.chosen,
+        let motion = &self.motion;
+        let d = motion.data();
+        // Each segment's report from the solver (`SegmentOut::new`), reused while its inputs are
+        // unchanged bit for bit (during a drag the data of segments away from the moved keyframe
+        // do not change, and the report of (21) and its candidates' lengths are most of a solve's
+        // bookkeeping).
+        let n = motion.segment_count();
+        let same_knots = self.reports.len() == n;
+        let mut kept = std::mem::take(&mut self.reports).into_iter();
+        // changed[l]: segment l's report was computed again (index 0 and n + 1 unused).
+        let mut changed = vec![!same_knots; n + 2];
+        self.reports = (1..=n)
+            .map(|l| {
+                let key = ReportKey::of(motion, l);
+                match kept.next() {
+                    Some(old) if old.0 == key => old,
+                    _ => {
+                        changed[l] = true;
+                        (key, SegmentReport::of(&SegmentOut::new(motion, l)))
+                    }
                 }
             })
             .collect();
-        self.regions = knot_regions_by_knot(&self.motion);
-        self.algorithm1_error = solution.algorithm1.and_then(|a| a.error);
+        // A knot's region reads the data of the segments on either side only: computed again
+        // where one of them changed.
+        let mut old_regions = std::mem::take(&mut self.knot_regions);
+        let fresh = knot_regions_where(motion, |k| !same_knots || changed[k] || changed[k + 1]);
+        self.knot_regions = fresh
+            .into_iter()
+            .enumerate()
+            .map(|(k, r)| {
+                if same_knots && !changed[k] && !changed[k + 1] {
+                    old_regions.get_mut(k).and_then(Option::take)
+                } else {
+                    r
+                }
+            })
+            .collect();
+        self.regions = self.knot_regions.iter().flatten().cloned().collect();
+        self.recomputed = changed[1..=n].iter().filter(|&&c| c).count();
+        self.segments = self
+            .reports
+            .iter()
+            .enumerate()
+            .map(|(i, (_, r))| {
+                let segment = i + 1;
+                let interval = d.interval_of(segment);
+                let iv = d.segments_of(interval);
+                // The pieces of an interval with inner knots: a, b, c, ... in order.
+                let label = if iv.start() == iv.end() {
+                    interval.to_string()
+                } else {
+                    let piece = segment.saturating_sub(*iv.start()).min(25) as u8;
+                    format!("{}{}", interval, char::from(b'a' + piece))
+                };
+                SegmentStatus {
+                    segment,
+                    interval,
+                    label,
+                    kind: r.kind,
+                    error: r.error.clone(),
+                    condition: r.condition,
+                    norm_minimum: r.norm_minimum,
+                    theorem2_violated: r.theorem2_violated.clone(),
+                    candidates: r.candidates.clone(),
+                    chosen: r.chosen,
+                }
+            })
+            .collect();
+        self.algorithm1_error = match &d.algorithm1 {
+            Some(Err(e)) => Some(e.to_string()),
+            _ => None,
+        };
         let n = self.keyframe_count();
         if let Some(sel) = self.scene_options.selected
             && sel >= n
@@ -344,47 +465,6 @@ impl Document {
     }
 }
 
-/// The Theorem 2 region of every knot whose segments are all general with a regular frame (6),
-/// in knot order. [`g3motion_solver::solution::knot_regions`] gives every knot's region or none
-/// (its frames must all exist), so one planar or constant segment would empty the Fig. 1 panel
-/// at every knot; this computes the same regions knot by knot (`crates/app/src/editor/
-/// REQUESTS.md`, request 8).
-pub fn knot_regions_by_knot(motion: &Motion) -> Vec<KnotRegion> {
-    let d = motion.data();
-    let n = d.len() - 1;
-    let general = |l: usize| motion.spherical().segments.get(l - 1).is_some_and(|s| s.kind == SegmentKind::General);
-    let frames: Vec<Option<Frame<f64>>> = (1..=n)
-        .map(|l| {
-            general(l)
-                .then(|| Frame::<f64>::new([d.q[l - 1], d.q[l], d.u[l - 1], d.u[l]].map(|v| v.to_array())).ok())
-                .flatten()
-        })
-        .collect();
-    let frame = |l: usize| frames.get(l.wrapping_sub(1)).and_then(Option::as_ref);
-    let coords = |f: &Frame<f64>, x: glam::DVec4| f.coords(&x.to_array()).0;
-    let alpha = |l: usize| frame(l).map(|f| [coords(f, d.u2[l - 1]), coords(f, d.u2[l])]);
-    // The coordinates of U_k^[3] in knot k's plane.
-    let current = |kind: KnotKind, k: usize| {
-        let (l, [i, j]) = kind.plane(k);
-        frame(l).map(|f| {
-            let b = coords(f, d.u3[k]);
-            [b[i], b[j]]
-        })
-    };
-    let mut out = Vec::with_capacity(n + 1);
-    out.extend(alpha(1).zip(current(KnotKind::First, 0)).map(|(a, c)| first_knot(&a, c)));
-    for l in 1..n {
-        let (Some(f), Some(a), Some(b), Some(c)) = (frame(l), alpha(l), alpha(l + 1), current(KnotKind::Interior, l))
-        else {
-            continue;
-        };
-        let t = KnotTransfer::new(f, d.q[l + 1], d.u[l + 1]);
-        out.push(interior_knot(l, &a, &b, &t, c));
-    }
-    out.extend(alpha(n).zip(current(KnotKind::Last, n)).map(|(a, c)| last_knot(n, &a, c)));
-    out
-}
-
 /// A short name of a value's source.
 pub fn source_name(s: Source) -> &'static str {
     match s {
@@ -400,12 +480,49 @@ mod tests {
     use super::*;
     use crate::editor::examples::{EXAMPLES, TURNTABLE};
 
+    /// The statuses and regions kept from the last solve (a drag) are those of a document
+    /// solved afresh: moving one keyframe's centre or orientation, in the paper's mode and from
+    /// poses alone, on a motion long enough that most segments keep their data (and fewer than
+    /// half are computed again).
     #[test]
-    fn regions_knot_by_knot_are_the_solvers_for_general_motions() {
-        for e in &EXAMPLES[..TURNTABLE] {
-            let p = Project::from_json(e.json).unwrap();
-            let m = Motion::new(&p).unwrap();
-            assert_eq!(knot_regions_by_knot(&m), g3motion_solver::solution::knot_regions(&m), "{}", e.title);
+    fn kept_reports_and_regions_are_those_of_a_fresh_solve() {
+        use g3motion_solver::Keyframe;
+        use g3motion_solver::examples::smooth_motion_project;
+        let paper = smooth_motion_project(120, 0.5, 50.0);
+        let poses = Project {
+            keyframes: paper.keyframes.iter().map(|k| Keyframe { time: k.time, ..Keyframe::pose(k.q, k.c) }).collect(),
+            ..Project::default()
+        };
+        for project in [paper, poses] {
+            let mut doc = Document::new(project.clone()).unwrap();
+            // From poses alone, the first move gives every interval an inner knot (one moved
+            // keyframe's deviation makes the run's deviations alternate): a new structure, all of
+            // it solved again; the moves after it keep the structure.
+            let mut first = doc.project.clone();
+            first.keyframes[30].c[1] += 0.05;
+            doc.set_project(first).unwrap();
+            for step in 0..4 {
+                let mut p = doc.project.clone();
+                if step % 2 == 0 {
+                    p.keyframes[60].c[0] += 0.05;
+                } else {
+                    p.keyframes[60].q[1] += 0.02;
+                }
+                doc.set_project(p.clone()).unwrap();
+                let fresh = Document::new(p).unwrap();
+                assert_eq!(doc.segments, fresh.segments, "step {step}");
+                assert_eq!(doc.regions, fresh.regions, "step {step}");
+                assert_eq!(doc.algorithm1_error, fresh.algorithm1_error, "step {step}");
+                // A centre leaves every rotation datum as it was: the reports are kept (else this
+                // would test nothing); an orientation changes its neighbours' data, and through
+                // the spline's global fit, at rounding level, those of most segments.
+                let n = doc.motion.segment_count();
+                if step % 2 == 0 {
+                    assert!(doc.recomputed < n / 2, "step {step}: {} of {n} computed again", doc.recomputed);
+                } else {
+                    assert!(doc.recomputed > 0, "step {step}: the turned keyframe's segments");
+                }
+            }
         }
     }
 
