@@ -55,28 +55,18 @@ pub struct Roots<T> {
 /// `p(x)` by Horner's rule, coefficients in increasing powers.
 #[inline]
 pub fn eval<T: Real>(c: &[T], x: T) -> T {
-    let mut acc = T::from_f64(0.0);
-    for &ck in c.iter().rev() {
-        acc = acc * x + ck;
-    }
-    acc
+    horner(c, x)
 }
 
 /// `(p(x), p'(x))` by Horner's rule.
 #[inline]
 pub fn eval_with_derivative<T: Real>(c: &[T], x: T) -> (T, T) {
-    let zero = T::from_f64(0.0);
-    let mut p = zero;
-    let mut dp = zero;
-    for &ck in c.iter().rev() {
-        dp = dp * x + p;
-        p = p * x + ck;
-    }
-    (p, dp)
+    horner_with_derivative(c, x)
 }
 
-/// [`eval`] inlined where it is called: on coefficients of a length known at compile time (the
-/// quartic (21) and its derivative) the loop unrolls. The same operations in the same order.
+/// Horner's rule, inlined where it is called: on coefficients of a length known at compile time
+/// (the quartic (21) and its derivative) the loop unrolls. [`eval`] is the same, its inlining
+/// left to the compiler.
 #[inline(always)]
 fn horner<T: Real>(c: &[T], x: T) -> T {
     let mut acc = T::from_f64(0.0);
@@ -86,7 +76,8 @@ fn horner<T: Real>(c: &[T], x: T) -> T {
     acc
 }
 
-/// [`eval_with_derivative`] inlined where it is called, as [`horner`].
+/// `(p(x), p'(x))` by Horner's rule, inlined where it is called, as [`horner`]
+/// ([`eval_with_derivative`] is the same, its inlining left to the compiler).
 #[inline(always)]
 fn horner_with_derivative<T: Real>(c: &[T], x: T) -> (T, T) {
     let zero = T::from_f64(0.0);

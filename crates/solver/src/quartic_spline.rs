@@ -678,15 +678,27 @@ mod tests {
 
     /// The derivatives at the breakpoints by the derivatives' coefficients are the general
     /// jet's, on uneven and on clamped breakpoints.
-    #[test]
-    fn derivatives_at_breaks_are_the_jets() {
-        let breaks = [0.0, 0.3, 1.1, 1.4, 2.6, 3.0, 3.2, 3.25, 4.0];
+    /// Uneven breakpoints, and the fits through a smooth function there with each clamping.
+    const UNEVEN: [f64; 9] = [0.0, 0.3, 1.1, 1.4, 2.6, 3.0, 3.2, 3.25, 4.0];
+
+    /// The fits of the tests below: `(clamp, spline)` for each clamping, through a smooth
+    /// function at [`UNEVEN`], closest to it in between.
+    fn uneven_fits() -> Vec<([usize; 2], QuarticSpline<3>)> {
+        let breaks = UNEVEN;
         let f = |x: f64| [x.sin() + 0.1 * x * x, (1.7 * x).cos(), x.exp() * 0.01];
         let pts: Vec<[f64; 3]> = breaks.iter().map(|&x| f(x)).collect();
         let on = |l: usize, g: f64| breaks[l - 1] + (breaks[l] - breaks[l - 1]) * g;
-        for clamp in [[0, 0], [2, 0], [1, 1], [0, 2]] {
-            let s =
-                QuarticSpline::<3>::fit_clamped(&breaks, &pts, |l| GAUSS_NODES.map(|g| f(on(l, g))), clamp).unwrap();
+        [[0, 0], [2, 0], [1, 1], [0, 2]]
+            .map(|clamp| {
+                (clamp, QuarticSpline::fit_clamped(&breaks, &pts, |l| GAUSS_NODES.map(|g| f(on(l, g))), clamp).unwrap())
+            })
+            .into()
+    }
+
+    #[test]
+    fn derivatives_at_breaks_are_the_jets() {
+        let breaks = UNEVEN;
+        for (clamp, s) in uneven_fits() {
             for i in 0..breaks.len() {
                 let (fast, jet) = (s.derivatives_at_break(i), s.jet_at_break(i));
                 for k in 0..3 {
@@ -708,13 +720,9 @@ mod tests {
     /// the coefficients bounds the segment's from below), on uneven and clamped breakpoints.
     #[test]
     fn values_are_the_jets_and_segments_lie_in_the_hull_of_their_coefficients() {
-        let breaks = [0.0, 0.3, 1.1, 1.4, 2.6, 3.0, 3.2, 3.25, 4.0];
-        let f = |x: f64| [x.sin() + 0.1 * x * x, (1.7 * x).cos(), x.exp() * 0.01];
-        let pts: Vec<[f64; 3]> = breaks.iter().map(|&x| f(x)).collect();
+        let breaks = UNEVEN;
         let on = |l: usize, g: f64| breaks[l - 1] + (breaks[l] - breaks[l - 1]) * g;
-        for clamp in [[0, 0], [2, 0], [1, 1], [0, 2]] {
-            let s =
-                QuarticSpline::<3>::fit_clamped(&breaks, &pts, |l| GAUSS_NODES.map(|g| f(on(l, g))), clamp).unwrap();
+        for (clamp, s) in uneven_fits() {
             for l in 1..breaks.len() {
                 let c = s.span_coefficients(l);
                 assert_eq!(c.len(), 5);
