@@ -670,8 +670,9 @@ fn to_dvec4<T: Real>(q: &Q<T>) -> DVec4 {
 /// twice), otherwise it is built here.
 ///
 /// `alpha_cache`: `(U^[2], alpha, bounds)` of each end as `Frame::coords` of `prebuilt` gave them
-/// ([`crate::algorithm1::Frames::alpha`]); used for an end only when its `U^[2]` is bit for bit
-/// that of `data` (then the values are those computed here, to the bit).
+/// ([`crate::algorithm1::Frames::alpha`]); used only when both ends' `U^[2]` are bit for bit
+/// those of `data` (then the values are those computed here, to the bit); otherwise all four
+/// coordinate vectors are computed here.
 fn evaluate<T: Real>(
     data: &SegmentData,
     prebuilt: Option<&Frame<T>>,
@@ -905,7 +906,7 @@ pub fn solve_segment(data: &SegmentData) -> Result<SegmentAnalysis, SegmentFailu
 /// As [`solve_segment`].
 ///
 /// `alpha`: Algorithm 1's alpha (7) of the segment on that frame, with error bounds
-/// ([`crate::algorithm1::Frames::alpha_of`]); taken for an end only where its `U^[2]` is that of
+/// ([`crate::algorithm1::Frames::alpha_of`]); taken only where both ends' `U^[2]` are those of
 /// `data`, so again the same result to the bit.
 pub(crate) fn solve_segment_framed(
     data: &SegmentData,

@@ -44,8 +44,8 @@ impl SphericalSegment {
     }
 
     /// [`SphericalSegment::solve_framed`] with Algorithm 1's alpha (7) of the segment on that frame
-    /// ([`crate::algorithm1::Frames::alpha_of`]): the same result (the solve takes an end's
-    /// alpha only where its `U^[2]` is the one they were computed from).
+    /// ([`crate::algorithm1::Frames::alpha_of`]): the same result (the solve takes them only where
+    /// both ends' `U^[2]` are the ones they were computed from).
     pub(crate) fn solve_cached(
         data: &Prepared,
         l: usize,
